@@ -1,0 +1,99 @@
+cmake_minimum_required(VERSION 3.22)
+project(linea VERSION 0.1.0 LANGUAGES C CXX)
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE RelWithDebInfo CACHE STRING "Build type" FORCE)
+endif()
+
+option(LINEA_WERROR "Treat warnings in project code as errors" ON)
+option(LINEA_BUILD_TESTS "Build the test suite" ON)
+
+# ---- dependencies (all from Debian's packages; see README) ----
+find_package(glm CONFIG REQUIRED)
+find_package(TinyGLTF CONFIG REQUIRED)
+find_package(nlohmann_json CONFIG REQUIRED)
+find_package(OpenImageIO CONFIG REQUIRED)
+# Debian 12's OpenImageIO config names /usr/include/opencv4 although libopenimageio-dev does not
+# need OpenCV; drop the missing directory instead of pulling in OpenCV's headers.
+foreach(prop INTERFACE_INCLUDE_DIRECTORIES INTERFACE_SYSTEM_INCLUDE_DIRECTORIES)
+  get_target_property(dirs OpenImageIO::OpenImageIO ${prop})
+  if(dirs)
+    list(FILTER dirs EXCLUDE REGEX "opencv4")
+    set_target_properties(OpenImageIO::OpenImageIO PROPERTIES ${prop} "${dirs}")
+  endif()
+endforeach()
+find_package(glfw3 CONFIG REQUIRED)
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(OSMESA REQUIRED IMPORTED_TARGET osmesa)
+find_path(STB_INCLUDE_DIR stb_image.h PATH_SUFFIXES stb REQUIRED)
+if(LINEA_BUILD_TESTS)
+  find_package(GTest CONFIG REQUIRED)
+endif()
+
+# Project warnings: only on our targets, never on the dependencies' headers.
+add_library(linea_warnings INTERFACE)
+target_compile_options(linea_warnings INTERFACE -Wall -Wextra -Wpedantic -Wshadow
+                                                -Wnon-virtual-dtor -Wno-missing-field-initializers)
+if(LINEA_WERROR)
+  target_compile_options(linea_warnings INTERFACE -Werror)
+endif()
+
+# ---- shaders: embedded into the binary so `linea` runs from anywhere ----
+file(GLOB_RECURSE LINEA_SHADER_FILES CONFIGURE_DEPENDS
+     ${CMAKE_CURRENT_SOURCE_DIR}/shaders/*.glsl ${CMAKE_CURRENT_SOURCE_DIR}/shaders/*.vert
+     ${CMAKE_CURRENT_SOURCE_DIR}/shaders/*.frag ${CMAKE_CURRENT_SOURCE_DIR}/shaders/*.comp)
+set(LINEA_EMBEDDED_SHADERS ${CMAKE_CURRENT_BINARY_DIR}/generated/embedded_shaders.cpp)
+add_custom_command(
+  OUTPUT ${LINEA_EMBEDDED_SHADERS}
+  COMMAND ${CMAKE_COMMAND} -DSHADER_ROOT=${CMAKE_CURRENT_SOURCE_DIR}/shaders
+          -DOUTPUT=${LINEA_EMBEDDED_SHADERS} -P ${CMAKE_CURRENT_SOURCE_DIR}/cmake/embed_shaders.cmake
+  DEPENDS ${LINEA_SHADER_FILES} ${CMAKE_CURRENT_SOURCE_DIR}/cmake/embed_shaders.cmake
+  COMMENT "Embedding shaders")
+
+# ---- libraries ----
+# core: the model's math, no GL. Compiles shaders/lib/*.glsl as C++ (DESIGN.md section 5).
+add_library(linea_core STATIC
+  src/core/chebyshev.cpp
+  src/core/reference.cpp)
+target_include_directories(linea_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/src
+                                             ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(linea_core PUBLIC glm::glm PRIVATE linea_warnings)
+
+# scene: scene model and loaders, no GL.
+add_library(linea_scene STATIC
+  src/scene/gltf_loader.cpp
+  src/scene/scene_defaults.cpp)
+target_include_directories(linea_scene SYSTEM PRIVATE ${STB_INCLUDE_DIR})
+target_link_libraries(linea_scene PUBLIC linea_core PRIVATE TinyGLTF::TinyGLTF
+                      nlohmann_json::nlohmann_json linea_warnings)
+
+# io: images in and out (OpenImageIO), written atomically.
+add_library(linea_io STATIC src/io/image_io.cpp)
+target_link_libraries(linea_io PUBLIC linea_core PRIVATE OpenImageIO::OpenImageIO linea_warnings)
+
+# gpu: the only code that includes GL.
+add_library(linea_gpu STATIC
+  src/gpu/gl.cpp
+  src/gpu/osmesa_context.cpp
+  src/gpu/shader.cpp
+  src/gpu/renderer.cpp
+  ${LINEA_EMBEDDED_SHADERS})
+target_link_libraries(linea_gpu PUBLIC linea_scene linea_core PRIVATE PkgConfig::OSMESA
+                      linea_warnings)
+
+# ---- the program ----
+add_executable(linea
+  src/apps/main.cpp
+  src/apps/render_command.cpp
+  src/apps/options.cpp)
+target_link_libraries(linea PRIVATE linea_gpu linea_scene linea_io linea_core linea_warnings)
+set_target_properties(linea PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
+
+if(LINEA_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()

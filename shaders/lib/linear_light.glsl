@@ -1,0 +1,134 @@
+// Per-fragment integrals of a linear light, written once for the GPU and the C++ core.
+// Model: DESIGN.md section 2 (Poulin & Amanatides 1990, sections 3-4). Symbols:
+//   P  shaded point, N unit normal, R unit reflected view direction 2(N.V)N - V,
+//   A, B segment end points, t in [0, 1] the parameter along A->B, L = |B - A|,
+//   d  distance from P to the light's line, theta the angle of omega in the light plane,
+//   measured from the perpendicular dropped from P onto the line.
+// Results are the bare integrals, without I, kd or ks:
+//   x = integral max(0, N.omega) / r^2 dl,   y = integral [N.omega > 0] max(0, R.omega)^n / r^2 dl
+// Requires prelude.glsl, safe_math.glsl and chebyshev.glsl.
+
+// A point closer than LINEA_LINE_CLEARANCE * L to the light's line is evaluated as if it were
+// that far away (moved straight out from the line). On the segment itself the integrals diverge
+// like 1/d; this gives them a large but finite value, continuous with the points around it.
+const float LINEA_LINE_CLEARANCE = 1e-4f;
+
+// Below this angular width (scaled by the lobe width 1/sqrt(n + 1)) the specular integral is
+// taken by Simpson's rule on the exact integrand instead of a difference of the antiderivative,
+// which would cancel catastrophically when the light subtends a tiny angle.
+const float LINEA_SIMPSON_MAX_WIDTH = 0.1f;
+
+// P moved away from the line through A and B if it lies closer than the clearance.
+vec3 liftOffLightLine(vec3 P, vec3 N, vec3 A, vec3 B) {
+  vec3 ab = B - A;
+  float L = length(ab);
+  vec3 u = ab / L;
+  vec3 ap = P - A;
+  vec3 w = ap - dot(ap, u) * u;  // from the line to P, perpendicular to it
+  float d = length(w);
+  float clearance = LINEA_LINE_CLEARANCE * L;
+  if (d >= clearance) return P;
+  vec3 away = w / max(d, 1e-30f);
+  if (d <= 1e-30f) {
+    vec3 nPerp = N - dot(N, u) * u;  // prefer lifting towards the lit side
+    away = dot(nPerp, nPerp) > 1e-12f ? normalize(nPerp) : anyPerpendicular(u);
+  }
+  return P + (clearance - d) * away;
+}
+
+// The part [t0, t1] of the segment above P's tangent plane. False when nothing is above it.
+bool tangentPlaneCut(vec3 P, vec3 N, vec3 A, vec3 B, OUT(float) t0, OUT(float) t1) {
+  float h0 = dot(N, A - P);
+  float h1 = dot(N, B - P);
+  t0 = 0.0f;
+  t1 = 1.0f;
+  if (h0 <= 0.0f && h1 <= 0.0f) return false;
+  float tCross = h0 / (h0 - h1);  // only used when the signs differ
+  if (h0 < 0.0f) t0 = tCross;
+  if (h1 < 0.0f) t1 = tCross;
+  return t1 > t0;
+}
+
+// Diffuse and specular integrals over the sub-segment [ta, tb], all of it above the tangent
+// plane (the caller cuts). P must be off the line (liftOffLightLine); R must be unit length.
+vec2 linearLightSegment(vec3 P, vec3 N, vec3 R, vec3 A, vec3 B, float ta, float tb,
+                        ChebFit fit) {
+  vec3 ab = B - A;
+  float L = length(ab);
+  float subLength = (tb - ta) * L;
+  if (!(subLength > 0.0f)) return vec2(0.0f);
+  vec3 u = ab / L;
+  vec3 l0 = A + ta * ab - P;
+  vec3 l1 = A + tb * ab - P;
+  float r0 = length(l0);
+  float r1 = length(l1);
+
+  // Distance to the line from the perpendicular component; |l0 x l1| = d * subLength.
+  float s0 = dot(l0, u);
+  float s1 = s0 + subLength;
+  vec3 w = l0 - s0 * u;
+  float d = max(length(w), 1e-30f);
+  vec3 e2 = w / d;  // unit, from P towards the line, in the light plane
+
+  // Diffuse, closed vector form (DESIGN.md section 2):
+  //   L (N.l0/|l0| + N.l1/|l1|) / (|l0||l1| + l0.l1).
+  // The denominator cancels when l0 and l1 point apart (P beside the segment); there it equals
+  // |l0 x l1|^2 / (|l0||l1| - l0.l1), which does not.
+  float c = d * subLength;
+  float l01 = dot(l0, l1);
+  float denom = l01 >= 0.0f ? r0 * r1 + l01 : c * c / (r0 * r1 - l01);
+  float diffuse = subLength * (max(dot(N, l0), 0.0f) / r0 + max(dot(N, l1), 0.0f) / r1) / denom;
+  diffuse = max(diffuse, 0.0f);
+
+  // Specular: |R_p|^n / d * [G(theta1 - thetaR) - G(theta0 - thetaR)].
+  float n = fit.shininess;
+  float dTheta = atan(c, d * d + s0 * s1);  // theta1 - theta0, without cancellation
+  float specular;
+  if (dTheta * sqrt(n + 1.0f) < LINEA_SIMPSON_MAX_WIDTH) {
+    // dl / r^2 = dtheta / d; the integrand (R.omega)^n sampled at both ends and at the angular
+    // midpoint (the bisector of l0 and l1).
+    vec3 w0 = l0 / r0;
+    vec3 w1 = l1 / r1;
+    vec3 wm = safeNormalize(w0 + w1);
+    float f0 = cosPower(R, w0, n);
+    float f1 = cosPower(R, w1, n);
+    float fm = cosPower(R, wm, n);
+    specular = (dTheta / d) * (f0 + 4.0f * fm + f1) / 6.0f;
+  } else {
+    float ru = dot(R, u);
+    float rw = dot(R, e2);
+    float rm = dot(R, cross(u, e2));  // out of the light plane: |R_p|^2 = 1 - rm^2
+    float rpPowN = n > 0.0f ? powOneMinus(rm * rm, 0.5f * n) : 1.0f;
+    float thetaR = atan(ru, rw);
+    float theta0 = atan(s0, d);
+    float theta1 = atan(s1, d);
+    float g = chebAntiderivative(fit, theta1 - thetaR) - chebAntiderivative(fit, theta0 - thetaR);
+    specular = rpPowN / d * max(g, 0.0f);
+  }
+  return vec2(diffuse, specular);
+}
+
+// The unshadowed linear light: tangent-plane cut, then the integrals over what is left.
+vec2 linearLightUnshadowed(vec3 P, vec3 N, vec3 R, vec3 A, vec3 B, ChebFit fit) {
+  if (!(length(B - A) > 0.0f)) return vec2(0.0f);
+  vec3 Q = liftOffLightLine(P, N, A, B);
+  float t0;
+  float t1;
+  if (!tangentPlaneCut(Q, N, A, B, t0, t1)) return vec2(0.0f);
+  return linearLightSegment(Q, N, R, A, B, t0, t1, fit);
+}
+
+// A point light at X: (max(0, N.omega), [N.omega > 0] max(0, R.omega)^n) / r^2.
+vec2 pointLightTerms(vec3 P, vec3 N, vec3 R, vec3 X, float n) {
+  vec3 l = X - P;
+  float r2 = dot(l, l);
+  if (!(r2 > 0.0f)) return vec2(0.0f);
+  vec3 omega = l * inversesqrt(r2);
+  float cosN = dot(N, omega);
+  if (cosN <= 0.0f) return vec2(0.0f);
+  float spec = cosPower(R, omega, n);
+  return vec2(cosN, spec) / r2;
+}
+
+// Reflected view direction R = 2 (N.V) N - V.
+vec3 reflectView(vec3 N, vec3 V) { return 2.0f * dot(N, V) * N - V; }

@@ -1,0 +1,105 @@
+#include "core/reference.h"
+
+#include <algorithm>
+#include <cmath>
+
+namespace linea::reference {
+
+using glm::dvec3;
+
+namespace {
+
+// Parameters where the integrands change fast or have kinks: the tangent-plane crossing, the
+// foot of the perpendicular from P (peak of 1/r^2, with its width d on either side) and the
+// direction closest to R (peak of the specular lobe).
+std::vector<double> breakpoints(const dvec3& P, const dvec3& N, const dvec3& R, const dvec3& A,
+                                const dvec3& B) {
+  const dvec3 ab = B - A;
+  const double L = glm::length(ab);
+  const dvec3 u = ab / L;
+  std::vector<double> t = {0.0, 1.0};
+  const double h0 = glm::dot(N, A - P), h1 = glm::dot(N, B - P);
+  if ((h0 < 0.0) != (h1 < 0.0)) t.push_back(h0 / (h0 - h1));
+  const double foot = glm::dot(P - A, u);  // arc length of the foot point from A
+  const dvec3 w = (A + foot * u) - P;      // from P to the line
+  const double d = glm::length(w);
+  for (double k : {-4.0, -1.0, 0.0, 1.0, 4.0}) t.push_back((foot + k * d) / L);
+  if (d > 0.0) {
+    const double rw = glm::dot(R, w / d), ru = glm::dot(R, u);
+    if (rw > 0.0) t.push_back((foot + d * ru / rw) / L);
+  }
+  for (double& x : t) x = std::clamp(x, 0.0, 1.0);
+  std::sort(t.begin(), t.end());
+  t.erase(std::unique(t.begin(), t.end()), t.end());
+  return t;
+}
+
+template <typename F>
+double integrateOver(const F& f, const std::vector<double>& cuts, const std::vector<Interval>& vis,
+                     double relTol) {
+  // First pass for the scale of the result, then the adaptive pass to relTol of it.
+  auto pass = [&](double absTolPerPiece) {
+    double total = 0.0;
+    for (const Interval& iv : vis) {
+      double lo = std::clamp(iv.first, 0.0, 1.0), hi = std::clamp(iv.second, 0.0, 1.0);
+      if (!(hi > lo)) continue;
+      double a = lo;
+      for (double c : cuts) {
+        if (c <= a) continue;
+        double b = std::min(c, hi);
+        total += adaptiveIntegral(f, a, b, absTolPerPiece);
+        a = b;
+        if (a >= hi) break;
+      }
+      if (a < hi) total += adaptiveIntegral(f, a, hi, absTolPerPiece);
+    }
+    return total;
+  };
+  const double rough = pass(1e300);
+  if (rough == 0.0) return pass(1e-300);
+  return pass(std::abs(rough) * relTol / 16.0);
+}
+
+}  // namespace
+
+Integrals linearLight(const dvec3& P, const dvec3& N, const dvec3& R, double n, const dvec3& A,
+                      const dvec3& B, const std::vector<Interval>& visible, double relTol) {
+  Integrals out;
+  const dvec3 ab = B - A;
+  const double L = glm::length(ab);
+  if (!(L > 0.0)) return out;
+  const auto cuts = breakpoints(P, N, R, A, B);
+  auto diffuse = [&](double t) {
+    const dvec3 l = A + t * ab - P;
+    const double r2 = glm::dot(l, l);
+    const double c = glm::dot(N, l) / std::sqrt(r2);
+    return c > 0.0 ? L * c / r2 : 0.0;
+  };
+  auto specular = [&](double t) {
+    const dvec3 l = A + t * ab - P;
+    const double r2 = glm::dot(l, l);
+    const double r = std::sqrt(r2);
+    if (!(glm::dot(N, l) > 0.0)) return 0.0;
+    const double c = glm::dot(R, l) / r;
+    return c > 0.0 ? L * std::pow(c, n) / r2 : 0.0;
+  };
+  out.diffuse = integrateOver(diffuse, cuts, visible, relTol);
+  out.specular = integrateOver(specular, cuts, visible, relTol);
+  return out;
+}
+
+Integrals pointLight(const dvec3& P, const dvec3& N, const dvec3& R, double n, const dvec3& X) {
+  Integrals out;
+  const dvec3 l = X - P;
+  const double r2 = glm::dot(l, l);
+  if (!(r2 > 0.0)) return out;
+  const dvec3 w = l / std::sqrt(r2);
+  const double c = glm::dot(N, w);
+  if (!(c > 0.0)) return out;
+  out.diffuse = c / r2;
+  const double s = glm::dot(R, w);
+  out.specular = s > 0.0 ? std::pow(s, n) / r2 : 0.0;
+  return out;
+}
+
+}  // namespace linea::reference

@@ -1,0 +1,116 @@
+// Scene defaults: framing camera and default linear light (see scene_defaults.h).
+#include "scene/scene_defaults.h"
+
+#include <algorithm>
+#include <cmath>
+#include <sstream>
+
+namespace linea {
+namespace {
+
+constexpr double kYfov = 0.8;
+constexpr double kDefaultAspect = 4.0 / 3.0;
+constexpr int kIntegralSamples = 2048;
+
+// Empty bounds (no geometry) stand for the unit cube centred on the origin.
+Bounds usable(const Bounds& b) {
+  if (!b.empty()) return b;
+  Bounds u;
+  u.extend(glm::vec3(-0.5f));
+  u.extend(glm::vec3(0.5f));
+  return u;
+}
+
+// ∫_AB max(0, n·ω) / r² dl by the midpoint rule: the light's definition must not depend on the
+// closed form it is later compared with.
+double diffuseIntegral(const glm::dvec3& a, const glm::dvec3& b, const glm::dvec3& p,
+                       const glm::dvec3& n, int samples) {
+  const double dl = glm::length(b - a) / samples;
+  double sum = 0.0;
+  for (int i = 0; i < samples; ++i) {
+    const glm::dvec3 x = glm::mix(a, b, (i + 0.5) / samples);
+    const glm::dvec3 d = x - p;
+    const double r2 = glm::dot(d, d);
+    if (r2 > 0.0) sum += std::max(0.0, glm::dot(n, d)) / (r2 * std::sqrt(r2));
+  }
+  return sum * dl;
+}
+
+}  // namespace
+
+Camera framingCamera(const Bounds& bounds, float aspect) {
+  const Bounds b = usable(bounds);
+  const glm::dvec3 c(b.center());
+  double radius = 0.5 * glm::length(glm::dvec3(b.extent()));
+  if (!(radius > 0.0)) radius = 0.5;  // a single point: frame a unit-diameter sphere around it
+  const double a = aspect > 0.0f && std::isfinite(aspect) ? double(aspect) : kDefaultAspect;
+
+  // The sphere fits when it fits the narrower of the vertical and horizontal half-angles.
+  const double halfV = 0.5 * kYfov;
+  const double halfH = std::atan(a * std::tan(halfV));
+  const double distance = radius / std::sin(std::min(halfV, halfH));
+
+  const glm::dvec3 z = glm::normalize(glm::dvec3(1.0, 0.7, 1.4));  // from the centre to the eye
+  const glm::dvec3 x = glm::normalize(glm::cross(glm::dvec3(0.0, 1.0, 0.0), z));
+  const glm::dvec3 y = glm::cross(z, x);
+  const glm::dvec3 eye = c + distance * z;
+
+  Camera cam;
+  cam.name = "framing";
+  cam.worldFromView = glm::mat4(
+      glm::dmat4(glm::dvec4(x, 0.0), glm::dvec4(y, 0.0), glm::dvec4(z, 0.0), glm::dvec4(eye, 1.0)));
+  cam.yfov = float(kYfov);
+  cam.aspectRatio = float(a);
+  // The nearest geometry is at distance - radius (>= 1.5 radius); distance/1000 keeps depth
+  // precision, and 0.1 radius caps it for very narrow aspects where the camera is far away.
+  cam.znear = float(std::min(distance / 1000.0, 0.1 * radius));
+  cam.zfar = float(2.0 * (distance + radius));
+  return cam;
+}
+
+LinearLight defaultLinearLight(const Bounds& bounds) {
+  const Bounds b = usable(bounds);
+  const glm::dvec3 lo(b.lo), hi(b.hi), c(b.center()), e(b.extent());
+  const bool alongX = e.x >= e.z;
+  double span = std::max(e.x, e.z);
+  // A vertical line or a point has no horizontal extent: size the light from what there is.
+  if (!(span > 0.0)) span = e.y > 0.0 ? e.y : 1.0;
+  const double height = hi.y + 0.5 * span;  // > hi.y even for a flat scene
+  const glm::dvec3 axis = alongX ? glm::dvec3(1.0, 0.0, 0.0) : glm::dvec3(0.0, 0.0, 1.0);
+  const glm::dvec3 mid(c.x, height, c.z);
+  const glm::dvec3 a = mid - 0.4 * span * axis;
+  const glm::dvec3 bb = mid + 0.4 * span * axis;
+
+  const glm::dvec3 target(c.x, lo.y, c.z);
+  const double integral =
+      diffuseIntegral(a, bb, target, glm::dvec3(0.0, 1.0, 0.0), kIntegralSamples);
+
+  LinearLight light;
+  light.name = "default";
+  light.a = glm::vec3(a);
+  light.b = glm::vec3(bb);
+  light.intensity = glm::vec3(float(1.0 / integral));
+  return light;
+}
+
+void completeScene(Scene& s) {
+  const Bounds b = s.bounds();
+  if (s.cameras.empty()) {
+    Camera cam = framingCamera(b, float(kDefaultAspect));
+    // The fit is limited by the vertical field of view for any aspect >= 1, so the image's own
+    // aspect can be used.
+    cam.aspectRatio = 0.0f;
+    s.cameras.push_back(cam);
+    s.notes.push_back("no camera: added a framing camera");
+  }
+  if (s.linearLights.empty() && s.pointLights.empty()) {
+    const LinearLight light = defaultLinearLight(b);
+    std::ostringstream note;
+    note << "no light: added a default linear light of length " << glm::length(light.b - light.a)
+         << " and intensity " << light.intensity.x << " above the scene";
+    s.linearLights.push_back(light);
+    s.notes.push_back(note.str());
+  }
+}
+
+}  // namespace linea

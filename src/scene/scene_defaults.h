@@ -1,0 +1,26 @@
+// Defaults that make any loaded scene renderable (DESIGN.md section 4): a camera framing the
+// bounds when the file has none, a linear light above the bounds when it has no light.
+#pragma once
+
+#include "scene/scene.h"
+
+namespace linea {
+
+// A perspective camera (yfov 0.8 rad) looking at the bounds' centre from the direction
+// normalize(1, 0.7, 1.4), far enough that the bounding sphere fits the frustum at `aspect`
+// (width / height; <= 0 means 4/3). aspectRatio is set to `aspect`. Empty bounds frame the unit
+// cube centred on the origin.
+Camera framingCamera(const Bounds& b, float aspect);
+
+// A white, horizontal linear light along the longer of the X and Z extents, through the centre,
+// 0.8 of that extent long, 0.5 of it above the top of the bounds; its intensity makes the
+// unshadowed diffuse integral, for normal +Y at the centre of the bounds' bottom face, equal 1.
+// Empty bounds are taken as the unit cube centred on the origin.
+LinearLight defaultLinearLight(const Bounds& b);
+
+// Adds framingCamera(bounds, 4/3) (with aspectRatio 0, i.e. the image's) when the scene has no
+// camera, and defaultLinearLight(bounds) when it has neither linear nor point lights; one note
+// each. A scene with a camera and a light is left unchanged.
+void completeScene(Scene& s);
+
+}  // namespace linea

@@ -1,0 +1,38 @@
+# One test executable per library, mirroring src/. Paths to the shared real inputs
+# (../shared next to the checkout) and to the shipped models are compiled in.
+get_filename_component(LINEA_SHARED_DIR ${CMAKE_SOURCE_DIR}/../shared ABSOLUTE)
+set(LINEA_TEST_DEFS LINEA_SHARED_DIR="${LINEA_SHARED_DIR}"
+                    LINEA_SOURCE_DIR="${CMAKE_SOURCE_DIR}"
+                    LINEA_BINARY="$<TARGET_FILE:linea>")
+
+include(GoogleTest)
+
+function(linea_test name)
+  cmake_parse_arguments(T "" "" "SOURCES;LIBS;LABELS" ${ARGN})
+  add_executable(${name} ${T_SOURCES})
+  target_link_libraries(${name} PRIVATE ${T_LIBS} GTest::gtest GTest::gtest_main linea_warnings)
+  target_compile_definitions(${name} PRIVATE ${LINEA_TEST_DEFS})
+  target_include_directories(${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES LABELS "${T_LABELS}")
+endfunction()
+
+linea_test(core_tests
+  SOURCES core/chebyshev_test.cpp core/linear_light_test.cpp core/reference_test.cpp
+  LIBS linea_core LABELS core)
+
+linea_test(scene_tests
+  SOURCES scene/gltf_loader_test.cpp scene/scene_defaults_test.cpp
+  LIBS linea_scene LABELS scene)
+
+linea_test(io_tests
+  SOURCES io/image_io_test.cpp
+  LIBS linea_io OpenImageIO::OpenImageIO LABELS io)
+
+linea_test(gpu_tests
+  SOURCES gpu/shared_math_gpu_test.cpp gpu/renderer_test.cpp
+  LIBS linea_gpu linea_io LABELS gpu)
+
+linea_test(apps_tests
+  SOURCES apps/render_cli_test.cpp
+  LIBS linea_io linea_scene OpenImageIO::OpenImageIO LABELS apps)
+add_dependencies(apps_tests linea)

@@ -1,0 +1,261 @@
+// The per-fragment functions of shaders/lib (compiled as C++) against the double-precision
+// adaptive quadrature of src/core/reference: random configurations and the numerical traps of
+// DESIGN.md section 2.
+#include <cmath>
+#include <cstdio>
+#include <numbers>
+#include <random>
+
+#include <gtest/gtest.h>
+
+#include "core/chebyshev.h"
+#include "core/reference.h"
+#include "core/shared_math.h"
+
+namespace linea {
+namespace {
+
+using glm::dvec3;
+using glm::vec2;
+using glm::vec3;
+
+struct Config {
+  dvec3 P, N, V, A, B;
+  double n;
+};
+
+struct Errors {
+  double diffuse = 0.0;   // |gpu - ref| / diffuse peak of the configuration
+  double specular = 0.0;  // |gpu - ref| / specular peak of the configuration
+};
+
+// The scale the errors are measured against, standing in for DESIGN.md's "image peak" for a
+// single configuration: diffuse by the largest value any normal could see at distance d from
+// the line (2/d, the whole angular range), specular by the whole lobe |R_p|^n 2 G(pi/2) / d
+// (floored at 1e-3 of the R_p = 1 value, so that an invisible highlight is not a scale).
+Errors compare(const Config& c, const ChebFit& fit, vec3* outGpu = nullptr) {
+  const dvec3 R = 2.0 * glm::dot(c.N, c.V) * c.N - c.V;
+  const vec3 gpu = vec3(shared::linearLightUnshadowed(vec3(c.P), vec3(c.N), vec3(R), vec3(c.A),
+                                                      vec3(c.B), fit),
+                        0.0f);
+  if (outGpu) *outGpu = gpu;
+  const reference::Integrals ref = reference::linearLight(c.P, c.N, R, c.n, c.A, c.B);
+  const dvec3 u = glm::normalize(c.B - c.A);
+  const dvec3 w = (c.A + glm::dot(c.P - c.A, u) * u) - c.P;
+  const double d = glm::length(w);
+  const double ru = glm::dot(R, u), rw = glm::dot(R, w / d);
+  const double rp = std::min(1.0, std::sqrt(ru * ru + rw * rw));
+  const double diffusePeak = 2.0 / d;
+  const double lobe = 2.0 * cosPowerIntegral(c.n, std::numbers::pi / 2) / d;
+  const double specPeak = std::max(std::pow(rp, c.n), 1e-3) * lobe;
+  Errors e;
+  e.diffuse = std::abs(gpu.x - ref.diffuse) / diffusePeak;
+  e.specular = specPeak > 0.0 ? std::abs(gpu.y - ref.specular) / specPeak : std::abs(gpu.y);
+  EXPECT_TRUE(std::isfinite(gpu.x) && std::isfinite(gpu.y));
+  EXPECT_GE(gpu.x, 0.0f);
+  EXPECT_GE(gpu.y, 0.0f);
+  return e;
+}
+
+dvec3 randomUnit(std::mt19937& rng) {
+  std::normal_distribution<double> g;
+  dvec3 v(g(rng), g(rng), g(rng));
+  return glm::normalize(v);
+}
+
+TEST(LinearLight, RandomConfigurationsAgainstQuadrature) {
+  std::mt19937 rng(2024);
+  std::uniform_real_distribution<double> U(0.0, 1.0);
+  const double shininess[] = {1, 4, 16, 64, 256, 1024, 10000};
+  std::vector<ChebFit> fits;
+  for (double n : shininess) fits.push_back(fitSpecularLobe(n, ChebSettings{}));
+  double worstD = 0.0, worstS = 0.0, sumD = 0.0, sumS = 0.0;
+  const int count = 10000;
+  for (int i = 0; i < count; ++i) {
+    Config c;
+    const int k = i % 7;
+    c.n = shininess[k];
+    const double L = std::pow(10.0, -1.0 + 2.0 * U(rng));  // 0.1 .. 10
+    const dvec3 mid = randomUnit(rng) * std::pow(10.0, -1.0 + 2.0 * U(rng));
+    const dvec3 u = randomUnit(rng);
+    c.A = mid - 0.5 * L * u;
+    c.B = mid + 0.5 * L * u;
+    c.P = dvec3(0.0);
+    c.N = randomUnit(rng);
+    // Bias the view so that a good share of the configurations see a highlight.
+    const dvec3 toLight = glm::normalize(mid - c.P);
+    dvec3 Rwanted = glm::normalize(toLight + 0.3 * U(rng) * randomUnit(rng));
+    c.V = U(rng) < 0.5 ? glm::normalize(2.0 * glm::dot(c.N, Rwanted) * c.N - Rwanted)
+                       : randomUnit(rng);
+    const Errors e = compare(c, fits[k]);
+    worstD = std::max(worstD, e.diffuse);
+    worstS = std::max(worstS, e.specular);
+    sumD += e.diffuse;
+    sumS += e.specular;
+    ASSERT_LT(e.diffuse, 1.0 / 256) << "configuration " << i;
+    ASSERT_LT(e.specular, 1.0 / 256) << "configuration " << i << " n " << c.n;
+  }
+  std::printf("10^4 random configurations, errors in 1/256 of the configuration's peak:\n"
+              "  diffuse max %.4f mean %.6f; specular max %.4f mean %.6f\n",
+              worstD * 256, sumD / count * 256, worstS * 256, sumS / count * 256);
+}
+
+// The closed-form diffuse is exact: it must agree to float precision, not just to 1/256.
+TEST(LinearLight, DiffuseIsExactToFloatPrecision) {
+  std::mt19937 rng(5);
+  const ChebFit fit = fitSpecularLobe(8, ChebSettings{});
+  for (int i = 0; i < 2000; ++i) {
+    Config c{dvec3(0.0), randomUnit(rng), randomUnit(rng), randomUnit(rng) * 2.0,
+             randomUnit(rng) * 2.0, 8.0};
+    vec3 gpu;
+    compare(c, fit, &gpu);
+    const dvec3 R = 2.0 * glm::dot(c.N, c.V) * c.N - c.V;
+    const double ref = reference::linearLight(c.P, c.N, R, c.n, c.A, c.B).diffuse;
+    EXPECT_NEAR(gpu.x, ref, 2e-4 * ref + 1e-6) << i;
+  }
+}
+
+class Traps : public ::testing::Test {
+ protected:
+  ChebFit fit64 = fitSpecularLobe(64, ChebSettings{});
+  void check(const Config& c, const ChebFit& fit, const char* what) {
+    const Errors e = compare(c, fit);
+    EXPECT_LT(e.diffuse, 1.0 / 256) << what;
+    EXPECT_LT(e.specular, 1.0 / 256) << what;
+  }
+};
+
+TEST_F(Traps, PointNearTheLineOutsideTheSegment) {
+  // d from 1e-7 L up: beyond the end of the tube, looking along it.
+  for (double d = 1e-7; d < 1.0; d *= 10.0) {
+    Config c{dvec3(-0.5, d, 0.0), glm::normalize(dvec3(1.0, 0.2, 0.0)),
+             glm::normalize(dvec3(-1.0, 0.3, 0.1)), dvec3(0.0), dvec3(1.0, 0.0, 0.0), 64.0};
+    check(c, fit64, "near the line, outside");
+  }
+}
+
+TEST_F(Traps, PointNearTheSegmentInterior) {
+  // Beside the tube, closer and closer (down to the clearance of 1e-4 L).
+  for (double d = 1e-4; d < 1.0; d *= 3.0) {
+    Config c{dvec3(0.3, -d, 0.0), dvec3(0.0, 1.0, 0.0), glm::normalize(dvec3(0.1, 1.0, 0.2)),
+             dvec3(0.0), dvec3(1.0, 0.0, 0.0), 64.0};
+    check(c, fit64, "beside the segment");
+  }
+}
+
+TEST_F(Traps, PointOnTheSegmentIsFiniteAndDocumented) {
+  // The integrals diverge like 1/d on the segment; linea evaluates at the clearance distance.
+  const dvec3 A(0.0), B(2.0, 0.0, 0.0);
+  const float L = 2.0f;
+  const vec3 N(0.0f, 1.0f, 0.0f), R = glm::normalize(vec3(0.1f, 1.0f, 0.0f));
+  const vec2 on = shared::linearLightUnshadowed(vec3(0.7f, 0.0f, 0.0f), N, R, vec3(A), vec3(B),
+                                                fit64);
+  const float clearance = shared::LINEA_LINE_CLEARANCE * L;
+  const vec2 atClearance = shared::linearLightUnshadowed(vec3(0.7f, -clearance, 0.0f) * 0.0f +
+                                                             vec3(0.7f, clearance, 0.0f),
+                                                         N, R, vec3(A), vec3(B), fit64);
+  EXPECT_TRUE(std::isfinite(on.x) && std::isfinite(on.y));
+  EXPECT_NEAR(on.x, atClearance.x, 1e-3f * atClearance.x);
+  EXPECT_NEAR(on.y, atClearance.y, 1e-3f * atClearance.y + 1e-3f);
+  // An end point: finite too.
+  const vec2 end = shared::linearLightUnshadowed(vec3(0.0f), N, R, vec3(A), vec3(B), fit64);
+  EXPECT_TRUE(std::isfinite(end.x) && std::isfinite(end.y));
+}
+
+TEST_F(Traps, FarAwayAndExtremeLengths) {
+  for (double scale : {1e3, 1e5, 1e7}) {
+    Config c{dvec3(0.2, -scale, 0.1), dvec3(0.0, 1.0, 0.0),
+             glm::normalize(dvec3(0.0, 1.0, 0.01)), dvec3(0.0), dvec3(1.0, 0.0, 0.0), 64.0};
+    check(c, fit64, "far");
+  }
+  for (double L : {1e-6, 1e-3, 1e2, 1e4}) {
+    Config c{dvec3(0.2, -1.0, 0.1), dvec3(0.0, 1.0, 0.0),
+             glm::normalize(dvec3(0.05, 1.0, 0.01)), dvec3(-0.5 * L, 0.0, 0.0),
+             dvec3(0.5 * L, 0.0, 0.0), 64.0};
+    check(c, fit64, "length");
+  }
+}
+
+TEST_F(Traps, ShininessRange) {
+  for (double n : {1.0, 2.0, 10.0, 100.0, 1000.0, 10000.0}) {
+    const ChebFit fit = fitSpecularLobe(n, ChebSettings{});
+    for (double x : {-0.3, 0.0, 0.05, 0.4}) {
+      Config c{dvec3(x, -1.0, 0.0), dvec3(0.0, 1.0, 0.0), glm::normalize(dvec3(0.0, 1.0, 0.0)),
+               dvec3(-0.5, 0.0, 0.0), dvec3(0.5, 0.0, 0.0), n};
+      check(c, fit, "shininess");
+    }
+  }
+}
+
+TEST_F(Traps, LightCrossingTheTangentPlane) {
+  for (double tilt : {-0.9, -0.3, 0.0, 0.3, 0.9}) {
+    Config c{dvec3(0.0), glm::normalize(dvec3(tilt, 1.0, 0.0)),
+             glm::normalize(dvec3(0.4, 1.0, 0.1)), dvec3(-2.0, 0.5, 0.1), dvec3(2.0, -0.5, 0.1),
+             64.0};
+    check(c, fit64, "crossing");
+  }
+}
+
+TEST_F(Traps, GrazingDirections) {
+  // N nearly in the light plane's perpendicular, R and V grazing the surface.
+  for (double g : {1e-6, 1e-4, 1e-2}) {
+    Config n{dvec3(0.0), glm::normalize(dvec3(0.0, g, 1.0)), glm::normalize(dvec3(0.3, 1.0, 0.2)),
+             dvec3(-1.0, 1.0, 0.0), dvec3(1.0, 1.0, 0.0), 64.0};
+    check(n, fit64, "grazing N");
+    Config v{dvec3(0.0), dvec3(0.0, 1.0, 0.0), glm::normalize(dvec3(1.0, g, 0.0)),
+             dvec3(-1.0, 1.0, 0.0), dvec3(1.0, 1.0, 0.0), 64.0};
+    check(v, fit64, "grazing V");
+  }
+}
+
+TEST_F(Traps, NormalPerpendicularToTheLightPlane) {
+  // Light plane through P and the line y = 1, z = 0 is z = 0; N along z: |N_p| = 0.
+  const vec2 r = shared::linearLightUnshadowed(vec3(0.0f), vec3(0.0f, 0.0f, 1.0f),
+                                               vec3(0.0f, 0.0f, 1.0f), vec3(-1.0f, 1.0f, 0.0f),
+                                               vec3(1.0f, 1.0f, 0.0f), fit64);
+  EXPECT_EQ(r.x, 0.0f);
+  EXPECT_EQ(r.y, 0.0f);
+}
+
+TEST_F(Traps, DegenerateLights) {
+  const vec2 zero = shared::linearLightUnshadowed(vec3(0.0f), vec3(0.0f, 1.0f, 0.0f),
+                                                  vec3(0.0f, 1.0f, 0.0f), vec3(0.0f, 1.0f, 0.0f),
+                                                  vec3(0.0f, 1.0f, 0.0f), fit64);
+  EXPECT_EQ(zero.x, 0.0f);
+  EXPECT_EQ(zero.y, 0.0f);
+  const vec2 below = shared::linearLightUnshadowed(vec3(0.0f), vec3(0.0f, 1.0f, 0.0f),
+                                                   vec3(0.0f, 1.0f, 0.0f), vec3(-1, -1, 0),
+                                                   vec3(1, -1, 0), fit64);
+  EXPECT_EQ(below.x, 0.0f);
+  EXPECT_EQ(below.y, 0.0f);
+}
+
+TEST_F(Traps, ContinuousAcrossTheSimpsonSwitch) {
+  // Move away from the light so that its angular width crosses the Simpson threshold.
+  float previous = -1.0f;
+  for (double dist = 5.0; dist < 50.0; dist *= 1.01) {
+    const vec2 r = shared::linearLightUnshadowed(
+        vec3(0.0f, -float(dist), 0.0f), vec3(0.0f, 1.0f, 0.0f), vec3(0.0f, 1.0f, 0.0f),
+        vec3(-0.5f, 0.0f, 0.0f), vec3(0.5f, 0.0f, 0.0f), fit64);
+    const float scaled = r.y * float(dist);  // ~ constant * 1/dist
+    if (previous > 0.0f) {
+      EXPECT_NEAR(scaled, previous, 0.03f * previous);
+    }
+    previous = scaled;
+  }
+}
+
+TEST(PointLight, AgainstReference) {
+  std::mt19937 rng(11);
+  for (int i = 0; i < 1000; ++i) {
+    const dvec3 N = randomUnit(rng), V = randomUnit(rng), X = randomUnit(rng) * 2.0;
+    const dvec3 R = 2.0 * glm::dot(N, V) * N - V;
+    const vec2 g = shared::pointLightTerms(vec3(0.0f), vec3(N), vec3(R), vec3(X), 16.0f);
+    const reference::Integrals r = reference::pointLight(dvec3(0.0), N, R, 16.0, X);
+    EXPECT_NEAR(g.x, r.diffuse, 1e-5 * (1.0 + r.diffuse));
+    EXPECT_NEAR(g.y, r.specular, 1e-4 * (1.0 + r.specular));
+  }
+}
+
+}  // namespace
+}  // namespace linea

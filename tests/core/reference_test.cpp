@@ -1,0 +1,86 @@
+// The double-precision reference itself, checked against known integrals and against the
+// paper's closed form of the diffuse integral (a third, independent formula).
+#include "core/reference.h"
+
+#include <cmath>
+#include <random>
+
+#include <gtest/gtest.h>
+
+namespace linea::reference {
+namespace {
+
+using glm::dvec3;
+
+TEST(Reference, AdaptiveIntegralKnownValues) {
+  EXPECT_NEAR(adaptiveIntegral([](double x) { return x * x * x; }, 0.0, 1.0, 1e-14), 0.25, 1e-13);
+  const double d = 1e-4;
+  EXPECT_NEAR(adaptiveIntegral([&](double x) { return d / (d * d + x * x); }, -1.0, 2.0, 1e-12),
+              std::atan(2.0 / d) + std::atan(1.0 / d), 1e-9);
+  EXPECT_NEAR(adaptiveIntegral([](double x) { return std::sqrt(x); }, 0.0, 1.0, 1e-12), 2.0 / 3.0,
+              1e-10);
+}
+
+// Poulin & Amanatides 1990, section 3 (after Gradshteyn & Ryzhik): with l(t) = (A - P) + t v,
+//   integral_0^1 (Dt + E) / (a t^2 + b t + c)^(3/2) dt
+//     = 2 (D (b t + 2c) - E (2 a t + b)) / ((b^2 - 4ac) sqrt(a t^2 + b t + c)) |_0^1,
+// D = N.v, E = N.(A - P), a = v.v, b = 2 (A - P).v, c = |A - P|^2; times |v| for dl = |v| dt.
+double paperDiffuse(const dvec3& P, const dvec3& N, const dvec3& A, const dvec3& B) {
+  const dvec3 v = B - A, q = A - P;
+  const double D = glm::dot(N, v), E = glm::dot(N, q);
+  const double a = glm::dot(v, v), b = 2.0 * glm::dot(q, v), c = glm::dot(q, q);
+  auto F = [&](double t) {
+    return 2.0 * (D * (b * t + 2.0 * c) - E * (2.0 * a * t + b)) /
+           ((b * b - 4.0 * a * c) * std::sqrt(a * t * t + b * t + c));
+  };
+  return std::sqrt(a) * (F(1.0) - F(0.0));
+}
+
+TEST(Reference, DiffuseMatchesPaperClosedForm) {
+  std::mt19937 rng(7);
+  std::uniform_real_distribution<double> U(-1.0, 1.0);
+  int tested = 0;
+  for (int i = 0; i < 2000; ++i) {
+    const dvec3 P(U(rng), U(rng), U(rng));
+    const dvec3 N = glm::normalize(dvec3(U(rng), U(rng), U(rng)));
+    const dvec3 A = P + 3.0 * dvec3(U(rng), U(rng), U(rng));
+    const dvec3 B = P + 3.0 * dvec3(U(rng), U(rng), U(rng));
+    if (glm::dot(N, A - P) <= 0.05 || glm::dot(N, B - P) <= 0.05) continue;  // wholly above
+    const double ref = linearLight(P, N, N, 1.0, A, B).diffuse;
+    EXPECT_NEAR(ref, paperDiffuse(P, N, A, B), 1e-8 * ref);
+    ++tested;
+  }
+  EXPECT_GT(tested, 200);
+}
+
+TEST(Reference, LimitOfManyPointLights) {
+  // DESIGN.md: the linear light is the limit of N point lights of intensity L/N.
+  const dvec3 P(0.1, 0.0, 0.2), N = glm::normalize(dvec3(0.2, 1.0, 0.1));
+  const dvec3 V = glm::normalize(dvec3(0.3, 1.0, -0.4));
+  const dvec3 R = 2.0 * glm::dot(N, V) * N - V;
+  const dvec3 A(-1.0, 1.0, 0.3), B(1.5, 1.4, -0.2);
+  const Integrals exact = linearLight(P, N, R, 20.0, A, B);
+  const int n = 20000;
+  Integrals sum;
+  const double L = glm::length(B - A);
+  for (int i = 0; i < n; ++i) {
+    const Integrals p = pointLight(P, N, R, 20.0, A + (i + 0.5) / n * (B - A));
+    sum.diffuse += p.diffuse * L / n;
+    sum.specular += p.specular * L / n;
+  }
+  EXPECT_NEAR(sum.diffuse, exact.diffuse, 1e-6 * exact.diffuse);
+  EXPECT_NEAR(sum.specular, exact.specular, 1e-5 * exact.specular);
+}
+
+TEST(Reference, VisibleIntervalsAdd) {
+  const dvec3 P(0, 0, 0), N(0, 1, 0), R = glm::normalize(dvec3(0.2, 1, 0));
+  const dvec3 A(-1, 1, 0), B(1, 1, 0);
+  const Integrals all = linearLight(P, N, R, 8.0, A, B);
+  const Integrals a = linearLight(P, N, R, 8.0, A, B, {{0.0, 0.3}});
+  const Integrals b = linearLight(P, N, R, 8.0, A, B, {{0.3, 0.7}, {0.7, 1.0}});
+  EXPECT_NEAR(a.diffuse + b.diffuse, all.diffuse, 1e-9 * all.diffuse);
+  EXPECT_NEAR(a.specular + b.specular, all.specular, 1e-9 * all.specular);
+}
+
+}  // namespace
+}  // namespace linea::reference

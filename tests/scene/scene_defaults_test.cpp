@@ -1,0 +1,225 @@
+// Tests of the scene defaults: framing camera and default linear light.
+#include "scene/scene_defaults.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <string>
+#include <vector>
+
+#include <glm/glm.hpp>
+
+#include "scene/gltf_loader.h"
+
+namespace linea {
+namespace {
+
+Bounds box(glm::vec3 lo, glm::vec3 hi) {
+  Bounds b;
+  b.extend(lo);
+  b.extend(hi);
+  return b;
+}
+
+struct NamedBounds {
+  const char* name;
+  Bounds bounds;
+};
+
+std::vector<NamedBounds> testBounds() {
+  return {
+      {"unit cube", box(glm::vec3(-0.5f), glm::vec3(0.5f))},
+      {"hotel room (mm, off origin)", box({6775, -66, -11129}, {13275, 2131, -1134})},
+      {"flat floor (no Y extent)", box({-3, 0, -1}, {3, 0, 1})},
+      {"deep along Z", box({0, 0, 0}, {1, 1, 20})},
+      {"vertical line", box({2, 0, 2}, {2, 5, 2})},
+      {"single point", box({1, 2, 3}, {1, 2, 3})},
+      {"empty", Bounds{}},
+  };
+}
+
+Bounds usableForTest(const Bounds& b) {
+  return b.empty() ? box(glm::vec3(-0.5f), glm::vec3(0.5f)) : b;
+}
+
+std::vector<glm::vec3> corners(const Bounds& b) {
+  std::vector<glm::vec3> c;
+  for (int i = 0; i < 8; ++i)
+    c.emplace_back(i & 1 ? b.hi.x : b.lo.x, i & 2 ? b.hi.y : b.lo.y, i & 4 ? b.hi.z : b.lo.z);
+  return c;
+}
+
+void expectRigid(const glm::mat4& m) {
+  const glm::vec3 x(m[0]), y(m[1]), z(m[2]);
+  EXPECT_NEAR(glm::length(x), 1.0f, 1e-5f);
+  EXPECT_NEAR(glm::length(y), 1.0f, 1e-5f);
+  EXPECT_NEAR(glm::length(z), 1.0f, 1e-5f);
+  EXPECT_NEAR(glm::dot(x, y), 0.0f, 1e-5f);
+  EXPECT_NEAR(glm::dot(y, z), 0.0f, 1e-5f);
+  EXPECT_NEAR(glm::dot(z, x), 0.0f, 1e-5f);
+  EXPECT_NEAR(glm::dot(glm::cross(x, y), z), 1.0f, 1e-5f);  // right-handed
+  EXPECT_EQ(m[0][3], 0.0f);
+  EXPECT_EQ(m[3][3], 1.0f);
+}
+
+TEST(FramingCamera, SeesAllEightCornersOfTheBounds) {
+  for (const NamedBounds& nb : testBounds())
+    for (float aspect : {4.0f / 3.0f, 1.0f, 0.5f, 2.5f}) {
+      SCOPED_TRACE(std::string(nb.name) + ", aspect " + std::to_string(aspect));
+      const Camera cam = framingCamera(nb.bounds, aspect);
+      expectRigid(cam.worldFromView);
+      EXPECT_FLOAT_EQ(cam.yfov, 0.8f);
+      EXPECT_FLOAT_EQ(cam.aspectRatio, aspect);
+      EXPECT_GT(cam.znear, 0.0f);
+      EXPECT_GT(cam.zfar, cam.znear);
+      // Double precision here: the hotel room's millimetres are far from the origin.
+      const glm::dmat4 viewFromWorld = glm::inverse(glm::dmat4(cam.worldFromView));
+      const double tanY = std::tan(0.5 * cam.yfov);
+      const double tanX = aspect * tanY;
+      const Bounds b = usableForTest(nb.bounds);
+      for (const glm::vec3& corner : corners(b)) {
+        const glm::dvec4 v = viewFromWorld * glm::dvec4(glm::dvec3(corner), 1.0);
+        const double depth = -v.z;
+        EXPECT_GT(depth, cam.znear);
+        EXPECT_LT(depth, cam.zfar);
+        EXPECT_LE(std::abs(v.x), tanX * depth * (1.0 + 1e-5));
+        EXPECT_LE(std::abs(v.y), tanY * depth * (1.0 + 1e-5));
+      }
+      // A three-quarter view from above: from the centre towards normalize(1, 0.7, 1.4).
+      const glm::dvec3 eye(cam.worldFromView[3]);
+      const glm::dvec3 dir = glm::normalize(eye - glm::dvec3(b.center()));
+      const glm::dvec3 expected = glm::normalize(glm::dvec3(1.0, 0.7, 1.4));
+      EXPECT_NEAR(dir.x, expected.x, 1e-4);
+      EXPECT_NEAR(dir.y, expected.y, 1e-4);
+      EXPECT_NEAR(dir.z, expected.z, 1e-4);
+      EXPECT_NEAR(glm::dot(glm::dvec3(cam.worldFromView[2]), expected), 1.0, 1e-5);  // looks at it
+    }
+}
+
+TEST(FramingCamera, FitIsTightForTheBoundingSphere) {
+  const Bounds b = box(glm::vec3(-1.0f), glm::vec3(1.0f));
+  const Camera cam = framingCamera(b, 4.0f / 3.0f);
+  const double radius = std::sqrt(3.0);
+  const double distance = glm::length(glm::dvec3(cam.worldFromView[3]));
+  EXPECT_NEAR(distance, radius / std::sin(0.4), 1e-4);  // vertical half-angle limits at 4:3
+}
+
+// Independent estimate of ∫ max(0, n·ω)/r² dl: composite Simpson on many intervals.
+double simpsonDiffuse(const glm::dvec3& a, const glm::dvec3& b, const glm::dvec3& p,
+                      const glm::dvec3& n) {
+  const int intervals = 20000;
+  const double length = glm::length(b - a);
+  auto f = [&](double t) {
+    const glm::dvec3 d = a + t * (b - a) - p;
+    const double r = glm::length(d);
+    return std::max(0.0, glm::dot(n, d) / r) / (r * r);
+  };
+  double sum = f(0.0) + f(1.0);
+  for (int i = 1; i < intervals; ++i) sum += (i % 2 ? 4.0 : 2.0) * f(double(i) / intervals);
+  return sum * length / (3.0 * intervals);
+}
+
+// DESIGN.md section 2's closed form of the unclipped integral (both ends above the plane).
+double closedFormDiffuse(const glm::dvec3& a, const glm::dvec3& b, const glm::dvec3& p,
+                         const glm::dvec3& n) {
+  const glm::dvec3 l0 = a - p, l1 = b - p;
+  const double r0 = glm::length(l0), r1 = glm::length(l1);
+  return glm::length(b - a) * (glm::dot(n, l0) / r0 + glm::dot(n, l1) / r1) /
+         (r0 * r1 + glm::dot(l0, l1));
+}
+
+TEST(DefaultLight, DiffuseIntegralAtBottomCentreIsOne) {
+  for (const NamedBounds& nb : testBounds()) {
+    SCOPED_TRACE(nb.name);
+    const LinearLight l = defaultLinearLight(nb.bounds);
+    const Bounds b = usableForTest(nb.bounds);
+    const glm::dvec3 a(l.a), bb(l.b);
+    const glm::dvec3 p(b.center().x, b.lo.y, b.center().z);
+    const glm::dvec3 up(0.0, 1.0, 0.0);
+    EXPECT_EQ(l.intensity.x, l.intensity.y);  // white
+    EXPECT_EQ(l.intensity.y, l.intensity.z);
+    ASSERT_TRUE(std::isfinite(l.intensity.x));
+    ASSERT_GT(l.intensity.x, 0.0f);
+    const double simpson = simpsonDiffuse(a, bb, p, up);
+    EXPECT_NEAR(l.intensity.x * simpson, 1.0, 1e-3);
+    EXPECT_NEAR(l.intensity.x * closedFormDiffuse(a, bb, p, up), 1.0, 1e-3);
+  }
+}
+
+TEST(DefaultLight, HorizontalAlongTheLongerExtentAboveTheBounds) {
+  {
+    const LinearLight l = defaultLinearLight(box({0, 0, 0}, {4, 1, 2}));  // X is longer
+    EXPECT_FLOAT_EQ(l.a.y, l.b.y);
+    EXPECT_FLOAT_EQ(l.a.y, 1.0f + 0.5f * 4.0f);
+    EXPECT_FLOAT_EQ(l.a.z, 1.0f);
+    EXPECT_FLOAT_EQ(l.b.z, 1.0f);
+    EXPECT_NEAR(std::abs(l.b.x - l.a.x), 0.8f * 4.0f, 1e-5f);
+    EXPECT_NEAR(0.5f * (l.a.x + l.b.x), 2.0f, 1e-5f);
+  }
+  {
+    const Bounds hotel = box({6775, -66, -11129}, {13275, 2131, -1134});  // Z is longer
+    const LinearLight l = defaultLinearLight(hotel);
+    const float ez = hotel.extent().z;
+    EXPECT_FLOAT_EQ(l.a.y, l.b.y);
+    EXPECT_NEAR(l.a.y, 2131.0f + 0.5f * ez, 1e-2f);
+    EXPECT_FLOAT_EQ(l.a.x, hotel.center().x);
+    EXPECT_NEAR(std::abs(l.b.z - l.a.z), 0.8f * ez, 1e-2f);
+    EXPECT_NEAR(0.5f * (l.a.z + l.b.z), hotel.center().z, 1e-2f);
+  }
+  {
+    const LinearLight l = defaultLinearLight(box({-3, 0, -1}, {3, 0, 1}));  // flat
+    EXPECT_GT(l.a.y, 0.0f);
+    EXPECT_FLOAT_EQ(l.a.y, 3.0f);
+  }
+}
+
+TEST(CompleteScene, EmptySceneGetsCameraAndLightAroundTheUnitCube) {
+  Scene s;
+  completeScene(s);
+  ASSERT_EQ(s.cameras.size(), 1u);
+  ASSERT_EQ(s.linearLights.size(), 1u);
+  EXPECT_EQ(s.cameras[0].aspectRatio, 0.0f);     // the image's
+  EXPECT_FLOAT_EQ(s.linearLights[0].a.y, 1.0f);  // 0.5 + 0.5 * 1
+  EXPECT_NEAR(glm::length(s.linearLights[0].b - s.linearLights[0].a), 0.8f, 1e-6f);
+  ASSERT_EQ(s.notes.size(), 2u);
+  EXPECT_EQ(s.notes[0], "no camera: added a framing camera");
+  EXPECT_EQ(s.notes[1].rfind("no light: added a default linear light", 0), 0u);
+}
+
+TEST(CompleteScene, SceneWithCameraAndLightIsUnchanged) {
+  Scene s;
+  s.cameras.push_back(Camera{});
+  s.cameras[0].yfov = 0.5f;
+  s.linearLights.push_back({"tube", {0, 1, 0}, {1, 1, 0}, {2, 2, 2}});
+  s.notes.push_back("from the loader");
+  completeScene(s);
+  ASSERT_EQ(s.cameras.size(), 1u);
+  EXPECT_EQ(s.cameras[0].yfov, 0.5f);
+  ASSERT_EQ(s.linearLights.size(), 1u);
+  EXPECT_EQ(s.linearLights[0].name, "tube");
+  EXPECT_TRUE(s.pointLights.empty());
+  EXPECT_EQ(s.notes, std::vector<std::string>{"from the loader"});
+}
+
+TEST(CompleteScene, PointLightCountsAsALight) {
+  Scene s;
+  s.pointLights.push_back({"bulb", {0, 2, 0}, {1, 1, 1}});
+  completeScene(s);
+  EXPECT_EQ(s.cameras.size(), 1u);
+  EXPECT_TRUE(s.linearLights.empty());
+  EXPECT_EQ(s.notes.size(), 1u);
+}
+
+TEST(CompleteScene, LoadedSampleIsFramedAndLit) {
+  Scene s = loadGltf(std::string(LINEA_SHARED_DIR) + "/gltf-samples/Box.gltf");
+  ASSERT_TRUE(s.cameras.empty());
+  completeScene(s);
+  ASSERT_EQ(s.cameras.size(), 1u);
+  ASSERT_EQ(s.linearLights.size(), 1u);
+  const glm::vec3 eye(s.cameras[0].worldFromView[3]);
+  EXPECT_GT(glm::length(eye), std::sqrt(3.0f) * 0.5f);  // outside the bounding sphere
+  EXPECT_GT(s.linearLights[0].a.y, 0.5f);               // above the box
+}
+
+}  // namespace
+}  // namespace linea
