@@ -27,6 +27,7 @@ foreach(prop INTERFACE_INCLUDE_DIRECTORIES INTERFACE_SYSTEM_INCLUDE_DIRECTORIES)
   endif()
 endforeach()
 find_package(glfw3 CONFIG REQUIRED)
+find_package(Threads REQUIRED)
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(OSMESA REQUIRED IMPORTED_TARGET osmesa)
 find_path(STB_INCLUDE_DIR stb_image.h PATH_SUFFIXES stb REQUIRED)
@@ -58,10 +59,11 @@ add_custom_command(
 # core: the model's math, no GL. Compiles shaders/lib/*.glsl as C++ (DESIGN.md section 5).
 add_library(linea_core STATIC
   src/core/chebyshev.cpp
-  src/core/reference.cpp)
+  src/core/reference.cpp
+  src/core/reference_shading.cpp)
 target_include_directories(linea_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/src
                                              ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(linea_core PUBLIC glm::glm PRIVATE linea_warnings)
+target_link_libraries(linea_core PUBLIC glm::glm Threads::Threads PRIVATE linea_warnings)
 
 # scene: scene model and loaders, no GL.
 add_library(linea_scene STATIC
@@ -90,7 +92,8 @@ add_executable(linea
   src/apps/main.cpp
   src/apps/render_command.cpp
   src/apps/options.cpp)
-target_link_libraries(linea PRIVATE linea_gpu linea_scene linea_io linea_core linea_warnings)
+target_link_libraries(linea PRIVATE linea_gpu linea_scene linea_io linea_core
+                      nlohmann_json::nlohmann_json linea_warnings)
 set_target_properties(linea PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
 
 if(LINEA_BUILD_TESTS)

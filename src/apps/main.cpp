@@ -1,1 +1,40 @@
-int main() { return 0; }
+// linea: one program, subcommands (DESIGN.md section 4).
+#include <cstdio>
+#include <exception>
+#include <string>
+#include <vector>
+
+#include "apps/commands.h"
+
+namespace {
+
+const char* kUsage = R"(usage: linea COMMAND [options]
+
+linea renders scenes lit by linear light sources (tubes), shaded analytically per fragment
+(Poulin & Amanatides 1990).
+
+commands:
+  render SCENE   render a glTF scene headless to PNG / EXR (linea render --help)
+
+exit status: 0 success, 2 bad input (usage or scene), 1 other failure.
+)";
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  std::vector<std::string> args(argv + 1, argv + argc);
+  if (args.empty() || args[0] == "-h" || args[0] == "--help" || args[0] == "help") {
+    std::fputs(kUsage, args.empty() ? stderr : stdout);
+    return args.empty() ? 2 : 0;
+  }
+  const std::string command = args[0];
+  args.erase(args.begin());
+  try {
+    if (command == "render") return linea::app::renderCommand(args);
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "linea: error: %s\n", e.what());
+    return 1;
+  }
+  std::fprintf(stderr, "linea: error: unknown command '%s' (see linea --help)\n", command.c_str());
+  return 2;
+}

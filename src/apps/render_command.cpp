@@ -1,1 +1,178 @@
-// placeholder
+// `linea render`: load, complete, render headless, write PNG (+ AOVs) atomically.
+#include <cstdio>
+#include <filesystem>
+#include <string>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+#include "apps/commands.h"
+#include "apps/options.h"
+#include "gpu/context.h"
+#include "gpu/renderer.h"
+#include "io/image_io.h"
+#include "scene/gltf_loader.h"
+#include "scene/scene_defaults.h"
+
+namespace linea::app {
+
+namespace {
+
+ImageF toImage(const std::vector<glm::vec4>& px, int w, int h) {
+  ImageF img;
+  img.width = w;
+  img.height = h;
+  img.channels = 4;
+  img.pixels.resize(px.size() * 4);
+  for (std::size_t i = 0; i < px.size(); ++i)
+    for (int c = 0; c < 4; ++c) img.pixels[i * 4 + c] = px[i][c];
+  return img;
+}
+
+std::string defaultOutput(const std::string& scene) {
+  return std::filesystem::path(scene).stem().string() + ".png";
+}
+
+bool endsWith(const std::string& s, const std::string& suffix) {
+  return s.size() >= suffix.size() &&
+         std::equal(suffix.rbegin(), suffix.rend(), s.rbegin(),
+                    [](char a, char b) { return std::tolower(a) == std::tolower(b); });
+}
+
+nlohmann::json frameJson(const Scene& scene, const gpu::Frame& f, const RenderOptions& o,
+                         const gpu::Context& ctx, double loadMs, std::size_t shininessCount) {
+  std::size_t triangles = scene.triangleCount();
+  nlohmann::json j;
+  j["scene"] = {{"file", scene.sourceFile},
+                {"triangles", triangles},
+                {"spheres", 0},
+                {"linear_lights", scene.linearLights.size()},
+                {"point_lights", scene.pointLights.size()},
+                {"materials", scene.materials.size()},
+                {"shininess_values", shininessCount},
+                {"meshes", scene.meshes.size()}};
+  j["settings"] = {{"width", o.width},
+                   {"height", o.height},
+                   {"camera", o.camera},
+                   {"method", o.pointsPerLight > 0 ? "points:" + std::to_string(o.pointsPerLight)
+                                                   : std::string("analytic")},
+                   {"cheb_degree", o.chebDegree},
+                   {"cheb_eps", o.chebEps},
+                   {"reference", o.reference},
+                   {"exposure", f.exposure}};
+  j["times_ms"] = {{"load", loadMs},
+                   {"gbuffer", f.times.gbuffer},
+                   {"lighting", o.reference ? f.times.referenceCpu : f.times.lighting},
+                   {"tonemap", f.times.tonemap},
+                   {"readback", f.times.readback},
+                   {"light_buffer_build", 0.0},
+                   {"total", f.times.total}};
+  j["renderer"] = ctx.renderer();
+  j["gl_version"] = ctx.glVersion();
+  j["platform"] = ctx.platform();
+  return j;
+}
+
+}  // namespace
+
+int renderCommand(const std::vector<std::string>& args) {
+  RenderOptions o;
+  try {
+    o = parseRenderOptions(args);
+  } catch (const UsageError& e) {
+    std::fprintf(stderr, "linea: error: %s\n", e.what());
+    return 2;
+  }
+  if (o.help) {
+    std::fputs(renderUsage().c_str(), stdout);
+    return 0;
+  }
+  if (o.output.empty()) o.output = defaultOutput(o.scene);
+  if (!endsWith(o.output, ".png")) {
+    std::fprintf(stderr, "linea: error: %s: the output must be a .png (EXR AOVs: --aov DIR)\n",
+                 o.output.c_str());
+    return 2;
+  }
+
+  // Load (CPU only), then complete with what DESIGN.md promises for missing parts.
+  const auto t0 = std::chrono::steady_clock::now();
+  Scene scene;
+  try {
+    scene = loadGltf(o.scene);
+  } catch (const SceneError& e) {
+    std::fprintf(stderr, "linea: error: %s\n", e.what());
+    return 2;
+  }
+  for (const AddedLight& a : o.addedLights) {
+    LinearLight l;
+    l.name = "added";
+    l.a = a.a;
+    l.b = a.b;
+    l.intensity = glm::vec3(a.intensity);
+    scene.linearLights.push_back(l);
+  }
+  completeScene(scene);
+  const double loadMs =
+      std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+  for (const std::string& note : scene.notes)
+    std::fprintf(stderr, "linea: note: %s: %s\n", o.scene.c_str(), note.c_str());
+  if (o.camera >= static_cast<int>(scene.cameras.size())) {
+    std::fprintf(stderr, "linea: error: %s: --camera %d: the scene has %zu camera(s)\n",
+                 o.scene.c_str(), o.camera, scene.cameras.size());
+    return 2;
+  }
+
+  gpu::RenderSettings rs;
+  rs.width = o.width;
+  rs.height = o.height;
+  rs.camera = o.camera;
+  rs.cheb.degree = o.chebDegree;
+  rs.cheb.eps = o.chebEps;
+  rs.pointsPerLight = o.pointsPerLight;
+  rs.reference = o.reference;
+  rs.exposure = o.exposure;
+
+  try {
+    auto ctx = gpu::createOsmesaContext();
+    gpu::Renderer renderer(scene, rs);
+    if (o.reference)
+      std::fprintf(stderr, "linea: shading %dx%d pixels on the CPU by adaptive quadrature...\n",
+                   o.width, o.height);
+    const gpu::Frame f = renderer.render();
+
+    OutputBatch batch;
+    Image8 ldr;
+    ldr.width = f.width;
+    ldr.height = f.height;
+    ldr.channels = 4;
+    ldr.pixels = f.rgba8;
+    batch.addPng(o.output, ldr);
+    if (!o.aovDir.empty()) {
+      std::error_code ec;
+      std::filesystem::create_directories(o.aovDir, ec);
+      const std::filesystem::path dir(o.aovDir);
+      batch.addExr((dir / "beauty.exr").string(), toImage(f.beauty, f.width, f.height));
+      batch.addExr((dir / "diffuse.exr").string(), toImage(f.diffuse, f.width, f.height));
+      batch.addExr((dir / "specular.exr").string(), toImage(f.specular, f.width, f.height));
+      batch.addExr((dir / "position.exr").string(), toImage(f.position, f.width, f.height));
+      batch.addExr((dir / "normal.exr").string(), toImage(f.normal, f.width, f.height));
+    }
+    batch.commit();
+    std::fprintf(stderr, "linea: wrote %s (%dx%d, %s, %.1f ms)%s%s\n", o.output.c_str(), f.width,
+                 f.height, o.reference ? "reference" : "analytic", f.times.total,
+                 o.aovDir.empty() ? "" : " and AOVs in ", o.aovDir.c_str());
+    if (o.json)
+      std::printf(
+          "%s\n",
+          frameJson(scene, f, o, *ctx, loadMs, renderer.shininessSlots().size()).dump(2).c_str());
+  } catch (const gpu::GpuError& e) {
+    std::fprintf(stderr, "linea: error: %s\n", e.what());
+    return 1;
+  } catch (const ImageError& e) {
+    std::fprintf(stderr, "linea: error: %s\n", e.what());
+    return 1;
+  }
+  return 0;
+}
+
+}  // namespace linea::app

@@ -59,7 +59,9 @@ ChebFit fitSpecularLobe(double shininess, const ChebSettings& settings) {
   return fit;
 }
 
-double cosPowerIntegral(double n, double x) { return cosPowerIntegral(n, 0.0, x); }
+double cosPowerIntegral(double n, double x) {
+  return cosPowerIntegral(n, 0.0, x);
+}
 
 double cosPowerIntegral(double n, double a, double b) {
   if (!(b > a)) return 0.0;

@@ -11,8 +11,8 @@ namespace linea {
 using shared::ChebFit;
 
 struct ChebSettings {
-  int degree = 6;             // degree of the polynomial fitted to cos^n (paper: 6)
-  double eps = 1.0 / 256.0;   // cut-off: cos^n(thetaC) = eps (paper: 1/256)
+  int degree = 6;            // degree of the polynomial fitted to cos^n (paper: 6)
+  double eps = 1.0 / 256.0;  // cut-off: cos^n(thetaC) = eps (paper: 1/256)
 };
 
 // Cut-off angle thetaC where cos^n = eps, at most pi/2 (n = 0 gives pi/2).

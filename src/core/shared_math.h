@@ -18,9 +18,9 @@ using namespace glm;
 #pragma GCC diagnostic push
 #pragma GCC diagnostic ignored "-Wunused-function"
 namespace {
-#include "shaders/lib/safe_math.glsl"
 #include "shaders/lib/chebyshev.glsl"
 #include "shaders/lib/linear_light.glsl"
+#include "shaders/lib/safe_math.glsl"
 }  // namespace
 #pragma GCC diagnostic pop
 

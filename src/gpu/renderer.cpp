@@ -1,1 +1,495 @@
-// placeholder
+#include "gpu/renderer.h"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <map>
+
+#include <glm/gtc/matrix_transform.hpp>
+#include <glm/gtc/type_ptr.hpp>
+
+#include "core/reference_shading.h"
+#include "gpu/gpu_layouts.h"
+#include "gpu/shader.h"
+
+namespace linea::gpu {
+
+namespace {
+
+using Clock = std::chrono::steady_clock;
+double msSince(Clock::time_point t0) {
+  return std::chrono::duration<double, std::milli>(Clock::now() - t0).count();
+}
+
+// Interleaved vertex as uploaded: position, normal, uv.
+struct Vertex {
+  glm::vec3 position;
+  glm::vec3 normal;
+  glm::vec2 uv;
+};
+static_assert(sizeof(Vertex) == 32);
+
+struct Draw {
+  GLsizei count = 0;
+  std::size_t firstIndex = 0;
+  int material = 0;
+};
+
+Texture makeTexture2D(GLenum format, int w, int h) {
+  Texture t(GL_TEXTURE_2D);
+  gl::TextureStorage2D(t.get(), 1, format, w, h);
+  gl::TextureParameteri(t.get(), GL_TEXTURE_MIN_FILTER, GL_NEAREST);
+  gl::TextureParameteri(t.get(), GL_TEXTURE_MAG_FILTER, GL_NEAREST);
+  return t;
+}
+
+void checkFramebuffer(const Framebuffer& fb, const char* what) {
+  const GLenum status = gl::CheckNamedFramebufferStatus(fb.get(), GL_FRAMEBUFFER);
+  if (status != GL_FRAMEBUFFER_COMPLETE)
+    throw GpuError(std::string(what) + " framebuffer incomplete (" + std::to_string(status) + ")");
+}
+
+// Reads one colour attachment as RGBA floats, flipped so that the first row is the top.
+std::vector<glm::vec4> readFloat(const Framebuffer& fb, int attachment, int w, int h) {
+  std::vector<glm::vec4> rows(static_cast<std::size_t>(w) * h);
+  gl::NamedFramebufferReadBuffer(fb.get(), GL_COLOR_ATTACHMENT0 + attachment);
+  gl::BindFramebuffer(GL_READ_FRAMEBUFFER, fb.get());
+  gl::PixelStorei(GL_PACK_ALIGNMENT, 1);
+  gl::ReadPixels(0, 0, w, h, GL_RGBA, GL_FLOAT, rows.data());
+  std::vector<glm::vec4> out(rows.size());
+  for (int y = 0; y < h; ++y)
+    std::copy_n(rows.begin() + static_cast<std::ptrdiff_t>(y) * w, w,
+                out.begin() + static_cast<std::ptrdiff_t>(h - 1 - y) * w);
+  return out;
+}
+
+}  // namespace
+
+LightSet lightsForMethod(const Scene& scene, int pointsPerLight) {
+  LightSet set;
+  set.points = scene.pointLights;
+  if (pointsPerLight <= 0) {
+    set.linear = scene.linearLights;
+    return set;
+  }
+  for (const LinearLight& l : scene.linearLights) {
+    const float length = glm::length(l.b - l.a);
+    for (int k = 0; k < pointsPerLight; ++k) {
+      PointLight p;
+      p.name = l.name + "#" + std::to_string(k);
+      p.position = glm::mix(l.a, l.b, (k + 0.5f) / pointsPerLight);
+      p.intensity = l.intensity * (length / pointsPerLight);
+      set.points.push_back(p);
+    }
+  }
+  return set;
+}
+
+glm::mat4 clipFromWorld(const Camera& cam, const Bounds& bounds, float aspect) {
+  const glm::mat4 viewFromWorld = glm::inverse(cam.worldFromView);
+  float zfar = cam.zfar;
+  float znear = cam.znear > 0.0f ? cam.znear : 0.01f;
+  if (!(zfar > znear)) {
+    // Far enough for every corner of the bounds.
+    float far = 0.0f;
+    const glm::vec3 eye(cam.worldFromView[3]);
+    for (int i = 0; i < 8; ++i) {
+      const glm::vec3 c(i & 1 ? bounds.hi.x : bounds.lo.x, i & 2 ? bounds.hi.y : bounds.lo.y,
+                        i & 4 ? bounds.hi.z : bounds.lo.z);
+      far = std::max(far, glm::length(c - eye));
+    }
+    zfar = std::max(far * 1.5f, znear * 10.0f);
+  }
+  return glm::perspective(cam.yfov, aspect, znear, zfar) * viewFromWorld;
+}
+
+float autoExposure(const std::vector<glm::vec4>& beauty, const std::vector<glm::vec4>& position) {
+  std::vector<float> lum;
+  lum.reserve(beauty.size());
+  for (std::size_t i = 0; i < beauty.size(); ++i) {
+    if (position[i].w == 0.0f) continue;
+    const glm::vec3 c(beauty[i]);
+    const float y = 0.2126f * c.r + 0.7152f * c.g + 0.0722f * c.b;
+    if (std::isfinite(y) && y > 0.0f) lum.push_back(y);
+  }
+  if (lum.empty()) return 1.0f;
+  const std::size_t k = static_cast<std::size_t>(0.99 * double(lum.size() - 1));
+  std::nth_element(lum.begin(), lum.begin() + static_cast<std::ptrdiff_t>(k), lum.end());
+  return 0.8f / lum[k];
+}
+
+struct Renderer::Impl {
+  const Scene& scene;
+  RenderSettings settings;
+  LightSet lights;
+  std::vector<float> shininessOfSlot;
+  std::vector<int> slotOfMaterial;
+
+  Program gbufferProgram, lightingProgram, tonemapProgram;
+  Buffer vertexBuffer, indexBuffer, linearLightBuffer, pointLightBuffer;
+  VertexArray meshVao, emptyVao;
+  std::vector<Draw> draws;
+  std::vector<Texture> materialTextures;  // per scene texture
+  Texture chebTable;
+
+  Texture gPosition, gNormal, gDiffuse, gSpecular, gEmission, gDepth;
+  Texture lDiffuse, lSpecular, lBeauty, ldr;
+  Framebuffer gbufferFb, lightingFb, tonemapFb;
+  Query stamps[6];  // GL_TIMESTAMP before/after each pass
+
+  Impl(const Scene& s, const RenderSettings& rs) : scene(s), settings(rs) {
+    if (settings.width <= 0 || settings.height <= 0) throw GpuError("image size must be positive");
+    lights = lightsForMethod(scene, settings.pointsPerLight);
+    buildChebTable();
+    uploadGeometry();
+    uploadTextures();
+    uploadLights();
+    createTargets();
+    gbufferProgram =
+        buildProgram({{GL_VERTEX_SHADER, "gbuffer.vert"}, {GL_FRAGMENT_SHADER, "gbuffer.frag"}});
+    lightingProgram = buildProgram(
+        {{GL_VERTEX_SHADER, "fullscreen.vert"}, {GL_FRAGMENT_SHADER, "lighting.frag"}});
+    tonemapProgram =
+        buildProgram({{GL_VERTEX_SHADER, "fullscreen.vert"}, {GL_FRAGMENT_SHADER, "tonemap.frag"}});
+    emptyVao = VertexArray::create();
+    // Timestamps rather than GL_TIME_ELAPSED: llvmpipe's first elapsed-time query of a context
+    // reports the time since the context was created.
+    for (Query& q : stamps) q = Query(GL_TIMESTAMP);
+    checkGlError("renderer setup");
+  }
+
+  // One Chebyshev fit per shininess value present in the scene's materials.
+  void buildChebTable() {
+    std::vector<float> values;
+    for (const Material& m : scene.materials) values.push_back(m.shininess);
+    shininessOfSlot = distinctShininess(values);
+    for (const Material& m : scene.materials) {
+      const auto it = std::lower_bound(shininessOfSlot.begin(), shininessOfSlot.end(), m.shininess);
+      slotOfMaterial.push_back(static_cast<int>(it - shininessOfSlot.begin()));
+    }
+    const int stride = shared::LINEA_CHEB_TABLE_STRIDE;
+    std::vector<float> table(shininessOfSlot.size() * stride, 0.0f);
+    for (std::size_t s = 0; s < shininessOfSlot.size(); ++s) {
+      const ChebFit fit = fitSpecularLobe(shininessOfSlot[s], settings.cheb);
+      float* row = &table[s * stride];
+      row[0] = fit.shininess;
+      row[1] = fit.thetaC;
+      row[2] = float(fit.count);
+      for (int k = 0; k < fit.count; ++k) row[3 + k] = fit.c[k];
+    }
+    GLint maxSize = 0;
+    gl::GetIntegerv(GL_MAX_TEXTURE_SIZE, &maxSize);
+    if (static_cast<GLint>(table.size()) > maxSize)
+      throw GpuError("too many distinct shininess values for the Chebyshev table (" +
+                     std::to_string(shininessOfSlot.size()) + ")");
+    chebTable = Texture(GL_TEXTURE_1D);
+    gl::TextureStorage1D(chebTable.get(), 1, GL_R32F, static_cast<GLsizei>(table.size()));
+    gl::TextureSubImage1D(chebTable.get(), 0, 0, static_cast<GLsizei>(table.size()), GL_RED,
+                          GL_FLOAT, table.data());
+  }
+
+  void uploadGeometry() {
+    std::vector<Vertex> vertices;
+    std::vector<std::uint32_t> indices;
+    for (const Mesh& m : scene.meshes) {
+      const auto base = static_cast<std::uint32_t>(vertices.size());
+      for (std::size_t i = 0; i < m.positions.size(); ++i)
+        vertices.push_back({m.positions[i], m.normals[i], m.uvs.empty() ? glm::vec2(0) : m.uvs[i]});
+      Draw d;
+      d.firstIndex = indices.size();
+      d.count = static_cast<GLsizei>(m.indices.size());
+      d.material = m.material;
+      for (std::uint32_t idx : m.indices) indices.push_back(base + idx);
+      if (d.count > 0) draws.push_back(d);
+    }
+    vertexBuffer = Buffer::create();
+    indexBuffer = Buffer::create();
+    gl::NamedBufferStorage(
+        vertexBuffer.get(),
+        static_cast<GLsizeiptr>(std::max<std::size_t>(1, vertices.size()) * sizeof(Vertex)),
+        vertices.empty() ? nullptr : vertices.data(), 0);
+    gl::NamedBufferStorage(indexBuffer.get(),
+                           static_cast<GLsizeiptr>(std::max<std::size_t>(1, indices.size()) * 4),
+                           indices.empty() ? nullptr : indices.data(), 0);
+    meshVao = VertexArray::create();
+    const GLuint vao = meshVao.get();
+    gl::VertexArrayVertexBuffer(vao, 0, vertexBuffer.get(), 0, sizeof(Vertex));
+    gl::VertexArrayElementBuffer(vao, indexBuffer.get());
+    const GLuint offsets[3] = {offsetof(Vertex, position), offsetof(Vertex, normal),
+                               offsetof(Vertex, uv)};
+    const GLint sizes[3] = {3, 3, 2};
+    for (GLuint a = 0; a < 3; ++a) {
+      gl::EnableVertexArrayAttrib(vao, a);
+      gl::VertexArrayAttribFormat(vao, a, sizes[a], GL_FLOAT, GL_FALSE, offsets[a]);
+      gl::VertexArrayAttribBinding(vao, a, 0);
+    }
+  }
+
+  void uploadTextures() {
+    for (const linea::Texture& t : scene.textures) {
+      gpu::Texture tex(GL_TEXTURE_2D);
+      const int levels = 1 + static_cast<int>(std::floor(std::log2(std::max(t.width, t.height))));
+      gl::TextureStorage2D(tex.get(), levels, GL_SRGB8_ALPHA8, t.width, t.height);
+      gl::PixelStorei(GL_UNPACK_ALIGNMENT, 1);
+      gl::TextureSubImage2D(tex.get(), 0, 0, 0, t.width, t.height, GL_RGBA, GL_UNSIGNED_BYTE,
+                            t.rgba.data());
+      gl::GenerateTextureMipmap(tex.get());
+      gl::TextureParameteri(tex.get(), GL_TEXTURE_MIN_FILTER, GL_LINEAR_MIPMAP_LINEAR);
+      gl::TextureParameteri(tex.get(), GL_TEXTURE_MAG_FILTER, GL_LINEAR);
+      gl::TextureParameteri(tex.get(), GL_TEXTURE_WRAP_S, GL_REPEAT);
+      gl::TextureParameteri(tex.get(), GL_TEXTURE_WRAP_T, GL_REPEAT);
+      materialTextures.push_back(std::move(tex));
+    }
+  }
+
+  void uploadLights() {
+    std::vector<GpuLinearLight> lin;
+    for (const LinearLight& l : lights.linear)
+      lin.push_back({glm::vec4(l.a, 1.0f), glm::vec4(l.b, 1.0f), glm::vec4(l.intensity, 0.0f)});
+    std::vector<GpuPointLight> pts;
+    for (const PointLight& p : lights.points)
+      pts.push_back({glm::vec4(p.position, 1.0f), glm::vec4(p.intensity, 0.0f)});
+    // Zero-sized buffers are not allowed: keep one unused element.
+    linearLightBuffer = Buffer::create();
+    pointLightBuffer = Buffer::create();
+    gl::NamedBufferStorage(
+        linearLightBuffer.get(),
+        static_cast<GLsizeiptr>(std::max<std::size_t>(1, lin.size()) * sizeof(GpuLinearLight)),
+        nullptr, GL_DYNAMIC_STORAGE_BIT);
+    gl::NamedBufferStorage(
+        pointLightBuffer.get(),
+        static_cast<GLsizeiptr>(std::max<std::size_t>(1, pts.size()) * sizeof(GpuPointLight)),
+        nullptr, GL_DYNAMIC_STORAGE_BIT);
+    if (!lin.empty())
+      gl::NamedBufferSubData(linearLightBuffer.get(), 0,
+                             static_cast<GLsizeiptr>(lin.size() * sizeof(GpuLinearLight)),
+                             lin.data());
+    if (!pts.empty())
+      gl::NamedBufferSubData(pointLightBuffer.get(), 0,
+                             static_cast<GLsizeiptr>(pts.size() * sizeof(GpuPointLight)),
+                             pts.data());
+  }
+
+  void createTargets() {
+    const int w = settings.width, h = settings.height;
+    GLint maxSize = 0;
+    gl::GetIntegerv(GL_MAX_TEXTURE_SIZE, &maxSize);
+    if (w > maxSize || h > maxSize)
+      throw GpuError("image size " + std::to_string(w) + "x" + std::to_string(h) +
+                     " exceeds the GL limit of " + std::to_string(maxSize));
+    gPosition = makeTexture2D(GL_RGBA32F, w, h);
+    gNormal = makeTexture2D(GL_RGBA32F, w, h);
+    gDiffuse = makeTexture2D(GL_RGBA32F, w, h);
+    gSpecular = makeTexture2D(GL_RGBA32F, w, h);
+    gEmission = makeTexture2D(GL_RGBA16F, w, h);
+    gDepth = makeTexture2D(GL_DEPTH_COMPONENT32F, w, h);
+    gbufferFb = Framebuffer::create();
+    const Texture* gTargets[5] = {&gPosition, &gNormal, &gDiffuse, &gSpecular, &gEmission};
+    GLenum bufs[5];
+    for (int i = 0; i < 5; ++i) {
+      gl::NamedFramebufferTexture(gbufferFb.get(), GL_COLOR_ATTACHMENT0 + i, gTargets[i]->get(), 0);
+      bufs[i] = GL_COLOR_ATTACHMENT0 + i;
+    }
+    gl::NamedFramebufferTexture(gbufferFb.get(), GL_DEPTH_ATTACHMENT, gDepth.get(), 0);
+    gl::NamedFramebufferDrawBuffers(gbufferFb.get(), 5, bufs);
+    checkFramebuffer(gbufferFb, "G-buffer");
+
+    lDiffuse = makeTexture2D(GL_RGBA32F, w, h);
+    lSpecular = makeTexture2D(GL_RGBA32F, w, h);
+    lBeauty = makeTexture2D(GL_RGBA32F, w, h);
+    lightingFb = Framebuffer::create();
+    const Texture* lTargets[3] = {&lDiffuse, &lSpecular, &lBeauty};
+    for (int i = 0; i < 3; ++i)
+      gl::NamedFramebufferTexture(lightingFb.get(), GL_COLOR_ATTACHMENT0 + i, lTargets[i]->get(),
+                                  0);
+    gl::NamedFramebufferDrawBuffers(lightingFb.get(), 3, bufs);
+    checkFramebuffer(lightingFb, "lighting");
+
+    ldr = makeTexture2D(GL_RGBA8, w, h);
+    tonemapFb = Framebuffer::create();
+    gl::NamedFramebufferTexture(tonemapFb.get(), GL_COLOR_ATTACHMENT0, ldr.get(), 0);
+    gl::NamedFramebufferDrawBuffers(tonemapFb.get(), 1, bufs);
+    checkFramebuffer(tonemapFb, "tonemap");
+  }
+
+  const Camera& camera() const {
+    return scene.cameras.at(static_cast<std::size_t>(settings.camera));
+  }
+
+  void gbufferPass() {
+    const float aspect = float(settings.width) / float(settings.height);
+    const glm::mat4 clip = clipFromWorld(camera(), scene.bounds(), aspect);
+    const GLuint prog = gbufferProgram.get();
+    gl::BindFramebuffer(GL_FRAMEBUFFER, gbufferFb.get());
+    gl::Viewport(0, 0, settings.width, settings.height);
+    const float zero[4] = {0, 0, 0, 0};
+    for (int i = 0; i < 5; ++i) gl::ClearNamedFramebufferfv(gbufferFb.get(), GL_COLOR, i, zero);
+    gl::ClearNamedFramebufferfi(gbufferFb.get(), GL_DEPTH_STENCIL, 0, 1.0f, 0);
+    gl::Enable(GL_DEPTH_TEST);
+    gl::DepthFunc(GL_LESS);
+    gl::DepthMask(GL_TRUE);
+    gl::UseProgram(prog);
+    gl::ProgramUniformMatrix4fv(prog, gl::GetUniformLocation(prog, "clipFromWorld"), 1, GL_FALSE,
+                                glm::value_ptr(clip));
+    gl::BindVertexArray(meshVao.get());
+    const GLint locKd = gl::GetUniformLocation(prog, "kd");
+    const GLint locKs = gl::GetUniformLocation(prog, "ks");
+    const GLint locEm = gl::GetUniformLocation(prog, "emission");
+    const GLint locSlot = gl::GetUniformLocation(prog, "shininessSlot");
+    const GLint locTex = gl::GetUniformLocation(prog, "hasBaseColorTexture");
+    const GLint locTwo = gl::GetUniformLocation(prog, "doubleSided");
+    for (const Draw& d : draws) {
+      const Material& m = scene.materials.at(static_cast<std::size_t>(d.material));
+      gl::ProgramUniform3fv(prog, locKd, 1, glm::value_ptr(m.kd));
+      gl::ProgramUniform3fv(prog, locKs, 1, glm::value_ptr(m.ks));
+      gl::ProgramUniform3fv(prog, locEm, 1, glm::value_ptr(m.emission));
+      gl::ProgramUniform1f(prog, locSlot,
+                           float(slotOfMaterial[static_cast<std::size_t>(d.material)]));
+      const bool textured =
+          m.baseColorTexture >= 0 && m.baseColorTexture < int(materialTextures.size());
+      gl::ProgramUniform1i(prog, locTex, textured ? 1 : 0);
+      if (textured) gl::BindTextureUnit(0, materialTextures[std::size_t(m.baseColorTexture)].get());
+      gl::ProgramUniform1i(prog, locTwo, m.doubleSided ? 1 : 0);
+      // glTF: single-sided materials are culled from behind.
+      if (m.doubleSided) {
+        gl::Disable(GL_CULL_FACE);
+      } else {
+        gl::Enable(GL_CULL_FACE);
+        gl::CullFace(GL_BACK);
+        gl::FrontFace(GL_CCW);
+      }
+      gl::DrawElements(GL_TRIANGLES, d.count, GL_UNSIGNED_INT,
+                       reinterpret_cast<const void*>(d.firstIndex * sizeof(std::uint32_t)));
+    }
+    gl::Disable(GL_CULL_FACE);
+    gl::Disable(GL_DEPTH_TEST);
+  }
+
+  void lightingPass() {
+    const GLuint prog = lightingProgram.get();
+    gl::BindFramebuffer(GL_FRAMEBUFFER, lightingFb.get());
+    gl::Viewport(0, 0, settings.width, settings.height);
+    gl::UseProgram(prog);
+    const Texture* inputs[5] = {&gPosition, &gNormal, &gDiffuse, &gSpecular, &gEmission};
+    for (int i = 0; i < 5; ++i) gl::BindTextureUnit(GLuint(i), inputs[i]->get());
+    gl::BindTextureUnit(shared::LINEA_TEXTURE_UNIT_CHEB, chebTable.get());
+    gl::BindBufferBase(GL_SHADER_STORAGE_BUFFER, shared::LINEA_SSBO_LINEAR_LIGHTS,
+                       linearLightBuffer.get());
+    gl::BindBufferBase(GL_SHADER_STORAGE_BUFFER, shared::LINEA_SSBO_POINT_LIGHTS,
+                       pointLightBuffer.get());
+    const glm::vec3 eye(camera().worldFromView[3]);
+    gl::ProgramUniform3fv(prog, gl::GetUniformLocation(prog, "eyeWorld"), 1, glm::value_ptr(eye));
+    gl::ProgramUniform1i(prog, gl::GetUniformLocation(prog, "linearLightCount"),
+                         int(lights.linear.size()));
+    gl::ProgramUniform1i(prog, gl::GetUniformLocation(prog, "pointLightCount"),
+                         int(lights.points.size()));
+    gl::BindVertexArray(emptyVao.get());
+    gl::DrawArrays(GL_TRIANGLES, 0, 3);
+  }
+
+  void tonemapPass(GLuint beautyTexture, float exposure) {
+    const GLuint prog = tonemapProgram.get();
+    gl::BindFramebuffer(GL_FRAMEBUFFER, tonemapFb.get());
+    gl::Viewport(0, 0, settings.width, settings.height);
+    gl::UseProgram(prog);
+    gl::BindTextureUnit(0, beautyTexture);
+    gl::ProgramUniform1f(prog, gl::GetUniformLocation(prog, "exposure"), exposure);
+    gl::BindVertexArray(emptyVao.get());
+    gl::DrawArrays(GL_TRIANGLES, 0, 3);
+  }
+
+  // --reference: the CPU shades the read-back G-buffer; the result replaces the lighting
+  // pass's images and is uploaded for the tonemap pass.
+  void shadeOnCpu(Frame& f) {
+    reference::ShadingLights rl;
+    for (const LinearLight& l : lights.linear)
+      rl.linear.push_back({glm::dvec3(l.a), glm::dvec3(l.b), glm::dvec3(l.intensity)});
+    for (const PointLight& p : lights.points)
+      rl.points.push_back({glm::dvec3(p.position), glm::dvec3(p.intensity)});
+    reference::GBufferView g{f.width,     f.height,    f.position.data(), f.normal.data(),
+                             f.kd.data(), f.ks.data(), &shininessOfSlot};
+    const auto t0 = Clock::now();
+    reference::shadeGBuffer(g, glm::dvec3(camera().worldFromView[3]), rl, f.diffuse, f.specular);
+    f.times.referenceCpu = msSince(t0);
+    const auto emission = readFloat(gbufferFb, 4, f.width, f.height);
+    f.beauty.resize(f.diffuse.size());
+    for (std::size_t i = 0; i < f.beauty.size(); ++i)
+      f.beauty[i] = glm::vec4(glm::vec3(f.diffuse[i] + f.specular[i] + emission[i]), 1.0f);
+    // Upload bottom row first, as GL expects.
+    std::vector<glm::vec4> flipped(f.beauty.size());
+    for (int y = 0; y < f.height; ++y)
+      std::copy_n(f.beauty.begin() + std::ptrdiff_t(y) * f.width, f.width,
+                  flipped.begin() + std::ptrdiff_t(f.height - 1 - y) * f.width);
+    gl::TextureSubImage2D(lBeauty.get(), 0, 0, 0, f.width, f.height, GL_RGBA, GL_FLOAT,
+                          flipped.data());
+  }
+
+  Frame render() {
+    const auto t0 = Clock::now();
+    Frame f;
+    f.width = settings.width;
+    f.height = settings.height;
+    gl::QueryCounter(stamps[0].get(), GL_TIMESTAMP);
+    gbufferPass();
+    gl::QueryCounter(stamps[1].get(), GL_TIMESTAMP);
+    if (!settings.reference) lightingPass();
+    gl::QueryCounter(stamps[2].get(), GL_TIMESTAMP);
+    checkGlError("rendering");
+    const auto tr = Clock::now();
+    f.position = readFloat(gbufferFb, 0, f.width, f.height);
+    f.normal = readFloat(gbufferFb, 1, f.width, f.height);
+    f.kd = readFloat(gbufferFb, 2, f.width, f.height);
+    f.ks = readFloat(gbufferFb, 3, f.width, f.height);
+    if (settings.reference) {
+      shadeOnCpu(f);
+    } else {
+      f.diffuse = readFloat(lightingFb, 0, f.width, f.height);
+      f.specular = readFloat(lightingFb, 1, f.width, f.height);
+      f.beauty = readFloat(lightingFb, 2, f.width, f.height);
+    }
+    // The shading normal AOV is 0 on the background; strip the slot index from w.
+    for (std::size_t i = 0; i < f.normal.size(); ++i)
+      f.normal[i] =
+          f.position[i].w == 0.0f ? glm::vec4(0.0f) : glm::vec4(glm::vec3(f.normal[i]), 1.0f);
+    f.exposure = settings.exposure ? *settings.exposure : autoExposure(f.beauty, f.position);
+    gl::QueryCounter(stamps[3].get(), GL_TIMESTAMP);
+    tonemapPass(lBeauty.get(), f.exposure);
+    gl::QueryCounter(stamps[4].get(), GL_TIMESTAMP);
+    f.rgba8.resize(std::size_t(f.width) * f.height * 4);
+    std::vector<std::uint8_t> rows(f.rgba8.size());
+    gl::NamedFramebufferReadBuffer(tonemapFb.get(), GL_COLOR_ATTACHMENT0);
+    gl::BindFramebuffer(GL_READ_FRAMEBUFFER, tonemapFb.get());
+    gl::PixelStorei(GL_PACK_ALIGNMENT, 1);
+    gl::ReadPixels(0, 0, f.width, f.height, GL_RGBA, GL_UNSIGNED_BYTE, rows.data());
+    const std::size_t stride = std::size_t(f.width) * 4;
+    for (int y = 0; y < f.height; ++y)
+      std::copy_n(rows.begin() + std::ptrdiff_t(y * stride), stride,
+                  f.rgba8.begin() + std::ptrdiff_t((f.height - 1 - y) * stride));
+    checkGlError("readback");
+    f.times.readback = msSince(tr) - f.times.referenceCpu;
+    GLuint64 ns[5] = {};
+    for (int i = 0; i < 5; ++i) gl::GetQueryObjectui64v(stamps[i].get(), GL_QUERY_RESULT, &ns[i]);
+    auto ms = [&](int a, int b) { return ns[b] > ns[a] ? double(ns[b] - ns[a]) * 1e-6 : 0.0; };
+    f.times.gbuffer = ms(0, 1);
+    f.times.lighting = settings.reference ? 0.0 : ms(1, 2);
+    f.times.tonemap = ms(3, 4);
+    f.times.total = msSince(t0);
+    return f;
+  }
+};
+
+Renderer::Renderer(const Scene& scene, const RenderSettings& settings)
+    : impl_(std::make_unique<Impl>(scene, settings)) {
+  if (scene.cameras.empty()) throw GpuError("scene has no camera (call completeScene first)");
+  if (settings.camera < 0 || settings.camera >= int(scene.cameras.size()))
+    throw GpuError("camera index out of range");
+}
+Renderer::~Renderer() = default;
+Frame Renderer::render() {
+  return impl_->render();
+}
+const std::vector<float>& Renderer::shininessSlots() const {
+  return impl_->shininessOfSlot;
+}
+
+}  // namespace linea::gpu

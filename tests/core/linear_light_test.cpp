@@ -35,9 +35,9 @@ struct Errors {
 // (floored at 1e-3 of the R_p = 1 value, so that an invisible highlight is not a scale).
 Errors compare(const Config& c, const ChebFit& fit, vec3* outGpu = nullptr) {
   const dvec3 R = 2.0 * glm::dot(c.N, c.V) * c.N - c.V;
-  const vec3 gpu = vec3(shared::linearLightUnshadowed(vec3(c.P), vec3(c.N), vec3(R), vec3(c.A),
-                                                      vec3(c.B), fit),
-                        0.0f);
+  const vec3 gpu =
+      vec3(shared::linearLightUnshadowed(vec3(c.P), vec3(c.N), vec3(R), vec3(c.A), vec3(c.B), fit),
+           0.0f);
   if (outGpu) *outGpu = gpu;
   const reference::Integrals ref = reference::linearLight(c.P, c.N, R, c.n, c.A, c.B);
   const dvec3 u = glm::normalize(c.B - c.A);
@@ -95,9 +95,10 @@ TEST(LinearLight, RandomConfigurationsAgainstQuadrature) {
     ASSERT_LT(e.diffuse, 1.0 / 256) << "configuration " << i;
     ASSERT_LT(e.specular, 1.0 / 256) << "configuration " << i << " n " << c.n;
   }
-  std::printf("10^4 random configurations, errors in 1/256 of the configuration's peak:\n"
-              "  diffuse max %.4f mean %.6f; specular max %.4f mean %.6f\n",
-              worstD * 256, sumD / count * 256, worstS * 256, sumS / count * 256);
+  std::printf(
+      "10^4 random configurations, errors in 1/256 of the configuration's peak:\n"
+      "  diffuse max %.4f mean %.6f; specular max %.4f mean %.6f\n",
+      worstD * 256, sumD / count * 256, worstS * 256, sumS / count * 256);
 }
 
 // The closed-form diffuse is exact: it must agree to float precision, not just to 1/256.
@@ -105,8 +106,9 @@ TEST(LinearLight, DiffuseIsExactToFloatPrecision) {
   std::mt19937 rng(5);
   const ChebFit fit = fitSpecularLobe(8, ChebSettings{});
   for (int i = 0; i < 2000; ++i) {
-    Config c{dvec3(0.0), randomUnit(rng), randomUnit(rng), randomUnit(rng) * 2.0,
-             randomUnit(rng) * 2.0, 8.0};
+    Config c{
+        dvec3(0.0), randomUnit(rng), randomUnit(rng), randomUnit(rng) * 2.0, randomUnit(rng) * 2.0,
+        8.0};
     vec3 gpu;
     compare(c, fit, &gpu);
     const dvec3 R = 2.0 * glm::dot(c.N, c.V) * c.N - c.V;
@@ -128,8 +130,12 @@ class Traps : public ::testing::Test {
 TEST_F(Traps, PointNearTheLineOutsideTheSegment) {
   // d from 1e-7 L up: beyond the end of the tube, looking along it.
   for (double d = 1e-7; d < 1.0; d *= 10.0) {
-    Config c{dvec3(-0.5, d, 0.0), glm::normalize(dvec3(1.0, 0.2, 0.0)),
-             glm::normalize(dvec3(-1.0, 0.3, 0.1)), dvec3(0.0), dvec3(1.0, 0.0, 0.0), 64.0};
+    Config c{dvec3(-0.5, d, 0.0),
+             glm::normalize(dvec3(1.0, 0.2, 0.0)),
+             glm::normalize(dvec3(-1.0, 0.3, 0.1)),
+             dvec3(0.0),
+             dvec3(1.0, 0.0, 0.0),
+             64.0};
     check(c, fit64, "near the line, outside");
   }
 }
@@ -138,7 +144,7 @@ TEST_F(Traps, PointNearTheSegmentInterior) {
   // Beside the tube, closer and closer (down to the clearance of 1e-4 L).
   for (double d = 1e-4; d < 1.0; d *= 3.0) {
     Config c{dvec3(0.3, -d, 0.0), dvec3(0.0, 1.0, 0.0), glm::normalize(dvec3(0.1, 1.0, 0.2)),
-             dvec3(0.0), dvec3(1.0, 0.0, 0.0), 64.0};
+             dvec3(0.0),          dvec3(1.0, 0.0, 0.0), 64.0};
     check(c, fit64, "beside the segment");
   }
 }
@@ -148,12 +154,12 @@ TEST_F(Traps, PointOnTheSegmentIsFiniteAndDocumented) {
   const dvec3 A(0.0), B(2.0, 0.0, 0.0);
   const float L = 2.0f;
   const vec3 N(0.0f, 1.0f, 0.0f), R = glm::normalize(vec3(0.1f, 1.0f, 0.0f));
-  const vec2 on = shared::linearLightUnshadowed(vec3(0.7f, 0.0f, 0.0f), N, R, vec3(A), vec3(B),
-                                                fit64);
+  const vec2 on =
+      shared::linearLightUnshadowed(vec3(0.7f, 0.0f, 0.0f), N, R, vec3(A), vec3(B), fit64);
   const float clearance = shared::LINEA_LINE_CLEARANCE * L;
-  const vec2 atClearance = shared::linearLightUnshadowed(vec3(0.7f, -clearance, 0.0f) * 0.0f +
-                                                             vec3(0.7f, clearance, 0.0f),
-                                                         N, R, vec3(A), vec3(B), fit64);
+  const vec2 atClearance = shared::linearLightUnshadowed(
+      vec3(0.7f, -clearance, 0.0f) * 0.0f + vec3(0.7f, clearance, 0.0f), N, R, vec3(A), vec3(B),
+      fit64);
   EXPECT_TRUE(std::isfinite(on.x) && std::isfinite(on.y));
   EXPECT_NEAR(on.x, atClearance.x, 1e-3f * atClearance.x);
   EXPECT_NEAR(on.y, atClearance.y, 1e-3f * atClearance.y + 1e-3f);
@@ -164,14 +170,18 @@ TEST_F(Traps, PointOnTheSegmentIsFiniteAndDocumented) {
 
 TEST_F(Traps, FarAwayAndExtremeLengths) {
   for (double scale : {1e3, 1e5, 1e7}) {
-    Config c{dvec3(0.2, -scale, 0.1), dvec3(0.0, 1.0, 0.0),
-             glm::normalize(dvec3(0.0, 1.0, 0.01)), dvec3(0.0), dvec3(1.0, 0.0, 0.0), 64.0};
+    Config c{dvec3(0.2, -scale, 0.1),
+             dvec3(0.0, 1.0, 0.0),
+             glm::normalize(dvec3(0.0, 1.0, 0.01)),
+             dvec3(0.0),
+             dvec3(1.0, 0.0, 0.0),
+             64.0};
     check(c, fit64, "far");
   }
   for (double L : {1e-6, 1e-3, 1e2, 1e4}) {
-    Config c{dvec3(0.2, -1.0, 0.1), dvec3(0.0, 1.0, 0.0),
-             glm::normalize(dvec3(0.05, 1.0, 0.01)), dvec3(-0.5 * L, 0.0, 0.0),
-             dvec3(0.5 * L, 0.0, 0.0), 64.0};
+    Config c{
+        dvec3(0.2, -1.0, 0.1),     dvec3(0.0, 1.0, 0.0),     glm::normalize(dvec3(0.05, 1.0, 0.01)),
+        dvec3(-0.5 * L, 0.0, 0.0), dvec3(0.5 * L, 0.0, 0.0), 64.0};
     check(c, fit64, "length");
   }
 }
@@ -180,7 +190,7 @@ TEST_F(Traps, ShininessRange) {
   for (double n : {1.0, 2.0, 10.0, 100.0, 1000.0, 10000.0}) {
     const ChebFit fit = fitSpecularLobe(n, ChebSettings{});
     for (double x : {-0.3, 0.0, 0.05, 0.4}) {
-      Config c{dvec3(x, -1.0, 0.0), dvec3(0.0, 1.0, 0.0), glm::normalize(dvec3(0.0, 1.0, 0.0)),
+      Config c{dvec3(x, -1.0, 0.0),   dvec3(0.0, 1.0, 0.0), glm::normalize(dvec3(0.0, 1.0, 0.0)),
                dvec3(-0.5, 0.0, 0.0), dvec3(0.5, 0.0, 0.0), n};
       check(c, fit, "shininess");
     }
@@ -189,8 +199,11 @@ TEST_F(Traps, ShininessRange) {
 
 TEST_F(Traps, LightCrossingTheTangentPlane) {
   for (double tilt : {-0.9, -0.3, 0.0, 0.3, 0.9}) {
-    Config c{dvec3(0.0), glm::normalize(dvec3(tilt, 1.0, 0.0)),
-             glm::normalize(dvec3(0.4, 1.0, 0.1)), dvec3(-2.0, 0.5, 0.1), dvec3(2.0, -0.5, 0.1),
+    Config c{dvec3(0.0),
+             glm::normalize(dvec3(tilt, 1.0, 0.0)),
+             glm::normalize(dvec3(0.4, 1.0, 0.1)),
+             dvec3(-2.0, 0.5, 0.1),
+             dvec3(2.0, -0.5, 0.1),
              64.0};
     check(c, fit64, "crossing");
   }
@@ -199,33 +212,41 @@ TEST_F(Traps, LightCrossingTheTangentPlane) {
 TEST_F(Traps, GrazingDirections) {
   // N nearly in the light plane's perpendicular, R and V grazing the surface.
   for (double g : {1e-6, 1e-4, 1e-2}) {
-    Config n{dvec3(0.0), glm::normalize(dvec3(0.0, g, 1.0)), glm::normalize(dvec3(0.3, 1.0, 0.2)),
-             dvec3(-1.0, 1.0, 0.0), dvec3(1.0, 1.0, 0.0), 64.0};
+    Config n{dvec3(0.0),
+             glm::normalize(dvec3(0.0, g, 1.0)),
+             glm::normalize(dvec3(0.3, 1.0, 0.2)),
+             dvec3(-1.0, 1.0, 0.0),
+             dvec3(1.0, 1.0, 0.0),
+             64.0};
     check(n, fit64, "grazing N");
-    Config v{dvec3(0.0), dvec3(0.0, 1.0, 0.0), glm::normalize(dvec3(1.0, g, 0.0)),
-             dvec3(-1.0, 1.0, 0.0), dvec3(1.0, 1.0, 0.0), 64.0};
+    Config v{dvec3(0.0),
+             dvec3(0.0, 1.0, 0.0),
+             glm::normalize(dvec3(1.0, g, 0.0)),
+             dvec3(-1.0, 1.0, 0.0),
+             dvec3(1.0, 1.0, 0.0),
+             64.0};
     check(v, fit64, "grazing V");
   }
 }
 
 TEST_F(Traps, NormalPerpendicularToTheLightPlane) {
   // Light plane through P and the line y = 1, z = 0 is z = 0; N along z: |N_p| = 0.
-  const vec2 r = shared::linearLightUnshadowed(vec3(0.0f), vec3(0.0f, 0.0f, 1.0f),
-                                               vec3(0.0f, 0.0f, 1.0f), vec3(-1.0f, 1.0f, 0.0f),
-                                               vec3(1.0f, 1.0f, 0.0f), fit64);
+  const vec2 r =
+      shared::linearLightUnshadowed(vec3(0.0f), vec3(0.0f, 0.0f, 1.0f), vec3(0.0f, 0.0f, 1.0f),
+                                    vec3(-1.0f, 1.0f, 0.0f), vec3(1.0f, 1.0f, 0.0f), fit64);
   EXPECT_EQ(r.x, 0.0f);
   EXPECT_EQ(r.y, 0.0f);
 }
 
 TEST_F(Traps, DegenerateLights) {
-  const vec2 zero = shared::linearLightUnshadowed(vec3(0.0f), vec3(0.0f, 1.0f, 0.0f),
-                                                  vec3(0.0f, 1.0f, 0.0f), vec3(0.0f, 1.0f, 0.0f),
-                                                  vec3(0.0f, 1.0f, 0.0f), fit64);
+  const vec2 zero =
+      shared::linearLightUnshadowed(vec3(0.0f), vec3(0.0f, 1.0f, 0.0f), vec3(0.0f, 1.0f, 0.0f),
+                                    vec3(0.0f, 1.0f, 0.0f), vec3(0.0f, 1.0f, 0.0f), fit64);
   EXPECT_EQ(zero.x, 0.0f);
   EXPECT_EQ(zero.y, 0.0f);
-  const vec2 below = shared::linearLightUnshadowed(vec3(0.0f), vec3(0.0f, 1.0f, 0.0f),
-                                                   vec3(0.0f, 1.0f, 0.0f), vec3(-1, -1, 0),
-                                                   vec3(1, -1, 0), fit64);
+  const vec2 below =
+      shared::linearLightUnshadowed(vec3(0.0f), vec3(0.0f, 1.0f, 0.0f), vec3(0.0f, 1.0f, 0.0f),
+                                    vec3(-1, -1, 0), vec3(1, -1, 0), fit64);
   EXPECT_EQ(below.x, 0.0f);
   EXPECT_EQ(below.y, 0.0f);
 }

@@ -1,0 +1,34 @@
+#version 450 core
+// G-buffer pass: world position, shading normal, the Phong material and emission per pixel.
+in vec3 vWorld;
+in vec3 vNormal;
+in vec2 vUv;
+
+uniform vec3 kd;
+uniform vec3 ks;
+uniform vec3 emission;
+uniform float shininessSlot;
+uniform int hasBaseColorTexture;
+uniform int doubleSided;
+layout(binding = 0) uniform sampler2D baseColor;
+
+layout(location = 0) out vec4 gPosition;  // xyz world position, w = 1 where covered
+layout(location = 1) out vec4 gNormal;    // xyz unit world normal, w = shininess slot
+layout(location = 2) out vec4 gDiffuse;   // rgb kd
+layout(location = 3) out vec4 gSpecular;  // rgb ks
+layout(location = 4) out vec4 gEmission;  // rgb emitted radiance
+
+void main() {
+  vec3 n = vNormal;
+  float len2 = dot(n, n);
+  // Interpolated normals can cancel; fall back to the face normal rather than NaN.
+  n = len2 > 1e-20 ? n * inversesqrt(len2) : normalize(cross(dFdx(vWorld), dFdy(vWorld)));
+  if (doubleSided != 0 && !gl_FrontFacing) n = -n;
+  vec3 albedo = kd;
+  if (hasBaseColorTexture != 0) albedo *= texture(baseColor, vUv).rgb;
+  gPosition = vec4(vWorld, 1.0);
+  gNormal = vec4(n, shininessSlot);
+  gDiffuse = vec4(albedo, 1.0);
+  gSpecular = vec4(ks, 1.0);
+  gEmission = vec4(emission, 1.0);
+}

@@ -1,0 +1,85 @@
+#version 450 core
+// Lighting pass: every linear light (analytic, shaders/lib/linear_light.glsl) and every point
+// light, summed per pixel from the G-buffer. Visibility plugs in where marked (issue: shadows).
+#include "lib/prelude.glsl"
+#include "lib/types.glsl"
+#include "lib/safe_math.glsl"
+#include "lib/chebyshev.glsl"
+#include "lib/linear_light.glsl"
+
+layout(binding = 0) uniform sampler2D gPosition;
+layout(binding = 1) uniform sampler2D gNormal;
+layout(binding = 2) uniform sampler2D gDiffuse;
+layout(binding = 3) uniform sampler2D gSpecular;
+layout(binding = 4) uniform sampler2D gEmission;
+layout(binding = LINEA_TEXTURE_UNIT_CHEB) uniform sampler1D chebTable;
+
+layout(std430, binding = LINEA_SSBO_LINEAR_LIGHTS) readonly buffer LinearLights {
+  GpuLinearLight linearLights[];
+};
+layout(std430, binding = LINEA_SSBO_POINT_LIGHTS) readonly buffer PointLights {
+  GpuPointLight pointLights[];
+};
+
+uniform vec3 eyeWorld;
+uniform int linearLightCount;
+uniform int pointLightCount;
+
+layout(location = 0) out vec4 outDiffuse;
+layout(location = 1) out vec4 outSpecular;
+layout(location = 2) out vec4 outBeauty;
+
+ChebFit fetchChebFit(int slot) {
+  int base = slot * LINEA_CHEB_TABLE_STRIDE;
+  ChebFit fit;
+  fit.shininess = texelFetch(chebTable, base, 0).r;
+  fit.thetaC = texelFetch(chebTable, base + 1, 0).r;
+  fit.count = int(texelFetch(chebTable, base + 2, 0).r);
+  for (int k = 0; k < LINEA_CHEB_MAX_COEFFS; ++k) {
+    fit.c[k] = k < fit.count ? texelFetch(chebTable, base + 3 + k, 0).r : 0.0f;
+  }
+  return fit;
+}
+
+vec3 finiteOrZero(vec3 v) { return any(isnan(v)) || any(isinf(v)) ? vec3(0.0) : v; }
+
+void main() {
+  ivec2 px = ivec2(gl_FragCoord.xy);
+  vec4 position = texelFetch(gPosition, px, 0);
+  if (position.w == 0.0) {
+    outDiffuse = vec4(0.0);
+    outSpecular = vec4(0.0);
+    outBeauty = vec4(0.0);
+    return;
+  }
+  vec4 normalSlot = texelFetch(gNormal, px, 0);
+  vec3 P = position.xyz;
+  vec3 N = normalSlot.xyz;
+  vec3 kd = texelFetch(gDiffuse, px, 0).rgb;
+  vec3 ks = texelFetch(gSpecular, px, 0).rgb;
+  ChebFit fit = fetchChebFit(int(normalSlot.w + 0.5));
+  vec3 V = safeNormalize(eyeWorld - P);
+  vec3 R = safeNormalize(reflectView(N, V));
+
+  vec3 diffuse = vec3(0.0);
+  vec3 specular = vec3(0.0);
+  for (int i = 0; i < linearLightCount; ++i) {
+    GpuLinearLight light = linearLights[i];
+    // Unshadowed for now: visibility will split [t0, t1] into visible sub-intervals here.
+    vec2 terms = linearLightUnshadowed(P, N, R, light.a.xyz, light.b.xyz, fit);
+    diffuse += terms.x * light.intensity.rgb;
+    specular += terms.y * light.intensity.rgb;
+  }
+  for (int i = 0; i < pointLightCount; ++i) {
+    GpuPointLight light = pointLights[i];
+    vec2 terms = pointLightTerms(P, N, R, light.position.xyz, fit.shininess);
+    diffuse += terms.x * light.intensity.rgb;
+    specular += terms.y * light.intensity.rgb;
+  }
+  diffuse = finiteOrZero(kd * diffuse);
+  specular = finiteOrZero(ks * specular);
+  vec3 emission = texelFetch(gEmission, px, 0).rgb;
+  outDiffuse = vec4(diffuse, 1.0);
+  outSpecular = vec4(specular, 1.0);
+  outBeauty = vec4(diffuse + specular + emission, 1.0);
+}

@@ -1,0 +1,11 @@
+// The subcommands of `linea`. Each returns the process exit status.
+#pragma once
+
+#include <string>
+#include <vector>
+
+namespace linea::app {
+
+int renderCommand(const std::vector<std::string>& args);
+
+}  // namespace linea::app

@@ -1,0 +1,47 @@
+// Command-line parsing for `linea` subcommands. Usage errors throw UsageError (exit status 2).
+#pragma once
+
+#include <optional>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include <glm/glm.hpp>
+
+namespace linea::app {
+
+class UsageError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+struct AddedLight {
+  glm::vec3 a, b;
+  float intensity;
+};
+
+struct RenderOptions {
+  std::string scene;
+  std::string output;  // empty: <scene stem>.png in the current folder
+  int width = 640;
+  int height = 480;
+  int camera = 0;
+  std::string aovDir;
+  std::optional<float> exposure;
+  int pointsPerLight = 0;  // --method points:N; 0 = analytic
+  int chebDegree = 6;
+  double chebEps = 1.0 / 256.0;
+  std::vector<AddedLight> addedLights;
+  bool reference = false;
+  bool json = false;
+  bool help = false;
+};
+
+RenderOptions parseRenderOptions(const std::vector<std::string>& args);
+std::string renderUsage();
+
+// Strict number parsing: the whole string must be a finite number.
+double parseNumber(const std::string& option, const std::string& text);
+int parseInt(const std::string& option, const std::string& text, int lo, int hi);
+
+}  // namespace linea::app

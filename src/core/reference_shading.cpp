@@ -1,0 +1,54 @@
+#include "core/reference_shading.h"
+
+#include <algorithm>
+#include <atomic>
+#include <thread>
+
+#include "core/reference.h"
+
+namespace linea::reference {
+
+using glm::dvec3;
+
+void shadeGBuffer(const GBufferView& g, const dvec3& eye, const ShadingLights& lights,
+                  std::vector<glm::vec4>& diffuse, std::vector<glm::vec4>& specular,
+                  double relTol) {
+  const std::size_t count = static_cast<std::size_t>(g.width) * g.height;
+  diffuse.assign(count, glm::vec4(0.0f));
+  specular.assign(count, glm::vec4(0.0f));
+  std::atomic<int> nextRow{0};
+  auto worker = [&]() {
+    for (int y = nextRow++; y < g.height; y = nextRow++) {
+      for (int x = 0; x < g.width; ++x) {
+        const std::size_t i = static_cast<std::size_t>(y) * g.width + x;
+        if (g.position[i].w == 0.0f) continue;
+        const dvec3 P(g.position[i]);
+        const dvec3 N = glm::normalize(dvec3(g.normal[i]));
+        const int slot = static_cast<int>(g.normal[i].w + 0.5f);
+        const double n = (*g.shininess)[static_cast<std::size_t>(slot)];
+        const dvec3 V = glm::normalize(eye - P);
+        const dvec3 R = glm::normalize(2.0 * glm::dot(N, V) * N - V);
+        dvec3 d(0.0), s(0.0);
+        for (const auto& l : lights.linear) {
+          const Integrals t = linearLight(P, N, R, n, l.a, l.b, {{0.0, 1.0}}, relTol);
+          d += t.diffuse * l.intensity;
+          s += t.specular * l.intensity;
+        }
+        for (const auto& l : lights.points) {
+          const Integrals t = pointLight(P, N, R, n, l.position);
+          d += t.diffuse * l.intensity;
+          s += t.specular * l.intensity;
+        }
+        diffuse[i] = glm::vec4(glm::vec3(d * dvec3(g.kd[i])), 1.0f);
+        specular[i] = glm::vec4(glm::vec3(s * dvec3(g.ks[i])), 1.0f);
+      }
+    }
+  };
+  const unsigned threads = std::max(1u, std::thread::hardware_concurrency());
+  std::vector<std::thread> pool;
+  for (unsigned t = 1; t < threads; ++t) pool.emplace_back(worker);
+  worker();
+  for (auto& t : pool) t.join();
+}
+
+}  // namespace linea::reference

@@ -1,0 +1,79 @@
+// The deferred renderer: G-buffer pass, lighting pass (all linear and point lights), tonemap,
+// readback. Needs a current GL 4.5 context (gpu/context.h).
+#pragma once
+
+#include <cstdint>
+#include <memory>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include <glm/glm.hpp>
+
+#include "core/chebyshev.h"
+#include "gpu/gl_objects.h"
+#include "scene/scene.h"
+
+namespace linea::gpu {
+
+struct RenderSettings {
+  int width = 640;
+  int height = 480;
+  int camera = 0;
+  ChebSettings cheb;
+  int pointsPerLight = 0;         // 0: analytic; N: each linear light as N point lights
+  bool reference = false;         // shade the G-buffer on the CPU by adaptive quadrature
+  std::optional<float> exposure;  // linear multiplier; automatic when empty
+};
+
+// GPU times of each pass from GL timer queries, and wall-clock times, in milliseconds.
+struct FrameTimes {
+  double gbuffer = 0.0;
+  double lighting = 0.0;
+  double tonemap = 0.0;
+  double referenceCpu = 0.0;  // --reference: CPU shading time (replaces the lighting pass)
+  double readback = 0.0;
+  double total = 0.0;
+};
+
+// One rendered frame, every image with its first row at the top.
+struct Frame {
+  int width = 0;
+  int height = 0;
+  std::vector<glm::vec4> beauty, diffuse, specular, position, normal, kd, ks;
+  std::vector<std::uint8_t> rgba8;
+  float exposure = 1.0f;
+  FrameTimes times;
+};
+
+// The lights as the GPU sees them for a method: with pointsPerLight = N each linear light
+// becomes N point lights at the midpoints of N equal sub-segments, intensity I L / N each.
+struct LightSet {
+  std::vector<LinearLight> linear;
+  std::vector<PointLight> points;
+};
+LightSet lightsForMethod(const Scene& scene, int pointsPerLight);
+
+// clipFromWorld of a scene camera for an image aspect ratio; far plane from the bounds.
+glm::mat4 clipFromWorld(const Camera& cam, const Bounds& bounds, float aspect);
+
+// The exposure that maps the 99th percentile of covered pixels' luminance to 0.8 (before the
+// filmic curve), 1 if the image is black.
+float autoExposure(const std::vector<glm::vec4>& beauty, const std::vector<glm::vec4>& position);
+
+class Renderer {
+ public:
+  Renderer(const Scene& scene, const RenderSettings& settings);
+  ~Renderer();
+  Renderer(const Renderer&) = delete;
+  Renderer& operator=(const Renderer&) = delete;
+
+  Frame render();
+  const std::vector<float>& shininessSlots() const;
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
+}  // namespace linea::gpu
