@@ -6,6 +6,7 @@
 #include "lib/safe_math.glsl"
 #include "lib/chebyshev.glsl"
 #include "lib/linear_light.glsl"
+#include "cheb_table.glsl"
 
 layout(binding = 0) uniform sampler2D gPosition;
 layout(binding = 1) uniform sampler2D gNormal;
@@ -29,17 +30,6 @@ layout(location = 0) out vec4 outDiffuse;
 layout(location = 1) out vec4 outSpecular;
 layout(location = 2) out vec4 outBeauty;
 
-ChebFit fetchChebFit(int slot) {
-  int base = slot * LINEA_CHEB_TABLE_STRIDE;
-  ChebFit fit;
-  fit.shininess = texelFetch(chebTable, base, 0).r;
-  fit.thetaC = texelFetch(chebTable, base + 1, 0).r;
-  fit.count = int(texelFetch(chebTable, base + 2, 0).r);
-  for (int k = 0; k < LINEA_CHEB_MAX_COEFFS; ++k) {
-    fit.c[k] = k < fit.count ? texelFetch(chebTable, base + 3 + k, 0).r : 0.0f;
-  }
-  return fit;
-}
 
 vec3 finiteOrZero(vec3 v) { return any(isnan(v)) || any(isinf(v)) ? vec3(0.0) : v; }
 
@@ -57,7 +47,7 @@ void main() {
   vec3 N = normalSlot.xyz;
   vec3 kd = texelFetch(gDiffuse, px, 0).rgb;
   vec3 ks = texelFetch(gSpecular, px, 0).rgb;
-  ChebFit fit = fetchChebFit(int(normalSlot.w + 0.5));
+  ChebFit fit = fetchChebFit(chebTable, int(normalSlot.w + 0.5));
   vec3 V = safeNormalize(eyeWorld - P);
   vec3 R = safeNormalize(reflectView(N, V));
 

@@ -29,7 +29,8 @@ vec3 liftOffLightLine(vec3 P, vec3 N, vec3 A, vec3 B) {
   float clearance = LINEA_LINE_CLEARANCE * L;
   if (d >= clearance) return P;
   vec3 away = w / max(d, 1e-30f);
-  if (d <= 1e-30f) {
+  // So close that w's direction is rounding noise: lift deterministically instead.
+  if (d <= 0.01f * clearance) {
     vec3 nPerp = N - dot(N, u) * u;  // prefer lifting towards the lit side
     away = dot(nPerp, nPerp) > 1e-12f ? normalize(nPerp) : anyPerpendicular(u);
   }

@@ -86,6 +86,19 @@ double cosPowerIntegral(double n, double a, double b) {
   return sum * 0.5 * h;
 }
 
+std::vector<float> packChebTable(const std::vector<ChebFit>& fits) {
+  const int stride = shared::LINEA_CHEB_TABLE_STRIDE;
+  std::vector<float> table(fits.size() * stride, 0.0f);
+  for (std::size_t s = 0; s < fits.size(); ++s) {
+    float* row = &table[s * stride];
+    row[0] = fits[s].shininess;
+    row[1] = fits[s].thetaC;
+    row[2] = float(fits[s].count);
+    for (int k = 0; k < fits[s].count; ++k) row[3 + k] = fits[s].c[k];
+  }
+  return table;
+}
+
 std::vector<float> distinctShininess(const std::vector<float>& values) {
   std::vector<float> out(values);
   std::sort(out.begin(), out.end());

@@ -27,6 +27,10 @@ ChebFit fitSpecularLobe(double shininess, const ChebSettings& settings);
 double cosPowerIntegral(double n, double x);
 double cosPowerIntegral(double n, double a, double b);  // over [a, b]
 
+// The fits packed as the GPU's 1D table (layout in shaders/lib/types.glsl): per slot,
+// shininess, thetaC, count, then LINEA_CHEB_MAX_COEFFS coefficients.
+std::vector<float> packChebTable(const std::vector<ChebFit>& fits);
+
 // The shininess values of a scene, each once, in a stable order (sorted ascending).
 std::vector<float> distinctShininess(const std::vector<float>& values);
 

@@ -19,9 +19,9 @@ using namespace glm;
 #pragma GCC diagnostic ignored "-Wunused-function"
 namespace {
 // clang-format off (the order matters: each file uses the ones before it)
-#include "shaders/lib/safe_math.glsl"
 #include "shaders/lib/chebyshev.glsl"
 #include "shaders/lib/linear_light.glsl"
+#include "shaders/lib/safe_math.glsl"
 // clang-format on
 }  // namespace
 #pragma GCC diagnostic pop

@@ -65,6 +65,19 @@ std::vector<glm::vec4> readFloat(const Framebuffer& fb, int attachment, int w, i
 
 }  // namespace
 
+Texture makeChebTexture(const std::vector<float>& table) {
+  GLint maxSize = 0;
+  gl::GetIntegerv(GL_MAX_TEXTURE_SIZE, &maxSize);
+  if (table.empty() || static_cast<GLint>(table.size()) > maxSize)
+    throw GpuError("Chebyshev table of " + std::to_string(table.size()) +
+                   " texels does not fit a 1D texture (limit " + std::to_string(maxSize) + ")");
+  Texture t(GL_TEXTURE_1D);
+  gl::TextureStorage1D(t.get(), 1, GL_R32F, static_cast<GLsizei>(table.size()));
+  gl::TextureSubImage1D(t.get(), 0, 0, static_cast<GLsizei>(table.size()), GL_RED, GL_FLOAT,
+                        table.data());
+  return t;
+}
+
 LightSet lightsForMethod(const Scene& scene, int pointsPerLight) {
   LightSet set;
   set.points = scene.pointLights;
@@ -160,34 +173,21 @@ struct Renderer::Impl {
 
   // One Chebyshev fit per shininess value present in the scene's materials.
   void buildChebTable() {
-    std::vector<float> values;
-    for (const Material& m : scene.materials) values.push_back(m.shininess);
+    std::vector<float> values;  // of the materials some mesh uses
+    for (const Mesh& m : scene.meshes)
+      values.push_back(scene.materials.at(static_cast<std::size_t>(m.material)).shininess);
+    if (values.empty()) values.push_back(1.0f);
     shininessOfSlot = distinctShininess(values);
     for (const Material& m : scene.materials) {
       const auto it = std::lower_bound(shininessOfSlot.begin(), shininessOfSlot.end(), m.shininess);
-      slotOfMaterial.push_back(static_cast<int>(it - shininessOfSlot.begin()));
+      const auto slot =
+          std::min<std::ptrdiff_t>(it - shininessOfSlot.begin(), std::ssize(shininessOfSlot) - 1);
+      slotOfMaterial.push_back(static_cast<int>(slot));  // unused materials: any valid slot
     }
-    const int stride = shared::LINEA_CHEB_TABLE_STRIDE;
-    std::vector<float> table(shininessOfSlot.size() * stride, 0.0f);
-    for (std::size_t s = 0; s < shininessOfSlot.size(); ++s) {
-      const ChebFit fit = fitSpecularLobe(shininessOfSlot[s], settings.cheb);
-      float* row = &table[s * stride];
-      row[0] = fit.shininess;
-      row[1] = fit.thetaC;
-      row[2] = float(fit.count);
-      for (int k = 0; k < fit.count; ++k) row[3 + k] = fit.c[k];
-    }
-    GLint maxSize = 0;
-    gl::GetIntegerv(GL_MAX_TEXTURE_SIZE, &maxSize);
-    if (static_cast<GLint>(table.size()) > maxSize)
-      throw GpuError("too many distinct shininess values for the Chebyshev table (" +
-                     std::to_string(shininessOfSlot.size()) + ")");
-    chebTable = Texture(GL_TEXTURE_1D);
-    gl::TextureStorage1D(chebTable.get(), 1, GL_R32F, static_cast<GLsizei>(table.size()));
-    gl::TextureSubImage1D(chebTable.get(), 0, 0, static_cast<GLsizei>(table.size()), GL_RED,
-                          GL_FLOAT, table.data());
+    std::vector<ChebFit> fits;
+    for (float n : shininessOfSlot) fits.push_back(fitSpecularLobe(n, settings.cheb));
+    chebTable = makeChebTexture(packChebTable(fits));
   }
-
   void uploadGeometry() {
     std::vector<Vertex> vertices;
     std::vector<std::uint32_t> indices;

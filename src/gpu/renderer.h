@@ -54,6 +54,9 @@ struct LightSet {
 };
 LightSet lightsForMethod(const Scene& scene, int pointsPerLight);
 
+// The packed Chebyshev table (packChebTable) as a 1D R32F texture.
+Texture makeChebTexture(const std::vector<float>& table);
+
 // clipFromWorld of a scene camera for an image aspect ratio; far plane from the bounds.
 glm::mat4 clipFromWorld(const Camera& cam, const Bounds& bounds, float aspect);
 

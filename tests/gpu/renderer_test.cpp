@@ -1,1 +1,92 @@
-// placeholder
+// The renderer's own pieces: light expansion for points:N, exposure, and a frame of a tiny
+// scene against the CPU reference shading of the same G-buffer.
+#include "gpu/renderer.h"
+
+#include <cmath>
+
+#include <gtest/gtest.h>
+
+#include "gpu/context.h"
+#include "scene/scene_defaults.h"
+
+namespace linea::gpu {
+namespace {
+
+Scene floorUnderTube() {
+  Scene s;
+  Mesh floor;
+  floor.positions = {{-2, 0, -2}, {2, 0, -2}, {2, 0, 2}, {-2, 0, 2}};
+  floor.normals.assign(4, glm::vec3(0, 1, 0));
+  floor.indices = {0, 2, 1, 0, 3, 2};
+  s.meshes.push_back(floor);
+  Material m;
+  m.kd = glm::vec3(0.7f);
+  m.ks = glm::vec3(0.3f);
+  m.shininess = 40.0f;
+  s.materials.push_back(m);
+  LinearLight l;
+  l.a = {-1.0f, 1.0f, 0.2f};
+  l.b = {1.2f, 1.3f, -0.3f};
+  l.intensity = glm::vec3(2.0f);
+  s.linearLights.push_back(l);
+  completeScene(s);
+  return s;
+}
+
+TEST(LightsForMethod, PointsKeepTheTotalPowerAndSitAtMidpoints) {
+  const Scene s = floorUnderTube();
+  const LightSet set = lightsForMethod(s, 4);
+  ASSERT_EQ(set.linear.size(), 0u);
+  ASSERT_EQ(set.points.size(), 4u);
+  const float L = glm::length(s.linearLights[0].b - s.linearLights[0].a);
+  glm::vec3 total(0.0f);
+  for (const PointLight& p : set.points) total += p.intensity;
+  EXPECT_NEAR(total.x, 2.0f * L, 1e-5f);
+  EXPECT_NEAR(set.points[0].position.x, glm::mix(-1.0f, 1.2f, 0.125f), 1e-6f);
+  EXPECT_EQ(lightsForMethod(s, 0).linear.size(), 1u);
+}
+
+TEST(AutoExposure, MapsThePercentileAndIgnoresBackground) {
+  std::vector<glm::vec4> beauty(100, glm::vec4(2.0f)), pos(100, glm::vec4(1.0f));
+  beauty[0] = glm::vec4(1e6f);
+  pos[0].w = 0.0f;  // background, ignored
+  EXPECT_NEAR(autoExposure(beauty, pos), 0.4f, 1e-6f);
+  std::vector<glm::vec4> black(10, glm::vec4(0.0f));
+  EXPECT_EQ(autoExposure(black, pos), 1.0f);
+}
+
+TEST(Renderer, FrameAgainstReferenceAndFinite) {
+  auto ctx = createOsmesaContext();
+  const Scene s = floorUnderTube();
+  RenderSettings rs;
+  rs.width = 96;
+  rs.height = 72;
+  const Frame gpu = Renderer(s, rs).render();
+  rs.reference = true;
+  const Frame ref = Renderer(s, rs).render();
+  float peakD = 0.0f, peakS = 0.0f;
+  for (const auto& v : ref.diffuse) peakD = std::max(peakD, v.r);
+  for (const auto& v : ref.specular) peakS = std::max(peakS, v.r);
+  ASSERT_GT(peakD, 0.0f);
+  ASSERT_GT(peakS, 0.0f);
+  int covered = 0;
+  for (std::size_t i = 0; i < gpu.diffuse.size(); ++i) {
+    for (int c = 0; c < 4; ++c) {
+      ASSERT_TRUE(std::isfinite(gpu.beauty[i][c]) && std::isfinite(gpu.normal[i][c]));
+    }
+    EXPECT_LT(std::abs(gpu.diffuse[i].r - ref.diffuse[i].r), peakD / 256) << i;
+    EXPECT_LT(std::abs(gpu.specular[i].r - ref.specular[i].r), peakS / 256) << i;
+    if (gpu.position[i].w > 0.0f) {
+      ++covered;
+      EXPECT_NEAR(glm::length(glm::vec3(gpu.normal[i])), 1.0f, 1e-4f);
+    } else {
+      EXPECT_EQ(gpu.normal[i], glm::vec4(0.0f));
+    }
+  }
+  EXPECT_GT(covered, 100);
+  EXPECT_EQ(gpu.rgba8.size(), std::size_t(96 * 72 * 4));
+  EXPECT_GE(gpu.times.total, 0.0);
+}
+
+}  // namespace
+}  // namespace linea::gpu

@@ -1,0 +1,35 @@
+#version 450 core
+// Test harness: evaluates the shared per-fragment functions on the GPU for a list of
+// configurations, so that tests compare the GPU against the C++ build of the same text.
+#include "lib/prelude.glsl"
+#include "lib/types.glsl"
+#include "lib/safe_math.glsl"
+#include "lib/chebyshev.glsl"
+#include "lib/linear_light.glsl"
+#include "cheb_table.glsl"
+
+layout(local_size_x = 64) in;
+
+struct EvalInput {
+  vec4 P;  // w: index of the fit
+  vec4 N;
+  vec4 R;
+  vec4 A;
+  vec4 B;
+};
+
+layout(std430, binding = 0) readonly buffer Inputs { EvalInput inputs[]; };
+layout(std430, binding = 1) writeonly buffer Outputs { vec4 outputs[]; };
+layout(binding = LINEA_TEXTURE_UNIT_CHEB) uniform sampler1D chebTable;
+uniform int count;
+
+
+void main() {
+  int i = int(gl_GlobalInvocationID.x);
+  if (i >= count) return;
+  EvalInput e = inputs[i];
+  ChebFit fit = fetchChebFit(chebTable, int(e.P.w));
+  vec2 lin = linearLightUnshadowed(e.P.xyz, e.N.xyz, e.R.xyz, e.A.xyz, e.B.xyz, fit);
+  vec2 pt = pointLightTerms(e.P.xyz, e.N.xyz, e.R.xyz, e.A.xyz, fit.shininess);
+  outputs[i] = vec4(lin, pt);
+}
