@@ -18,10 +18,11 @@ using namespace glm;
 #pragma GCC diagnostic push
 #pragma GCC diagnostic ignored "-Wunused-function"
 namespace {
-// clang-format off (the order matters: each file uses the ones before it)
+// The order matters (each file uses the ones before it), so clang-format must not sort them.
+// clang-format off
+#include "shaders/lib/safe_math.glsl"
 #include "shaders/lib/chebyshev.glsl"
 #include "shaders/lib/linear_light.glsl"
-#include "shaders/lib/safe_math.glsl"
 // clang-format on
 }  // namespace
 #pragma GCC diagnostic pop
