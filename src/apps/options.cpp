@@ -77,7 +77,8 @@ options:
   --method M               analytic (default) or points:N (each linear light as N point
                            lights at the midpoints of N equal pieces)
   --cheb-degree D          degree of the Chebyshev fit of cos^n (default 6, 1..16)
-  --cheb-eps E             cut-off of the specular lobe, cos^n = E (default 1/256)
+  --cheb-eps E             cut-off of the specular lobe, cos^n = E (default (1/256)^(D/6),
+                           the paper's 1/256 at degree 6, smaller for higher degrees)
   --add-light A:B:I        add a linear light from A=x,y,z to B=x,y,z with intensity I per
                            unit length (repeatable)
   --reference              shade on the CPU in double precision by adaptive quadrature

@@ -30,7 +30,7 @@ struct RenderOptions {
   std::optional<float> exposure;
   int pointsPerLight = 0;  // --method points:N; 0 = analytic
   int chebDegree = 6;
-  double chebEps = 1.0 / 256.0;
+  double chebEps = 0.0;  // 0: chebEpsForDegree(chebDegree)
   std::vector<AddedLight> addedLights;
   bool reference = false;
   bool json = false;

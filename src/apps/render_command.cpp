@@ -57,7 +57,7 @@ nlohmann::json frameJson(const Scene& scene, const gpu::Frame& f, const RenderOp
                    {"method", o.pointsPerLight > 0 ? "points:" + std::to_string(o.pointsPerLight)
                                                    : std::string("analytic")},
                    {"cheb_degree", o.chebDegree},
-                   {"cheb_eps", o.chebEps},
+                   {"cheb_eps", o.chebEps > 0.0 ? o.chebEps : chebEpsForDegree(o.chebDegree)},
                    {"reference", o.reference},
                    {"exposure", f.exposure}};
   j["times_ms"] = {{"load", loadMs},
@@ -127,7 +127,7 @@ int renderCommand(const std::vector<std::string>& args) {
   rs.height = o.height;
   rs.camera = o.camera;
   rs.cheb.degree = o.chebDegree;
-  rs.cheb.eps = o.chebEps;
+  rs.cheb.eps = o.chebEps > 0.0 ? o.chebEps : chebEpsForDegree(o.chebDegree);
   rs.pointsPerLight = o.pointsPerLight;
   rs.reference = o.reference;
   rs.exposure = o.exposure;

@@ -7,6 +7,10 @@
 
 namespace linea {
 
+double chebEpsForDegree(int degree) {
+  return std::pow(1.0 / 256.0, degree / 6.0);
+}
+
 double chebCutoffAngle(double n, double eps) {
   if (!(n > 0.0)) return std::numbers::pi / 2.0;
   // cos^n(thetaC) = eps  =>  thetaC = acos(eps^(1/n)).

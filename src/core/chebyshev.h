@@ -15,6 +15,11 @@ struct ChebSettings {
   double eps = 1.0 / 256.0;  // cut-off: cos^n(thetaC) = eps (paper: 1/256)
 };
 
+// The cut-off that balances a degree: (1/256)^(D/6), the paper's 1/256 at degree 6. A higher
+// degree fits a narrower window well, so the truncated tail shrinks with the fit error and the
+// total error keeps falling as the degree rises (with a fixed eps it stalls at eps's tail).
+double chebEpsForDegree(int degree);
+
 // Cut-off angle thetaC where cos^n = eps, at most pi/2 (n = 0 gives pi/2).
 double chebCutoffAngle(double n, double eps);
 

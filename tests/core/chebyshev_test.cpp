@@ -88,6 +88,25 @@ TEST(Chebyshev, ErrorTableFallsWithDegree) {
   }
 }
 
+TEST(Chebyshev, BalancedEpsKeepsTheTotalErrorFalling) {
+  // With eps = (1/256)^(D/6) the error against the exact integral (tail included) falls with
+  // every degree; degree 6 is the paper's setting.
+  EXPECT_DOUBLE_EQ(chebEpsForDegree(6), 1.0 / 256.0);
+  for (double n : {1.0, 64.0, 10000.0}) {
+    double previous = 1e30;
+    for (int deg = 4; deg <= 12; ++deg) {
+      ChebSettings s;
+      s.degree = deg;
+      s.eps = chebEpsForDegree(deg);
+      const double e = fitError256(n, s, false);
+      // Strictly falling down to the rounding floor of float evaluation (~1e-3 / 256).
+      EXPECT_LT(e, std::max(previous, 1e-3)) << "n = " << n << " degree " << deg;
+      previous = e;
+    }
+    EXPECT_LT(previous, 0.01) << n;
+  }
+}
+
 TEST(Chebyshev, RejectsBadSettings) {
   ChebSettings s;
   s.degree = 0;
