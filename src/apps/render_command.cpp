@@ -114,13 +114,13 @@ int renderCommand(const std::vector<std::string>& args) {
   completeScene(scene);
   const double loadMs =
       std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
-  for (const std::string& note : scene.notes)
-    std::fprintf(stderr, "linea: note: %s: %s\n", o.scene.c_str(), note.c_str());
   if (o.camera >= static_cast<int>(scene.cameras.size())) {
     std::fprintf(stderr, "linea: error: %s: --camera %d: the scene has %zu camera(s)\n",
                  o.scene.c_str(), o.camera, scene.cameras.size());
     return 2;
   }
+  for (const std::string& note : scene.notes)
+    std::fprintf(stderr, "linea: note: %s: %s\n", o.scene.c_str(), note.c_str());
 
   gpu::RenderSettings rs;
   rs.width = o.width;
@@ -154,7 +154,8 @@ int renderCommand(const std::vector<std::string>& args) {
       batch.addExr((dir / "beauty.exr").string(), toImage(f.beauty, f.width, f.height));
       batch.addExr((dir / "diffuse.exr").string(), toImage(f.diffuse, f.width, f.height));
       batch.addExr((dir / "specular.exr").string(), toImage(f.specular, f.width, f.height));
-      batch.addExr((dir / "position.exr").string(), toImage(f.position, f.width, f.height));
+      // position.exr keeps its alpha: 1 where a surface was drawn, 0 on the background.
+      batch.addExr((dir / "position.exr").string(), toImage(f.position, f.width, f.height), 4);
       batch.addExr((dir / "normal.exr").string(), toImage(f.normal, f.width, f.height));
     }
     batch.commit();

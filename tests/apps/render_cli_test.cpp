@@ -1,1 +1,1295 @@
-// placeholder
+// End-to-end tests of `linea render` (DESIGN.md sections 2 and 4): the program is run as a user
+// runs it (std::system, stdout and stderr captured in files), on a glTF scene written by the
+// test itself and on the shared real scenes, and its outputs are read back and checked.
+//
+//  - Accuracy: the GPU's analytic diffuse and specular agree with the CPU's double-precision
+//    quadrature (--reference) within 1/256 of the image's peak, pixel by pixel; the G-buffer
+//    AOVs agree with a ray cast done here; no NaN or Inf anywhere.
+//  - Convergence: the specular error falls as --cheb-degree rises; --method points:N tends to
+//    the analytic image as N grows.
+//  - Bad input: exit status 2, exactly one line "linea: error: ..." naming the file or option,
+//    and no output file.
+//  - Success path: default output name, image size, --json, --add-light, scenes without
+//    lights, the real scenes under LINEA_SHARED_DIR.
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <atomic>
+#include <cmath>
+#include <cstdint>
+#include <cstdio>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <iterator>
+#include <limits>
+#include <optional>
+#include <random>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include <gtest/gtest.h>
+#include <glm/glm.hpp>
+#include <glm/gtc/quaternion.hpp>
+#include <nlohmann/json.hpp>
+
+#include "io/image_io.h"
+
+namespace {
+
+namespace fs = std::filesystem;
+using nlohmann::json;
+
+const std::string kShared = LINEA_SHARED_DIR;
+
+// ---------------------------------------------------------------------------------------------
+// Files, folders and running the program
+
+std::string readText(const fs::path& p) {
+  std::ifstream in(p, std::ios::binary);
+  return std::string(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
+}
+
+void writeText(const fs::path& p, const std::string& text) {
+  std::ofstream out(p, std::ios::binary);
+  out << text;
+  ASSERT_TRUE(out.good()) << "cannot write " << p;
+}
+
+// A fresh folder under the system's temporary folder, removed at the end unless the test
+// failed or LINEA_KEEP_TEST_FILES is set (then it is kept and named, so the images can be
+// looked at).
+class TempDir {
+ public:
+  TempDir() {
+    static std::atomic<int> counter{0};
+    std::random_device rd;
+    for (int attempt = 0; attempt < 100; ++attempt) {
+      const fs::path p = fs::temp_directory_path() /
+                         ("linea_cli_test_" + std::to_string(::getpid()) + "_" +
+                          std::to_string(counter++) + "_" + std::to_string(rd() % 1000000));
+      std::error_code ec;
+      if (fs::create_directory(p, ec)) {
+        path_ = p;
+        return;
+      }
+    }
+    ADD_FAILURE() << "cannot create a temporary folder";
+  }
+  TempDir(const TempDir&) = delete;
+  TempDir& operator=(const TempDir&) = delete;
+  ~TempDir() {
+    if (path_.empty()) return;
+    if (keep_ || ::testing::Test::HasFailure() || std::getenv("LINEA_KEEP_TEST_FILES")) {
+      std::printf("[ kept    ] %s\n", path_.c_str());
+      return;
+    }
+    std::error_code ec;
+    fs::remove_all(path_, ec);
+  }
+  void keep() { keep_ = true; }
+  const fs::path& path() const { return path_; }
+  fs::path operator/(const std::string& name) const { return path_ / name; }
+
+ private:
+  fs::path path_;
+  bool keep_ = false;
+};
+
+std::string shellQuote(const std::string& s) {
+  std::string q = "'";
+  for (char c : s) q += c == '\'' ? std::string("'\\''") : std::string(1, c);
+  return q + "'";
+}
+
+struct RunResult {
+  int status = -1;  // exit status; 128 + signal if killed by a signal
+  std::string out, err;
+  std::string command;
+};
+
+// Runs `linea ARGS...` with the working directory `cwd`; stdout and stderr go to files in
+// `captureDir`. The status is the program's exit status.
+RunResult runLinea(const std::vector<std::string>& args, const fs::path& captureDir,
+                   const fs::path& cwd = {}) {
+  static std::atomic<int> counter{0};
+  const int k = counter++;
+  const fs::path outFile = captureDir / ("stdout_" + std::to_string(k) + ".txt");
+  const fs::path errFile = captureDir / ("stderr_" + std::to_string(k) + ".txt");
+  std::string cmd = shellQuote(LINEA_BINARY);
+  for (const std::string& a : args) cmd += " " + shellQuote(a);
+  RunResult r;
+  r.command = cmd;
+  std::string full = cmd + " >" + shellQuote(outFile.string()) + " 2>" +
+                     shellQuote(errFile.string()) + " </dev/null";
+  if (!cwd.empty()) full = "cd " + shellQuote(cwd.string()) + " && " + full;
+  const int raw = std::system(full.c_str());
+  if (raw == -1) {
+    r.status = -1;
+  } else if (WIFEXITED(raw)) {
+    r.status = WEXITSTATUS(raw);
+  } else if (WIFSIGNALED(raw)) {
+    r.status = 128 + WTERMSIG(raw);
+  }
+  r.out = readText(outFile);
+  r.err = readText(errFile);
+  std::error_code ec;
+  fs::remove(outFile, ec);
+  fs::remove(errFile, ec);
+  return r;
+}
+
+std::string describe(const RunResult& r) {
+  return "command: " + r.command + "\nstatus: " + std::to_string(r.status) + "\nstderr:\n" + r.err +
+         "stdout:\n" + r.out.substr(0, 2000);
+}
+
+std::vector<std::string> lines(const std::string& text) {
+  std::vector<std::string> out;
+  std::istringstream in(text);
+  std::string line;
+  while (std::getline(in, line)) out.push_back(line);
+  return out;
+}
+
+std::vector<std::string> filesIn(const fs::path& dir) {
+  std::vector<std::string> names;
+  std::error_code ec;
+  if (!fs::is_directory(dir, ec)) return names;
+  for (const auto& e : fs::recursive_directory_iterator(dir, ec))
+    names.push_back(fs::relative(e.path(), dir, ec).string());
+  std::sort(names.begin(), names.end());
+  return names;
+}
+
+// ---------------------------------------------------------------------------------------------
+// Images
+
+const char* const kAovs[] = {"beauty", "diffuse", "specular", "position", "normal"};
+
+struct Aovs {
+  linea::ImageF beauty, diffuse, specular, position, normal;
+};
+
+Aovs readAovs(const fs::path& dir) {
+  Aovs a;
+  a.beauty = linea::readImageF((dir / "beauty.exr").string());
+  a.diffuse = linea::readImageF((dir / "diffuse.exr").string());
+  a.specular = linea::readImageF((dir / "specular.exr").string());
+  a.position = linea::readImageF((dir / "position.exr").string());
+  a.normal = linea::readImageF((dir / "normal.exr").string());
+  int k = 0;
+  for (const linea::ImageF* img : {&a.beauty, &a.diffuse, &a.specular, &a.position, &a.normal}) {
+    if (img->channels < 3 || img->width != a.beauty.width || img->height != a.beauty.height)
+      throw linea::ImageError(
+          (dir / kAovs[k]).string() + ".exr: expected RGB of " + std::to_string(a.beauty.width) +
+          "x" + std::to_string(a.beauty.height) + ", got " + std::to_string(img->channels) +
+          " channel(s) of " + std::to_string(img->width) + "x" + std::to_string(img->height));
+    ++k;
+  }
+  return a;
+}
+
+std::size_t countNonFinite(const linea::ImageF& img) {
+  return static_cast<std::size_t>(std::count_if(img.pixels.begin(), img.pixels.end(),
+                                                [](float v) { return !std::isfinite(v); }));
+}
+
+// Max over pixels and the first three channels.
+double peakOf(const linea::ImageF& img) {
+  double peak = 0.0;
+  for (int i = 0; i < img.width * img.height; ++i)
+    for (int c = 0; c < std::min(3, img.channels); ++c)
+      peak = std::max(peak, double(img.pixels[std::size_t(i) * img.channels + c]));
+  return peak;
+}
+
+glm::dvec3 rgbAt(const linea::ImageF& img, int i) {
+  const std::size_t o = std::size_t(i) * std::size_t(img.channels);
+  return {img.pixels[o], img.pixels[o + 1], img.pixels[o + 2]};
+}
+
+double max3(const glm::dvec3& v) {
+  return std::max(v.x, std::max(v.y, v.z));
+}
+
+double meanRgb(const linea::ImageF& img) {
+  double sum = 0.0;
+  for (int i = 0; i < img.width * img.height; ++i) {
+    const glm::dvec3 c = rgbAt(img, i);
+    sum += c.r + c.g + c.b;
+  }
+  return sum / (3.0 * img.width * img.height);
+}
+
+// |a - b| over pixels and the first three channels, in units of 1/256 of `peak`. The mean is
+// over the pixels where `mask` is set (all if empty). A non-finite difference is infinite.
+struct ErrorStats {
+  double max256 = 0.0;
+  double mean256 = 0.0;
+  int worstX = -1, worstY = -1;
+};
+
+ErrorStats errorIn256ths(const linea::ImageF& a, const linea::ImageF& b, double peak,
+                         const std::vector<bool>& mask = {}) {
+  ErrorStats s;
+  if (a.width != b.width || a.height != b.height || a.channels < 3 || b.channels < 3) {
+    s.max256 = std::numeric_limits<double>::infinity();
+    return s;
+  }
+  double sum = 0.0, worst = -1.0;
+  std::size_t n = 0;
+  for (int i = 0; i < a.width * a.height; ++i) {
+    const glm::dvec3 d = glm::abs(rgbAt(a, i) - rgbAt(b, i));
+    double e = max3(d);
+    if (!std::isfinite(e)) e = std::numeric_limits<double>::infinity();
+    if (e > worst) {
+      worst = e;
+      s.worstX = i % a.width;
+      s.worstY = i / a.width;
+    }
+    if (mask.empty() || mask[std::size_t(i)]) {
+      sum += d.x + d.y + d.z;
+      n += 3;
+    }
+  }
+  s.max256 = std::max(worst, 0.0);
+  s.max256 *= 256.0 / peak;
+  s.mean256 = n ? sum / double(n) * 256.0 / peak : 0.0;
+  return s;
+}
+
+// For a failing comparison: writes NAME_actual.png, NAME_expected.png (both scaled to the
+// expected image's peak, gamma 2) and NAME_difference.png (`scale` maps to white) into dir.
+void writeDiagnostics(const fs::path& dir, const std::string& name, const linea::ImageF& actual,
+                      const linea::ImageF& expected, double scale) {
+  try {
+    const double peak = std::max(peakOf(expected), 1e-30);
+    auto toPng = [&](const linea::ImageF& img) {
+      linea::Image8 out;
+      out.width = img.width;
+      out.height = img.height;
+      out.channels = 4;
+      out.pixels.resize(std::size_t(img.width) * img.height * 4);
+      for (int i = 0; i < img.width * img.height; ++i) {
+        const glm::dvec3 c = rgbAt(img, i) / peak;
+        for (int k = 0; k < 3; ++k)
+          out.pixels[std::size_t(i) * 4 + std::size_t(k)] =
+              std::uint8_t(std::clamp(std::sqrt(std::max(c[k], 0.0)) * 255.0, 0.0, 255.0));
+        out.pixels[std::size_t(i) * 4 + 3] = 255;
+      }
+      return out;
+    };
+    linea::writePng((dir / (name + "_actual.png")).string(), toPng(actual));
+    linea::writePng((dir / (name + "_expected.png")).string(), toPng(expected));
+    linea::writePng((dir / (name + "_difference.png")).string(),
+                    linea::differenceImage(actual, expected, scale));
+    std::printf("[ images  ] %s/%s_{actual,expected,difference}.png\n", dir.c_str(), name.c_str());
+  } catch (const linea::ImageError& e) {
+    std::printf("cannot write diagnostics: %s\n", e.what());
+  }
+}
+
+// ---------------------------------------------------------------------------------------------
+// A small glTF writer: meshes (flat-shaded convex polygons), Phong materials, linear lights,
+// one perspective camera; one buffer as a base64 data URI. It keeps the world-space triangles
+// for the ray cast below.
+
+std::string base64(const std::vector<unsigned char>& bytes) {
+  static const char* table = "ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789+/";
+  std::string out;
+  std::size_t i = 0;
+  for (; i + 2 < bytes.size(); i += 3) {
+    const unsigned v = unsigned(bytes[i]) << 16 | unsigned(bytes[i + 1]) << 8 | bytes[i + 2];
+    for (int s = 18; s >= 0; s -= 6) out += table[(v >> s) & 63];
+  }
+  if (i + 1 == bytes.size()) {
+    const unsigned v = unsigned(bytes[i]) << 16;
+    out += table[(v >> 18) & 63];
+    out += table[(v >> 12) & 63];
+    out += "==";
+  } else if (i + 2 == bytes.size()) {
+    const unsigned v = unsigned(bytes[i]) << 16 | unsigned(bytes[i + 1]) << 8;
+    out += table[(v >> 18) & 63];
+    out += table[(v >> 12) & 63];
+    out += table[(v >> 6) & 63];
+    out += '=';
+  }
+  return out;
+}
+
+struct Triangle {
+  glm::dvec3 a, b, c;
+  glm::dvec3 normal;  // unit, outward
+  int face;           // planar polygon it belongs to
+  int material;
+};
+
+// What the file says, as the test understands DESIGN.md section 4 (for its own shading).
+struct LightDef {
+  glm::dvec3 a, b;       // world-space end points
+  glm::dvec3 intensity;  // colour * intensity, per unit length
+};
+
+struct MaterialDef {
+  glm::dvec3 kd, ks;
+  double shininess;
+};
+
+struct PinholeCamera {
+  glm::dvec3 eye, x, y, z;  // z points backwards (the camera looks down -z)
+  double yfov = 0.8;
+};
+
+class GltfBuilder {
+ public:
+  GltfBuilder() {
+    doc_["asset"] = {{"version", "2.0"}, {"generator", "linea render_cli_test"}};
+    doc_["extensionsUsed"] = json::array({"LINEA_lights_linear", "LINEA_materials_phong"});
+    doc_["extensions"]["LINEA_lights_linear"]["lights"] = json::array();
+  }
+
+  int addMaterial(const std::string& name, const glm::vec3& kd, const glm::vec3& ks,
+                  double shininess) {
+    json m;
+    m["name"] = name;
+    m["pbrMetallicRoughness"] = {{"baseColorFactor", {kd.r, kd.g, kd.b, 1.0}},
+                                 {"metallicFactor", 0.0}};
+    m["extensions"]["LINEA_materials_phong"] = {{"diffuse", {kd.r, kd.g, kd.b}},
+                                                {"specular", {ks.r, ks.g, ks.b}},
+                                                {"shininess", shininess}};
+    doc_["materials"].push_back(m);
+    materials_.push_back({glm::dvec3(kd), glm::dvec3(ks), shininess});
+    return int(doc_["materials"].size()) - 1;
+  }
+
+  // Convex planar polygons of a convex solid (or of a sheet: `inside` is any point on the
+  // back side of every face); each is turned to face away from `inside` and fan-triangulated
+  // with its own vertices and flat normal.
+  void addSolid(const std::string& name, const std::vector<std::vector<glm::dvec3>>& polygons,
+                const glm::dvec3& inside, int material) {
+    std::vector<float> positions, normals;
+    std::vector<std::uint32_t> indices;
+    glm::dvec3 lo(1e30), hi(-1e30);
+    for (std::vector<glm::dvec3> poly : polygons) {
+      glm::dvec3 n = glm::normalize(glm::cross(poly[1] - poly[0], poly[2] - poly[0]));
+      if (glm::dot(n, poly[0] - inside) < 0.0) {
+        std::reverse(poly.begin(), poly.end());
+        n = -n;
+      }
+      const auto base = std::uint32_t(positions.size() / 3);
+      for (const glm::dvec3& p : poly) {
+        positions.insert(positions.end(), {float(p.x), float(p.y), float(p.z)});
+        normals.insert(normals.end(), {float(n.x), float(n.y), float(n.z)});
+        lo = glm::min(lo, p);
+        hi = glm::max(hi, p);
+      }
+      for (std::size_t k = 1; k + 1 < poly.size(); ++k) {
+        indices.insert(indices.end(), {base, base + std::uint32_t(k), base + std::uint32_t(k + 1)});
+        triangles_.push_back({poly[0], poly[k], poly[k + 1], n, faceCount_, material});
+      }
+      ++faceCount_;
+    }
+    const auto count = positions.size() / 3;
+    const int pos = addAccessor(positions.data(), positions.size() * 4, 5126, count, "VEC3");
+    doc_["accessors"][std::size_t(pos)]["min"] = {lo.x, lo.y, lo.z};
+    doc_["accessors"][std::size_t(pos)]["max"] = {hi.x, hi.y, hi.z};
+    const int nrm = addAccessor(normals.data(), normals.size() * 4, 5126, count, "VEC3");
+    const int idx = addAccessor(indices.data(), indices.size() * 4, 5125, indices.size(), "SCALAR");
+    json prim = {{"attributes", {{"POSITION", pos}, {"NORMAL", nrm}}},
+                 {"indices", idx},
+                 {"material", material},
+                 {"mode", 4}};
+    doc_["meshes"].push_back({{"name", name}, {"primitives", json::array({prim})}});
+    addNode({{"name", name}, {"mesh", int(doc_["meshes"].size()) - 1}});
+  }
+
+  // A linear light of the given length on the local X axis of a node at `at`, turned by `q`.
+  void addLinearLight(const std::string& name, const glm::vec3& color, double intensity,
+                      double length, const glm::dvec3& at, const glm::dquat& q) {
+    json& list = doc_["extensions"]["LINEA_lights_linear"]["lights"];
+    list.push_back({{"name", name},
+                    {"color", {color.r, color.g, color.b}},
+                    {"intensity", intensity},
+                    {"length", length}});
+    const int index = int(list.size()) - 1;
+    const glm::dvec3 half = q * glm::dvec3(0.5 * length, 0.0, 0.0);
+    lights_.push_back({at - half, at + half, glm::dvec3(color) * intensity});
+    addNode({{"name", name},
+             {"translation", {at.x, at.y, at.z}},
+             {"rotation", {q.x, q.y, q.z, q.w}},
+             {"extensions", {{"LINEA_lights_linear", {{"light", index}}}}}});
+  }
+
+  // A perspective camera at `eye` looking at `target` (world up +Y), given as a node matrix.
+  PinholeCamera addCamera(const glm::dvec3& eye, const glm::dvec3& target, double yfov,
+                          double aspect) {
+    PinholeCamera c;
+    c.eye = eye;
+    c.z = glm::normalize(eye - target);
+    c.x = glm::normalize(glm::cross(glm::dvec3(0, 1, 0), c.z));
+    c.y = glm::cross(c.z, c.x);
+    c.yfov = yfov;
+    doc_["cameras"].push_back(
+        {{"type", "perspective"},
+         {"perspective",
+          {{"yfov", yfov}, {"aspectRatio", aspect}, {"znear", 0.05}, {"zfar", 100.0}}}});
+    addNode({{"name", "camera"},
+             {"camera", int(doc_["cameras"].size()) - 1},
+             {"matrix",
+              {c.x.x, c.x.y, c.x.z, 0.0, c.y.x, c.y.y, c.y.z, 0.0, c.z.x, c.z.y, c.z.z, 0.0, eye.x,
+               eye.y, eye.z, 1.0}}});
+    return c;
+  }
+
+  std::string text() const {
+    json doc = doc_;
+    json buffer = {{"byteLength", bin_.size()},
+                   {"uri", "data:application/octet-stream;base64," + base64(bin_)}};
+    doc["buffers"] = json::array({buffer});
+    doc["scenes"] = json::array({json{{"nodes", rootNodes_}}});
+    doc["scene"] = 0;
+    return doc.dump(1);
+  }
+
+  const std::vector<Triangle>& triangles() const { return triangles_; }
+  const std::vector<LightDef>& lights() const { return lights_; }
+  const std::vector<MaterialDef>& materials() const { return materials_; }
+
+ private:
+  int addAccessor(const void* data, std::size_t bytes, int componentType, std::size_t count,
+                  const char* type) {
+    const std::size_t offset = bin_.size();
+    const auto* p = static_cast<const unsigned char*>(data);
+    bin_.insert(bin_.end(), p, p + bytes);
+    doc_["bufferViews"].push_back({{"buffer", 0}, {"byteOffset", offset}, {"byteLength", bytes}});
+    doc_["accessors"].push_back({{"bufferView", int(doc_["bufferViews"].size()) - 1},
+                                 {"componentType", componentType},
+                                 {"count", count},
+                                 {"type", type}});
+    return int(doc_["accessors"].size()) - 1;
+  }
+
+  void addNode(const json& node) {
+    doc_["nodes"].push_back(node);
+    rootNodes_.push_back(int(doc_["nodes"].size()) - 1);
+  }
+
+  json doc_;
+  std::vector<unsigned char> bin_;
+  std::vector<int> rootNodes_;
+  std::vector<Triangle> triangles_;
+  std::vector<LightDef> lights_;
+  std::vector<MaterialDef> materials_;
+  int faceCount_ = 0;
+};
+
+// ---------------------------------------------------------------------------------------------
+// The test scene: an 8x8 floor at y = 0 (shininess 32), an octahedron standing on its tip
+// (shininess 64) and a turned box (shininess 200) on it, two tubes well above (one tilted),
+// one camera. Shadows are not rendered yet, and --reference integrates over the whole segment
+// too, so the two agree on what is lit; the objects are kept low and the tubes high so that
+// the shadows such a scene would have are small.
+
+constexpr int kWidth = 320;
+constexpr int kHeight = 240;
+
+struct TestScene {
+  std::string gltf;
+  std::vector<Triangle> triangles;
+  std::vector<LightDef> lights;
+  std::vector<MaterialDef> materials;
+  PinholeCamera camera;
+  int triangleCount = 0;
+};
+
+TestScene makeTestScene() {
+  GltfBuilder b;
+  const int floorMat = b.addMaterial("floor", {0.7f, 0.65f, 0.6f}, {0.3f, 0.3f, 0.3f}, 32.0);
+  const int octaMat = b.addMaterial("octahedron", {0.2f, 0.5f, 0.8f}, {0.5f, 0.5f, 0.5f}, 64.0);
+  const int boxMat = b.addMaterial("box", {0.8f, 0.3f, 0.2f}, {0.6f, 0.6f, 0.6f}, 200.0);
+
+  b.addSolid("floor", {{{-4, 0, -4}, {4, 0, -4}, {4, 0, 4}, {-4, 0, 4}}}, {0, -1, 0}, floorMat);
+
+  const glm::dvec3 oc(-1.3, 0.6, 0.2);
+  const double r = 0.6;
+  std::vector<std::vector<glm::dvec3>> octa;
+  for (int sx = -1; sx <= 1; sx += 2)
+    for (int sy = -1; sy <= 1; sy += 2)
+      for (int sz = -1; sz <= 1; sz += 2)
+        octa.push_back({oc + glm::dvec3(sx * r, 0, 0), oc + glm::dvec3(0, sy * r, 0),
+                        oc + glm::dvec3(0, 0, sz * r)});
+  b.addSolid("octahedron", octa, oc, octaMat);
+
+  const glm::dvec3 bc(1.1, 0.0, -0.4);  // centre of the bottom face
+  const double ang = glm::radians(25.0);
+  const glm::dvec3 u(std::cos(ang), 0, -std::sin(ang)), w(std::sin(ang), 0, std::cos(ang));
+  const double hx = 0.6, hz = 0.45, h = 0.7;
+  auto corner = [&](int i, int j, int k) {
+    return bc + (i ? hx : -hx) * u + (k ? hz : -hz) * w + glm::dvec3(0, j ? h : 0.0, 0);
+  };
+  const std::vector<std::vector<glm::dvec3>> box = {
+      {corner(0, 0, 0), corner(1, 0, 0), corner(1, 0, 1), corner(0, 0, 1)},
+      {corner(0, 1, 0), corner(1, 1, 0), corner(1, 1, 1), corner(0, 1, 1)},
+      {corner(0, 0, 0), corner(1, 0, 0), corner(1, 1, 0), corner(0, 1, 0)},
+      {corner(0, 0, 1), corner(1, 0, 1), corner(1, 1, 1), corner(0, 1, 1)},
+      {corner(0, 0, 0), corner(0, 0, 1), corner(0, 1, 1), corner(0, 1, 0)},
+      {corner(1, 0, 0), corner(1, 0, 1), corner(1, 1, 1), corner(1, 1, 0)}};
+  b.addSolid("box", box, bc + glm::dvec3(0, 0.5 * h, 0), boxMat);
+
+  b.addLinearLight("tube", {1.0f, 0.95f, 0.9f}, 3.0, 2.5, {0.3, 3.0, 0.5}, glm::dquat(1, 0, 0, 0));
+  const glm::dquat tilt = glm::angleAxis(glm::radians(60.0), glm::dvec3(0, 1, 0)) *
+                          glm::angleAxis(glm::radians(35.0), glm::dvec3(0, 0, 1));
+  b.addLinearLight("tilted", {0.8f, 0.9f, 1.0f}, 2.0, 2.0, {1.7, 2.9, -4.0}, tilt);
+
+  TestScene s;
+  s.camera = b.addCamera({0.4, 3.6, 5.6}, {0.0, 0.1, -0.6}, 0.8, double(kWidth) / kHeight);
+  s.gltf = b.text();
+  s.triangles = b.triangles();
+  s.lights = b.lights();
+  s.materials = b.materials();
+  s.triangleCount = int(s.triangles.size());
+  return s;
+}
+
+// Ray cast through the test scene: the face hit first, and where.
+struct Hit {
+  int face = -1;
+  int material = -1;
+  double t = std::numeric_limits<double>::infinity();
+  glm::dvec3 point{0.0}, normal{0.0};
+};
+
+Hit castRay(const std::vector<Triangle>& tris, const glm::dvec3& o, const glm::dvec3& d) {
+  Hit best;
+  for (const Triangle& tr : tris) {
+    const glm::dvec3 e1 = tr.b - tr.a, e2 = tr.c - tr.a;
+    const glm::dvec3 p = glm::cross(d, e2);
+    const double det = glm::dot(e1, p);
+    if (std::abs(det) < 1e-14) continue;
+    const glm::dvec3 s = o - tr.a;
+    const double uu = glm::dot(s, p) / det;
+    if (uu < 0.0 || uu > 1.0) continue;
+    const glm::dvec3 q = glm::cross(s, e1);
+    const double vv = glm::dot(d, q) / det;
+    if (vv < 0.0 || uu + vv > 1.0) continue;
+    const double t = glm::dot(e2, q) / det;
+    if (t > 1e-9 && t < best.t) {
+      best.t = t;
+      best.face = tr.face;
+      best.material = tr.material;
+      best.point = o + t * d;
+      best.normal = tr.normal;
+    }
+  }
+  return best;
+}
+
+// Pixel (x, y) (first row at the top) with sub-pixel offset (dx, dy) from its centre.
+glm::dvec3 rayDirection(const PinholeCamera& c, double x, double y) {
+  const double aspect = double(kWidth) / kHeight;
+  const double t = std::tan(0.5 * c.yfov);
+  const double ndcX = x / kWidth * 2.0 - 1.0;
+  const double ndcY = 1.0 - y / kHeight * 2.0;
+  return glm::normalize(ndcX * t * aspect * c.x + ndcY * t * c.y - c.z);
+}
+
+enum class Coverage { kBackground, kInterior, kEdge };
+
+// Interior: the centre and four points near the pixel's corners all hit the same face;
+// background: all five miss; otherwise an edge pixel (not judged).
+Coverage classify(const TestScene& s, int x, int y, Hit* centre) {
+  static const double offsets[5][2] = {
+      {0.5, 0.5}, {0.02, 0.02}, {0.98, 0.02}, {0.02, 0.98}, {0.98, 0.98}};
+  int face = -2;
+  bool same = true;
+  for (int k = 0; k < 5; ++k) {
+    const Hit h = castRay(s.triangles, s.camera.eye,
+                          rayDirection(s.camera, x + offsets[k][0], y + offsets[k][1]));
+    if (k == 0) {
+      *centre = h;
+      face = h.face;
+    } else if (h.face != face) {
+      same = false;
+    }
+  }
+  if (!same) return Coverage::kEdge;
+  return face < 0 ? Coverage::kBackground : Coverage::kInterior;
+}
+
+// Whether the segment p -> x crosses a triangle of the scene strictly between its ends.
+bool occluded(const std::vector<Triangle>& tris, const glm::dvec3& p, const glm::dvec3& x) {
+  const glm::dvec3 d = x - p;
+  return castRay(tris, p + 1e-7 * d, d).t < 1.0 - 1e-7;
+}
+
+// The test's own shading of a point, straight from the formulas of DESIGN.md section 2 with
+// the lights and materials as the test wrote them into the file: the segment is cut by the
+// tangent plane, then integrated by the midpoint rule. Nothing of linea is used.
+struct Shade {
+  glm::dvec3 diffuse{0.0}, specular{0.0};
+};
+
+Shade shadeByMidpoints(const TestScene& s, const glm::dvec3& P, const glm::dvec3& N,
+                       const MaterialDef& m, int samples) {
+  const glm::dvec3 V = glm::normalize(s.camera.eye - P);
+  const glm::dvec3 R = 2.0 * glm::dot(N, V) * N - V;
+  Shade out;
+  for (const LightDef& l : s.lights) {
+    // Keep the part of A + t (B - A) above the tangent plane: N . (X - P) > 0, linear in t.
+    const double fa = glm::dot(N, l.a - P), fb = glm::dot(N, l.b - P);
+    double t0 = 0.0, t1 = 1.0;
+    if (fa <= 0.0 && fb <= 0.0) continue;
+    if (fa <= 0.0) t0 = fa / (fa - fb);
+    if (fb <= 0.0) t1 = fa / (fa - fb);
+    const double dl = glm::length(l.b - l.a) * (t1 - t0) / samples;
+    double d = 0.0, sp = 0.0;
+    for (int k = 0; k < samples; ++k) {
+      const glm::dvec3 x = glm::mix(l.a, l.b, t0 + (t1 - t0) * (k + 0.5) / samples);
+      const glm::dvec3 v = x - P;
+      const double r2 = glm::dot(v, v);
+      const glm::dvec3 w = v / std::sqrt(r2);
+      d += std::max(0.0, glm::dot(N, w)) / r2;
+      sp += std::pow(std::max(0.0, glm::dot(R, w)), m.shininess) / r2;
+    }
+    out.diffuse += m.kd * l.intensity * (d * dl);
+    out.specular += m.ks * l.intensity * (sp * dl);
+  }
+  return out;
+}
+
+// ---------------------------------------------------------------------------------------------
+// The fixture
+
+// The fixture writes the test scene once per process; the tests that compare against the
+// plain analytic and --reference renders get them from renderOnce(), rendered at first use.
+class RenderCli : public ::testing::Test {
+ protected:
+  static void SetUpTestSuite() {
+    dir_ = new TempDir();
+    scene_ = new TestScene(makeTestScene());
+    scenePath_ = (dir_->path() / "linea_test_scene.gltf").string();
+    writeText(scenePath_, scene_->gltf);
+  }
+
+  static void TearDownTestSuite() {
+    delete analytic_;
+    delete reference_;
+    delete scene_;
+    delete renderError_;
+    if (dir_ && anyFailed_) dir_->keep();
+    delete dir_;
+    analytic_ = reference_ = nullptr;
+    scene_ = nullptr;
+    renderError_ = nullptr;
+    dir_ = nullptr;
+  }
+
+  void SetUp() override { ASSERT_TRUE(fs::is_regular_file(scenePath_)) << scenePath_; }
+
+  void TearDown() override {
+    if (HasFailure()) anyFailed_ = true;
+  }
+
+  // Renders the test scene analytically and with --reference (once); returns what went wrong,
+  // empty on success.
+  static const std::string& renderOnce() {
+    if (renderError_) return *renderError_;
+    renderError_ = new std::string();
+    const std::string size = std::to_string(kWidth) + "x" + std::to_string(kHeight);
+    const RunResult a = runLinea({"render", scenePath_, "-o", (*dir_ / "analytic.png").string(),
+                                  "--size", size, "--aov", (*dir_ / "analytic").string()},
+                                 dir_->path());
+    const RunResult r =
+        runLinea({"render", scenePath_, "-o", (*dir_ / "reference.png").string(), "--size", size,
+                  "--reference", "--aov", (*dir_ / "reference").string()},
+                 dir_->path());
+    if (a.status != 0) *renderError_ += "analytic render failed\n" + describe(a);
+    if (r.status != 0) *renderError_ += "reference render failed\n" + describe(r);
+    if (!renderError_->empty()) return *renderError_;
+    try {
+      analytic_ = new Aovs(readAovs(*dir_ / "analytic"));
+      reference_ = new Aovs(readAovs(*dir_ / "reference"));
+    } catch (const linea::ImageError& e) {
+      *renderError_ += std::string("cannot read the AOVs: ") + e.what();
+    }
+    return *renderError_;
+  }
+
+  // Renders the test scene analytically with extra options into AOV folder `name`.
+  static std::optional<Aovs> renderVariant(const std::string& name,
+                                           const std::vector<std::string>& extra) {
+    std::vector<std::string> args = {
+        "render", scenePath_,
+        "-o",     (*dir_ / (name + ".png")).string(),
+        "--size", std::to_string(kWidth) + "x" + std::to_string(kHeight),
+        "--aov",  (*dir_ / name).string()};
+    args.insert(args.end(), extra.begin(), extra.end());
+    const RunResult r = runLinea(args, dir_->path());
+    EXPECT_EQ(r.status, 0) << describe(r);
+    if (r.status != 0) return std::nullopt;
+    try {
+      return readAovs(*dir_ / name);
+    } catch (const linea::ImageError& e) {
+      ADD_FAILURE() << e.what();
+      return std::nullopt;
+    }
+  }
+
+  static std::vector<bool> coveredMask(const Aovs& a) {
+    std::vector<bool> m(std::size_t(a.normal.width) * a.normal.height);
+    for (std::size_t i = 0; i < m.size(); ++i) m[i] = glm::length(rgbAt(a.normal, int(i))) > 0.5;
+    return m;
+  }
+
+  static TempDir* dir_;
+  static TestScene* scene_;
+  static std::string scenePath_;
+  static std::string* renderError_;
+  static Aovs* analytic_;
+  static Aovs* reference_;
+  static bool anyFailed_;
+};
+
+TempDir* RenderCli::dir_ = nullptr;
+TestScene* RenderCli::scene_ = nullptr;
+std::string RenderCli::scenePath_;
+std::string* RenderCli::renderError_ = nullptr;
+Aovs* RenderCli::analytic_ = nullptr;
+Aovs* RenderCli::reference_ = nullptr;
+bool RenderCli::anyFailed_ = false;
+
+// 1. The key acceptance check: analytic GPU shading against the CPU's quadrature.
+TEST_F(RenderCli, AnalyticMatchesReferenceWithin1Over256OfPeak) {
+  ASSERT_EQ(renderOnce(), "");
+  const Aovs& a = *analytic_;
+  const Aovs& r = *reference_;
+  for (const linea::ImageF* img : {&a.diffuse, &a.specular, &r.diffuse, &r.specular}) {
+    ASSERT_EQ(img->width, kWidth);
+    ASSERT_EQ(img->height, kHeight);
+    ASSERT_GE(img->channels, 3);
+  }
+  // Both runs shade the same G-buffer.
+  EXPECT_EQ(linea::compareImages(a.position, r.position).maxAbs, 0.0);
+  EXPECT_EQ(linea::compareImages(a.normal, r.normal).maxAbs, 0.0);
+
+  const std::vector<bool> covered = coveredMask(r);
+  const auto coveredCount = std::count(covered.begin(), covered.end(), true);
+  const std::pair<const char*, std::pair<const linea::ImageF*, const linea::ImageF*>> channels[] = {
+      {"diffuse", {&a.diffuse, &r.diffuse}}, {"specular", {&a.specular, &r.specular}}};
+  for (const auto& [name, images] : channels) {
+    const double peak = peakOf(*images.second);
+    ASSERT_GT(peak, 0.0) << name << ": the reference is black";
+    // The image must have substance: a good part of the covered pixels above 5% of the peak.
+    int lit = 0;
+    for (int i = 0; i < kWidth * kHeight; ++i) lit += max3(rgbAt(*images.second, i)) > 0.05 * peak;
+    EXPECT_GT(lit, std::string(name) == "diffuse" ? coveredCount / 2 : 300) << name;
+    const ErrorStats e = errorIn256ths(*images.first, *images.second, peak, covered);
+    std::printf(
+        "[ accuracy ] %-8s peak %.5g, error max %.4f/256 at (%d, %d), mean %.5f/256 "
+        "(lit pixels: %d of %lld covered)\n",
+        name, peak, e.max256, e.worstX, e.worstY, e.mean256, lit,
+        static_cast<long long>(coveredCount));
+    EXPECT_LE(e.max256, 1.0) << name << ": analytic vs --reference, worst pixel (" << e.worstX
+                             << ", " << e.worstY << ")";
+    if (e.max256 > 1.0)
+      writeDiagnostics(dir_->path(), name, *images.first, *images.second, peak / 256.0);
+  }
+
+  // Every shininess of the scene has a highlight in view, so each one's Chebyshev fit is
+  // exercised: per material, the specular peak on its pixels and the worst error there.
+  const char* materialNames[3] = {"floor n=32", "octahedron n=64", "box n=200"};
+  const double specPeak = peakOf(r.specular);
+  double matPeak[3] = {0, 0, 0}, matError[3] = {0, 0, 0};
+  int matPixels[3] = {0, 0, 0};
+  for (int y = 0; y < kHeight; ++y)
+    for (int x = 0; x < kWidth; ++x) {
+      Hit h;
+      if (classify(*scene_, x, y, &h) != Coverage::kInterior) continue;
+      const int i = y * kWidth + x, m = h.material;
+      ASSERT_TRUE(m >= 0 && m < 3);
+      ++matPixels[m];
+      matPeak[m] = std::max(matPeak[m], max3(rgbAt(r.specular, i)));
+      matError[m] =
+          std::max(matError[m], max3(glm::abs(rgbAt(a.specular, i) - rgbAt(r.specular, i))));
+    }
+  for (int m = 0; m < 3; ++m) {
+    std::printf(
+        "[ accuracy ] %-16s %5d pixels, specular peak %.3f of the image's, error max "
+        "%.4f/256 of the image's peak\n",
+        materialNames[m], matPixels[m], matPeak[m] / specPeak, matError[m] * 256.0 / specPeak);
+    EXPECT_GT(matPeak[m], 0.3 * specPeak) << materialNames[m] << " has no highlight in view";
+  }
+}
+
+// 1a. The same check against the test's own shading, which knows the scene only from what it
+// wrote into the file: catches what both of linea's paths would share, such as a light placed,
+// turned or coloured wrongly by the loader, kd/ks applied wrongly, or the wrong eye. Judged on
+// every 4th pixel that lies inside one face and sees both tubes unoccluded.
+TEST_F(RenderCli, AnalyticMatchesIndependentShading) {
+  ASSERT_EQ(renderOnce(), "");
+  const double diffusePeak = peakOf(reference_->diffuse);
+  const double specularPeak = peakOf(reference_->specular);
+  int judged = 0, shadowed = 0, bad = 0;
+  double worstD = 0.0, worstS = 0.0;
+  for (int y = 1; y < kHeight; y += 4)
+    for (int x = 1; x < kWidth; x += 4) {
+      Hit h;
+      if (classify(*scene_, x, y, &h) != Coverage::kInterior) continue;
+      bool blocked = false;
+      for (const LightDef& l : scene_->lights)
+        for (int k = 0; k < 32 && !blocked; ++k)
+          blocked = occluded(scene_->triangles, h.point, glm::mix(l.a, l.b, (k + 0.5) / 32));
+      if (blocked) {
+        ++shadowed;
+        continue;
+      }
+      ++judged;
+      const MaterialDef& m = scene_->materials[std::size_t(h.material)];
+      const Shade mine = shadeByMidpoints(*scene_, h.point, h.normal, m, 2048);
+      const int i = y * kWidth + x;
+      const double ed = max3(glm::abs(rgbAt(analytic_->diffuse, i) - mine.diffuse));
+      const double es = max3(glm::abs(rgbAt(analytic_->specular, i) - mine.specular));
+      worstD = std::max(worstD, ed * 256.0 / diffusePeak);
+      worstS = std::max(worstS, es * 256.0 / specularPeak);
+      if ((ed * 256.0 > diffusePeak || es * 256.0 > specularPeak) && bad++ < 5)
+        ADD_FAILURE() << "pixel (" << x << ", " << y << "), material " << h.material
+                      << ": diffuse off by " << ed * 256.0 / diffusePeak << "/256, specular by "
+                      << es * 256.0 / specularPeak << "/256";
+    }
+  std::printf(
+      "[ accuracy ] against the test's own midpoint shading: %d pixels judged (%d with "
+      "a tube partly hidden skipped); worst diffuse %.4f/256, specular %.4f/256\n",
+      judged, shadowed, worstD, worstS);
+  EXPECT_EQ(bad, 0);
+  EXPECT_GT(judged, 1500);
+}
+
+// 1b. No NaN or Inf in any AOV, in either run; beauty = diffuse + specular.
+TEST_F(RenderCli, AovsAreFiniteAndConsistent) {
+  ASSERT_EQ(renderOnce(), "");
+  for (const Aovs* run : {analytic_, reference_}) {
+    const linea::ImageF* images[] = {&run->beauty, &run->diffuse, &run->specular, &run->position,
+                                     &run->normal};
+    for (int k = 0; k < 5; ++k) {
+      EXPECT_EQ(images[k]->width, kWidth) << kAovs[k];
+      EXPECT_EQ(images[k]->height, kHeight) << kAovs[k];
+      EXPECT_EQ(countNonFinite(*images[k]), 0u)
+          << kAovs[k] << ".exr of the " << (run == analytic_ ? "analytic" : "reference") << " run";
+    }
+    // Nothing in the scene emits: beauty is the sum of the two lit terms.
+    const double peak = peakOf(run->beauty);
+    int inconsistent = 0;
+    for (int i = 0; i < kWidth * kHeight; ++i)
+      inconsistent +=
+          max3(glm::abs(rgbAt(run->beauty, i) - rgbAt(run->diffuse, i) - rgbAt(run->specular, i))) >
+          1e-6 * peak;
+    EXPECT_EQ(inconsistent, 0) << "pixels where beauty != diffuse + specular";
+  }
+}
+
+// 1c. The G-buffer AOVs against a ray cast through the same scene and camera: on pixels that
+// lie inside one face, position is the hit point and normal the face's unit normal; on
+// background pixels normal is 0 (and nothing is shaded).
+TEST_F(RenderCli, PositionAndNormalMatchRayCast) {
+  ASSERT_EQ(renderOnce(), "");
+  const Aovs& a = *analytic_;
+  int interior = 0, background = 0, edge = 0;
+  int badPosition = 0, badNormal = 0, badBackground = 0;
+  double worstPosition = 0.0, worstNormal = 0.0;
+  for (int y = 0; y < kHeight; ++y) {
+    for (int x = 0; x < kWidth; ++x) {
+      const int i = y * kWidth + x;
+      Hit h;
+      const Coverage c = classify(*scene_, x, y, &h);
+      const glm::dvec3 p = rgbAt(a.position, i), n = rgbAt(a.normal, i);
+      if (c == Coverage::kEdge) {
+        ++edge;
+        continue;
+      }
+      if (c == Coverage::kBackground) {
+        ++background;
+        const bool ok = n == glm::dvec3(0.0) && rgbAt(a.diffuse, i) == glm::dvec3(0.0) &&
+                        rgbAt(a.specular, i) == glm::dvec3(0.0);
+        if (!ok && badBackground++ < 5)
+          ADD_FAILURE() << "background pixel (" << x << ", " << y << "): normal " << n.x << " "
+                        << n.y << " " << n.z;
+        continue;
+      }
+      ++interior;
+      const double dp = glm::length(p - h.point);
+      const double dn = glm::length(n - h.normal);
+      worstPosition = std::max(worstPosition, dp);
+      worstNormal = std::max(worstNormal, dn);
+      if (dp > 2e-3 && badPosition++ < 5)
+        ADD_FAILURE() << "pixel (" << x << ", " << y << "): position " << p.x << " " << p.y << " "
+                      << p.z << ", ray cast " << h.point.x << " " << h.point.y << " " << h.point.z;
+      if ((dn > 1e-3 || std::abs(glm::length(n) - 1.0) > 1e-4) && badNormal++ < 5)
+        ADD_FAILURE() << "pixel (" << x << ", " << y << "): normal " << n.x << " " << n.y << " "
+                      << n.z << " (length " << glm::length(n) << "), face normal " << h.normal.x
+                      << " " << h.normal.y << " " << h.normal.z;
+    }
+  }
+  std::printf(
+      "[ g-buffer ] %d interior, %d background, %d edge pixels; worst |position - ray "
+      "cast| %.3g, worst |normal - face normal| %.3g\n",
+      interior, background, edge, worstPosition, worstNormal);
+  EXPECT_EQ(badPosition, 0);
+  EXPECT_EQ(badNormal, 0);
+  EXPECT_EQ(badBackground, 0);
+  // The view must show both: most of the image is geometry, and some of it is background.
+  EXPECT_GT(interior, kWidth * kHeight / 2);
+  EXPECT_GT(background, kWidth * kHeight / 50);
+}
+
+// 2. The specular error against --reference falls as the Chebyshev degree rises.
+TEST_F(RenderCli, SpecularErrorFallsWithChebyshevDegree) {
+  ASSERT_EQ(renderOnce(), "");
+  const double peak = peakOf(reference_->specular);
+  const std::vector<bool> covered = coveredMask(*reference_);
+  std::vector<double> errors;
+  const int degrees[] = {2, 4, 6, 10};
+  for (int d : degrees) {
+    const auto aovs =
+        renderVariant("cheb" + std::to_string(d), {"--cheb-degree", std::to_string(d)});
+    ASSERT_TRUE(aovs);
+    const ErrorStats e = errorIn256ths(aovs->specular, reference_->specular, peak, covered);
+    std::printf("[ chebyshev] degree %2d: specular error max %.4f/256, mean %.5f/256\n", d,
+                e.max256, e.mean256);
+    errors.push_back(e.max256);
+  }
+  EXPECT_GT(errors[0], errors[1]) << "degree 2 vs 4";
+  EXPECT_GT(errors[1], errors[2]) << "degree 4 vs 6";
+  EXPECT_GT(errors[2], errors[3]) << "degree 6 vs 10";
+  EXPECT_GT(errors[0], 10.0 * errors[2]) << "degree 2 vs 6";
+  EXPECT_LE(errors[2], 1.0) << "the default degree 6 must be within 1/256";
+  EXPECT_LE(errors[3], 1.0) << "degree 10";
+  // Degree 2 is far from good enough (DESIGN.md section 7: 15/256 on the integrand).
+  EXPECT_GT(errors[0], 1.0);
+}
+
+// 3. --method points:N converges to the analytic image.
+TEST_F(RenderCli, PointLightsConvergeToAnalytic) {
+  ASSERT_EQ(renderOnce(), "");
+  const double peak = peakOf(analytic_->diffuse);
+  const double specPeak = peakOf(analytic_->specular);
+  const std::vector<bool> covered = coveredMask(*analytic_);
+  std::vector<double> errors;
+  const int counts[] = {2, 8, 32, 128};
+  for (int n : counts) {
+    const auto aovs =
+        renderVariant("points" + std::to_string(n), {"--method", "points:" + std::to_string(n)});
+    ASSERT_TRUE(aovs);
+    const ErrorStats e = errorIn256ths(aovs->diffuse, analytic_->diffuse, peak, covered);
+    const ErrorStats s = errorIn256ths(aovs->specular, analytic_->specular, specPeak, covered);
+    std::printf(
+        "[ points   ] N = %3d: diffuse error max %.4f/256, mean %.5f/256; specular max "
+        "%.3f/256, mean %.4f/256\n",
+        n, e.max256, e.mean256, s.max256, s.mean256);
+    errors.push_back(e.max256);
+    EXPECT_EQ(countNonFinite(aovs->diffuse) + countNonFinite(aovs->specular), 0u);
+  }
+  // The midpoint rule is of second order: 4x the points, about 16x less error.
+  for (std::size_t k = 1; k < errors.size(); ++k)
+    EXPECT_LT(6.0 * errors[k], errors[k - 1]) << "N = " << counts[k] << " vs " << counts[k - 1];
+  EXPECT_GT(errors[0], 2.0) << "two points per tube should be visibly wrong";
+  EXPECT_LE(errors[3], 0.02) << "N = 128";
+}
+
+// ---------------------------------------------------------------------------------------------
+// 4. Bad input: exit status, one error line naming the culprit, no output written.
+
+struct BadCase {
+  std::string label;
+  std::vector<std::string> args;  // after "render"; "@out" and "@aov" are replaced
+  std::vector<std::string> mustName;
+  int status = 2;
+};
+
+TEST_F(RenderCli, BadInputFailsCleanly) {
+  TempDir tmp;
+  const std::string good = scenePath_;
+  const std::string valid = scene_->gltf;
+  writeText(tmp / "empty.gltf", "");
+  writeText(tmp / "truncated.gltf", valid.substr(0, valid.size() / 2));
+  {
+    std::string glb = "glTF";
+    const std::uint32_t words[2] = {2, 999999};
+    glb.append(reinterpret_cast<const char*>(words), 8);
+    glb += std::string(40, ' ');
+    writeText(tmp / "badlength.glb", glb);
+    writeText(tmp / "badmagic.glb", "glTx" + glb.substr(4));
+  }
+  const std::string hotelGlb = kShared + "/models-real/hotel-room/original/scene.glb";
+  ASSERT_TRUE(fs::exists(hotelGlb)) << hotelGlb;
+  const auto p = [&](const char* name) { return (tmp / name).string(); };
+
+  const std::vector<BadCase> cases = {
+      {"missing scene", {p("nope.gltf")}, {p("nope.gltf")}},
+      {"empty file", {p("empty.gltf")}, {p("empty.gltf"), "empty"}},
+      {"truncated JSON", {p("truncated.gltf")}, {p("truncated.gltf"), "JSON"}},
+      {"glb with bad length", {p("badlength.glb")}, {p("badlength.glb")}},
+      {"glb with bad magic", {p("badmagic.glb")}, {p("badmagic.glb")}},
+      {"scene is a folder", {tmp.path().string()}, {tmp.path().string()}},
+      {"unsupported required extension", {hotelGlb}, {hotelGlb, "EXT_meshopt_compression"}},
+      {"unknown option", {good, "--frobnicate"}, {"--frobnicate"}},
+      {"size 0x0", {good, "--size", "0x0"}, {"--size"}},
+      {"size 100000x100000", {good, "--size", "100000x100000"}, {"--size"}},
+      {"size 5000x5000 (too many pixels)", {good, "--size", "5000x5000"}, {"--size"}},
+      {"size abc", {good, "--size", "abc"}, {"--size"}},
+      {"size without value", {good, "--size"}, {"--size"}},
+      {"method points:0", {good, "--method", "points:0"}, {"--method"}},
+      {"method foo", {good, "--method", "foo"}, {"--method"}},
+      {"cheb-degree 0", {good, "--cheb-degree", "0"}, {"--cheb-degree"}},
+      {"camera 5 of 1", {good, "--camera", "5"}, {good, "--camera"}},
+      {"add-light malformed", {good, "--add-light", "1,2:3"}, {"--add-light"}},
+      {"exposure negative", {good, "--exposure", "-1"}, {"--exposure"}},
+      {"two scenes", {good, good}, {good}},
+      {"no scene argument", {}, {"scene"}},
+  };
+  int k = 0;
+  for (const BadCase& c : cases) {
+    SCOPED_TRACE(c.label);
+    const fs::path work = tmp / ("case" + std::to_string(k++));
+    fs::create_directory(work);
+    const fs::path out = work / "out.png";
+    const fs::path aov = work / "aov";
+    // The case's own arguments last: options are checked as they come, and a missing value
+    // must be the last word.
+    std::vector<std::string> args = {"render",     "-o",     out.string(), "--aov",
+                                     aov.string(), "--size", "64x48"};
+    args.insert(args.end(), c.args.begin(), c.args.end());
+    const RunResult r = runLinea(args, tmp.path(), work);
+    EXPECT_EQ(r.status, c.status) << describe(r);
+    const auto errLines = lines(r.err);
+    ASSERT_EQ(errLines.size(), 1u) << describe(r);
+    EXPECT_EQ(errLines[0].rfind("linea: error: ", 0), 0u) << errLines[0];
+    EXPECT_EQ(r.err.back(), '\n');
+    for (const std::string& name : c.mustName)
+      EXPECT_NE(errLines[0].find(name), std::string::npos)
+          << "the message should name '" << name << "': " << errLines[0];
+    EXPECT_TRUE(r.out.empty()) << describe(r);
+    EXPECT_FALSE(fs::exists(out));
+    // Nothing at all is left in the run's folder: no output, no temporary, no EXR.
+    EXPECT_EQ(filesIn(work), std::vector<std::string>{}) << describe(r);
+  }
+
+  // -o with another extension: refused before anything is rendered.
+  {
+    const fs::path work = tmp / "jpg";
+    fs::create_directory(work);
+    const RunResult r = runLinea({"render", good, "-o", (work / "out.jpg").string(), "--aov",
+                                  (work / "aov").string(), "--size", "64x48"},
+                                 tmp.path(), work);
+    EXPECT_EQ(r.status, 2) << describe(r);
+    const auto errLines = lines(r.err);
+    ASSERT_EQ(errLines.size(), 1u) << describe(r);
+    EXPECT_EQ(errLines[0].rfind("linea: error: ", 0), 0u) << errLines[0];
+    EXPECT_NE(errLines[0].find("out.jpg"), std::string::npos) << errLines[0];
+    EXPECT_EQ(filesIn(work), std::vector<std::string>{});
+  }
+
+  // Unknown command.
+  {
+    const RunResult r = runLinea({"frobnicate", good}, tmp.path(), tmp.path());
+    EXPECT_EQ(r.status, 2) << describe(r);
+    const auto errLines = lines(r.err);
+    ASSERT_EQ(errLines.size(), 1u) << describe(r);
+    EXPECT_EQ(errLines[0].rfind("linea: error: ", 0), 0u) << errLines[0];
+    EXPECT_NE(errLines[0].find("frobnicate"), std::string::npos) << errLines[0];
+  }
+
+  // No command at all: usage on stderr, status 2.
+  {
+    const RunResult r = runLinea({}, tmp.path(), tmp.path());
+    EXPECT_EQ(r.status, 2) << describe(r);
+    EXPECT_NE(r.err.find("usage: linea"), std::string::npos) << describe(r);
+    EXPECT_TRUE(r.out.empty());
+  }
+}
+
+TEST_F(RenderCli, HelpPrintsUsageOnStdout) {
+  TempDir tmp;
+  const std::vector<std::vector<std::string>> helps = {
+      {"--help"}, {"-h"}, {"render", "--help"}, {"render", "-h"}, {"render", scenePath_, "--help"}};
+  for (const auto& args : helps) {
+    const RunResult r = runLinea(args, tmp.path(), tmp.path());
+    EXPECT_EQ(r.status, 0) << describe(r);
+    EXPECT_TRUE(r.err.empty()) << describe(r);
+    EXPECT_EQ(r.out.rfind("usage: linea", 0), 0u) << describe(r);
+    if (args[0] == "render") {
+      for (const char* option : {"--size", "--aov", "--method", "--cheb-degree", "--reference",
+                                 "--json", "--add-light", "--camera", "--exposure"})
+        EXPECT_NE(r.out.find(option), std::string::npos) << option << "\n" << describe(r);
+    } else {
+      EXPECT_NE(r.out.find("render"), std::string::npos) << describe(r);
+    }
+  }
+  EXPECT_EQ(filesIn(tmp.path()), std::vector<std::string>{});
+}
+
+// ---------------------------------------------------------------------------------------------
+// 5. The success path.
+
+TEST_F(RenderCli, DefaultOutputNameIsSceneStemInCurrentFolder) {
+  TempDir tmp;
+  fs::create_directory(tmp / "scenes");
+  fs::create_directory(tmp / "cwd");
+  const fs::path scene = tmp / "scenes" / "my.room.gltf";
+  fs::copy_file(scenePath_, scene);
+  const RunResult r =
+      runLinea({"render", scene.string(), "--size", "160x120"}, tmp.path(), tmp / "cwd");
+  ASSERT_EQ(r.status, 0) << describe(r);
+  EXPECT_EQ(filesIn(tmp / "cwd"), std::vector<std::string>{"my.room.png"});
+  EXPECT_EQ(filesIn(tmp / "scenes"), std::vector<std::string>{"my.room.gltf"});
+  const linea::ImageF png = linea::readImageF((tmp / "cwd" / "my.room.png").string());
+  EXPECT_EQ(png.width, 160);
+  EXPECT_EQ(png.height, 120);
+  EXPECT_GT(peakOf(png), 0.5) << "the image is (nearly) black";
+
+  // A relative scene path, and -o into a sub-folder given relative to the current folder.
+  const RunResult r2 =
+      runLinea({"render", "../scenes/my.room.gltf", "--size", "100x60", "-o", "sub.png"},
+               tmp.path(), tmp / "cwd");
+  ASSERT_EQ(r2.status, 0) << describe(r2);
+  const linea::ImageF png2 = linea::readImageF((tmp / "cwd" / "sub.png").string());
+  EXPECT_EQ(png2.width, 100);
+  EXPECT_EQ(png2.height, 60);
+}
+
+TEST_F(RenderCli, JsonReportAndAddLight) {
+  TempDir tmp;
+  auto render = [&](const std::string& name, const std::vector<std::string>& extra) {
+    std::vector<std::string> args = {
+        "render", scenePath_, "-o",    (tmp / (name + ".png")).string(),
+        "--size", "160x120",  "--aov", (tmp / name).string(),
+        "--json"};
+    args.insert(args.end(), extra.begin(), extra.end());
+    return runLinea(args, tmp.path(), tmp.path());
+  };
+  const RunResult plain = render("plain", {});
+  ASSERT_EQ(plain.status, 0) << describe(plain);
+  json j;
+  ASSERT_NO_THROW(j = json::parse(plain.out)) << "stdout is not one JSON object:\n" << plain.out;
+  ASSERT_TRUE(j.is_object()) << plain.out;
+  for (const char* key : {"triangles", "spheres", "linear_lights", "point_lights", "materials"}) {
+    ASSERT_TRUE(j["scene"].contains(key)) << key << "\n" << plain.out;
+    EXPECT_TRUE(j["scene"][key].is_number_integer()) << key;
+  }
+  for (const char* key : {"gbuffer", "lighting", "light_buffer_build", "total"}) {
+    ASSERT_TRUE(j["times_ms"].contains(key)) << key << "\n" << plain.out;
+    ASSERT_TRUE(j["times_ms"][key].is_number()) << key;
+    EXPECT_GE(j["times_ms"][key].get<double>(), 0.0) << key;
+  }
+  EXPECT_GT(j["times_ms"]["total"].get<double>(), 0.0);
+  ASSERT_TRUE(j.contains("renderer") && j["renderer"].is_string()) << plain.out;
+  EXPECT_FALSE(j["renderer"].get<std::string>().empty());
+  EXPECT_EQ(j["scene"]["triangles"], scene_->triangleCount);
+  EXPECT_EQ(j["scene"]["spheres"], 0);
+  EXPECT_EQ(j["scene"]["linear_lights"], 2);
+  EXPECT_EQ(j["scene"]["point_lights"], 0);
+  EXPECT_EQ(j["scene"]["materials"], 3);
+
+  // Two more tubes, given with negative coordinates: counted, and every pixel at least as
+  // bright (linear beauty, before exposure), the image as a whole clearly brighter.
+  const RunResult more =
+      render("more", {"--add-light", "-2,2.5,2:2,2.5,2:3", "--add-light", "-3,2,-3:-3,3,3:1.5"});
+  ASSERT_EQ(more.status, 0) << describe(more);
+  json j2;
+  ASSERT_NO_THROW(j2 = json::parse(more.out)) << more.out;
+  EXPECT_EQ(j2["scene"]["linear_lights"], 4);
+  const linea::ImageF before = linea::readImageF((tmp / "plain" / "beauty.exr").string());
+  const linea::ImageF after = linea::readImageF((tmp / "more" / "beauty.exr").string());
+  ASSERT_EQ(before.pixels.size(), after.pixels.size());
+  const double peak = peakOf(before);
+  int darker = 0;
+  for (std::size_t i = 0; i < before.pixels.size(); ++i)
+    darker += after.pixels[i] < before.pixels[i] - 1e-5 * peak;
+  EXPECT_EQ(darker, 0) << "pixels that got darker when lights were added";
+  std::printf("[ add-light] mean linear beauty %.4g -> %.4g\n", meanRgb(before), meanRgb(after));
+  EXPECT_GT(meanRgb(after), 1.3 * meanRgb(before));
+}
+
+TEST_F(RenderCli, SceneWithoutLightsGetsDefaultLightAndNote) {
+  TempDir tmp;
+  const std::string box = kShared + "/gltf-samples/Box.gltf";
+  const RunResult r = runLinea({"render", box, "-o", (tmp / "box.png").string(), "--size",
+                                "160x120", "--aov", (tmp / "aov").string(), "--json"},
+                               tmp.path(), tmp.path());
+  ASSERT_EQ(r.status, 0) << describe(r);
+  int lightNotes = 0;
+  for (const std::string& line : lines(r.err))
+    if (line.rfind("linea: note: ", 0) == 0 && line.find("light") != std::string::npos)
+      ++lightNotes;
+  EXPECT_EQ(lightNotes, 1) << r.err;
+  EXPECT_EQ(r.err.find("linea: error"), std::string::npos) << r.err;
+  const json j = json::parse(r.out);
+  EXPECT_EQ(j["scene"]["linear_lights"], 1);
+  const linea::ImageF png = linea::readImageF((tmp / "box.png").string());
+  EXPECT_EQ(png.width, 160);
+  EXPECT_EQ(png.height, 120);
+  // Box.gltf's material is metallic (glTF's default metallicFactor is 1): kd = 0, all
+  // specular. The default tube lies above the top face, so only that face is lit (the sides
+  // face away from it).
+  int bright = 0;
+  for (int i = 0; i < png.width * png.height; ++i) bright += max3(rgbAt(png, i)) > 0.1;
+  EXPECT_GT(bright, png.width * png.height / 50) << "the box is (nearly) black";
+  const Aovs aovs = readAovs(tmp / "aov");
+  EXPECT_GT(peakOf(aovs.beauty), 0.0);
+  EXPECT_GT(peakOf(aovs.specular), 0.0);
+  for (const linea::ImageF* img :
+       {&aovs.beauty, &aovs.diffuse, &aovs.specular, &aovs.position, &aovs.normal})
+    EXPECT_EQ(countNonFinite(*img), 0u);
+}
+
+// The real scenes: render at a small size, status 0, no NaN, not black.
+void renderRealScene(const std::string& scene, const std::vector<std::string>& extra) {
+  SCOPED_TRACE(scene);
+  ASSERT_TRUE(fs::exists(scene)) << scene;
+  TempDir tmp;
+  std::vector<std::string> args = {"render", scene,     "-o",    (tmp / "out.png").string(),
+                                   "--size", "160x120", "--aov", (tmp / "aov").string(),
+                                   "--json"};
+  args.insert(args.end(), extra.begin(), extra.end());
+  const RunResult r = runLinea(args, tmp.path(), tmp.path());
+  ASSERT_EQ(r.status, 0) << describe(r);
+  EXPECT_EQ(r.err.find("linea: error"), std::string::npos) << r.err;
+  json j;
+  ASSERT_NO_THROW(j = json::parse(r.out)) << r.out;
+  std::printf("[ real     ] %s: %lld triangles, %lld linear lights, %.1f ms total\n",
+              fs::path(scene).filename().c_str(),
+              static_cast<long long>(j["scene"]["triangles"].get<std::int64_t>()),
+              static_cast<long long>(j["scene"]["linear_lights"].get<std::int64_t>()),
+              j["times_ms"]["total"].get<double>());
+  const linea::ImageF png = linea::readImageF((tmp / "out.png").string());
+  EXPECT_EQ(png.width, 160);
+  EXPECT_EQ(png.height, 120);
+  int bright = 0;
+  for (int i = 0; i < png.width * png.height; ++i) bright += max3(rgbAt(png, i)) > 0.1;
+  EXPECT_GT(bright, png.width * png.height / 50) << "the image is (nearly) black";
+  const Aovs aovs = readAovs(tmp / "aov");
+  const linea::ImageF* images[] = {&aovs.beauty, &aovs.diffuse, &aovs.specular, &aovs.position,
+                                   &aovs.normal};
+  for (int k = 0; k < 5; ++k) EXPECT_EQ(countNonFinite(*images[k]), 0u) << kAovs[k];
+  // Shading normals are unit length wherever something was drawn.
+  int badNormals = 0;
+  for (int i = 0; i < aovs.normal.width * aovs.normal.height; ++i) {
+    const double len = glm::length(rgbAt(aovs.normal, i));
+    badNormals += len != 0.0 && std::abs(len - 1.0) > 1e-3;
+  }
+  EXPECT_EQ(badNormals, 0);
+}
+
+TEST_F(RenderCli, RealSceneCornellBox) {
+  renderRealScene(kShared + "/models-real/cornell-box-nvpro/cornellBox.gltf", {});
+}
+
+TEST_F(RenderCli, RealSceneHotelRoomWithAddedTube) {
+  // Millimetres; the room spans x 6791..13274, z -11129..-1134: a tube across its middle.
+  renderRealScene(kShared + "/models-real/hotel-room/hotel-room.gltf",
+                  {"--add-light", "7500,2000,-6130:12500,2000,-6130:1000"});
+}
+
+}  // namespace
