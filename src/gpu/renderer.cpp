@@ -134,6 +134,7 @@ float autoExposure(const std::vector<glm::vec4>& beauty, const std::vector<glm::
 struct Renderer::Impl {
   const Scene& scene;
   RenderSettings settings;
+  Bounds bounds;  // of the static geometry, for the far plane
   LightSet lights;
   std::vector<float> shininessOfSlot;
   std::vector<int> slotOfMaterial;
@@ -153,6 +154,7 @@ struct Renderer::Impl {
   Impl(const Scene& s, const RenderSettings& rs) : scene(s), settings(rs) {
     if (settings.width <= 0 || settings.height <= 0) throw GpuError("image size must be positive");
     lights = lightsForMethod(scene, settings.pointsPerLight);
+    bounds = scene.bounds();
     buildChebTable();
     uploadGeometry();
     uploadTextures();
@@ -318,7 +320,7 @@ struct Renderer::Impl {
 
   void gbufferPass() {
     const float aspect = float(settings.width) / float(settings.height);
-    const glm::mat4 clip = clipFromWorld(camera(), scene.bounds(), aspect);
+    const glm::mat4 clip = clipFromWorld(camera(), bounds, aspect);
     const GLuint prog = gbufferProgram.get();
     gl::BindFramebuffer(GL_FRAMEBUFFER, gbufferFb.get());
     gl::Viewport(0, 0, settings.width, settings.height);
@@ -438,9 +440,10 @@ struct Renderer::Impl {
     const auto tr = Clock::now();
     f.position = readFloat(gbufferFb, 0, f.width, f.height);
     f.normal = readFloat(gbufferFb, 1, f.width, f.height);
-    f.kd = readFloat(gbufferFb, 2, f.width, f.height);
-    f.ks = readFloat(gbufferFb, 3, f.width, f.height);
     if (settings.reference) {
+      // Only the CPU shading needs the materials back.
+      f.kd = readFloat(gbufferFb, 2, f.width, f.height);
+      f.ks = readFloat(gbufferFb, 3, f.width, f.height);
       shadeOnCpu(f);
     } else {
       f.diffuse = readFloat(lightingFb, 0, f.width, f.height);

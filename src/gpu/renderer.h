@@ -40,7 +40,8 @@ struct FrameTimes {
 struct Frame {
   int width = 0;
   int height = 0;
-  std::vector<glm::vec4> beauty, diffuse, specular, position, normal, kd, ks;
+  std::vector<glm::vec4> beauty, diffuse, specular, position, normal;
+  std::vector<glm::vec4> kd, ks;  // read back for --reference only
   std::vector<std::uint8_t> rgba8;
   float exposure = 1.0f;
   FrameTimes times;

@@ -55,6 +55,23 @@ std::string readableLog(const std::string& log, const std::vector<std::string>& 
   return out;
 }
 
+// Shaders and programs report status and logs through parallel entry points.
+template <typename GetIv>
+bool objectStatus(GLuint object, GLenum status, GetIv getIv) {
+  GLint ok = 0;
+  getIv(object, status, &ok);
+  return ok != 0;
+}
+
+template <typename GetIv, typename GetLog>
+std::string infoLog(GLuint object, GetIv getIv, GetLog getLog) {
+  GLint len = 0;
+  getIv(object, GL_INFO_LOG_LENGTH, &len);
+  std::string log(static_cast<std::size_t>(std::max(len, 1)), '\0');
+  getLog(object, len, nullptr, log.data());
+  return log;
+}
+
 }  // namespace
 
 std::string expandShaderSource(const std::string& file,
@@ -85,29 +102,17 @@ Program buildProgram(const std::vector<ShaderStage>& stages,
     const char* text = src.c_str();
     gl::ShaderSource(sh.get(), 1, &text, nullptr);
     gl::CompileShader(sh.get());
-    GLint ok = 0;
-    gl::GetShaderiv(sh.get(), GL_COMPILE_STATUS, &ok);
-    if (!ok) {
-      GLint len = 0;
-      gl::GetShaderiv(sh.get(), GL_INFO_LOG_LENGTH, &len);
-      std::string log(static_cast<std::size_t>(std::max(len, 1)), '\0');
-      gl::GetShaderInfoLog(sh.get(), len, nullptr, log.data());
-      throw GpuError("shader compilation failed:\n" + readableLog(log, files));
-    }
+    if (!objectStatus(sh.get(), GL_COMPILE_STATUS, gl::GetShaderiv))
+      throw GpuError("shader compilation failed:\n" +
+                     readableLog(infoLog(sh.get(), gl::GetShaderiv, gl::GetShaderInfoLog), files));
     gl::AttachShader(program.get(), sh.get());
     names += (names.empty() ? "" : " + ") + st.file;
     shaders.push_back(std::move(sh));
   }
   gl::LinkProgram(program.get());
-  GLint ok = 0;
-  gl::GetProgramiv(program.get(), GL_LINK_STATUS, &ok);
-  if (!ok) {
-    GLint len = 0;
-    gl::GetProgramiv(program.get(), GL_INFO_LOG_LENGTH, &len);
-    std::string log(static_cast<std::size_t>(std::max(len, 1)), '\0');
-    gl::GetProgramInfoLog(program.get(), len, nullptr, log.data());
-    throw GpuError("shader link failed (" + names + "): " + log);
-  }
+  if (!objectStatus(program.get(), GL_LINK_STATUS, gl::GetProgramiv))
+    throw GpuError("shader link failed (" + names +
+                   "): " + infoLog(program.get(), gl::GetProgramiv, gl::GetProgramInfoLog));
   return program;
 }
 
