@@ -1220,6 +1220,8 @@ class SceneBuilder {
     const json& jn = nodeJson(index);
     if (node.skin >= 0) skinned_ = true;
     if (node.mesh >= 0) addMesh(index, node, jn, world, where);
+    if (const json* e = extension(jn, "LINEA_occluder"))
+      addSphereOccluder(index, *e, jn, world, where);
     if (node.camera >= 0) addCamera(node, world, where);
     if (const json* e = extension(jn, "LINEA_lights_linear")) addLinearLight(*e, world, where);
     if (const json* e = extension(jn, "KHR_lights_punctual")) addPunctualLight(*e, world, where);
@@ -1229,13 +1231,10 @@ class SceneBuilder {
                const std::string& where) {
     if (std::size_t(node.mesh) >= m_.meshes.size())
       fail(where + ": mesh " + str(node.mesh) + " does not exist");
-    // LINEA_occluder on a node: {"castsShadows": false} makes its meshes visible but shadowless.
-    bool casts = true;
-    if (const json* occ = extension(jn, "LINEA_occluder")) {
-      const json* v = member(*occ, "castsShadows");
-      if (v && !v->is_boolean()) fail(where + ": LINEA_occluder castsShadows must be a boolean");
-      casts = v ? v->get<bool>() : true;
-    }
+    const bool casts = occluderCastsShadows(jn, where);
+    // An exact sphere stands in for the mesh's triangles as an occluder.
+    const json* occ = extension(jn, "LINEA_occluder");
+    const bool replaced = occ && member(*occ, "sphere");
     const auto& prims = m_.meshes[std::size_t(node.mesh)].primitives;
     for (std::size_t p = 0; p < prims.size(); ++p) {
       auto mesh = bakePrimitive(m_, node.mesh, int(p), index, world, stats_);
@@ -1244,9 +1243,55 @@ class SceneBuilder {
         mesh->material = defaultMaterialIndex();
         ++defaultMaterialUses_;
       }
-      mesh->castsShadows = casts;
+      mesh->castsShadows = casts && !replaced;
       scene_.meshes.push_back(std::move(*mesh));
     }
+  }
+
+  // LINEA_occluder on a node: {"castsShadows": false} makes its meshes visible but shadowless.
+  bool occluderCastsShadows(const json& jn, const std::string& where) const {
+    const json* occ = extension(jn, "LINEA_occluder");
+    if (!occ) return true;
+    if (!occ->is_object()) fail(where + ": LINEA_occluder must be an object");
+    const json* v = member(*occ, "castsShadows");
+    if (v && !v->is_boolean()) fail(where + ": LINEA_occluder castsShadows must be a boolean");
+    return v ? v->get<bool>() : true;
+  }
+
+  // LINEA_occluder {"sphere": {"center": [x, y, z], "radius": r}}, in the node's local frame.
+  // The node's transform must scale uniformly so that the sphere stays a sphere.
+  void addSphereOccluder(int index, const json& occ, const json& jn, const glm::dmat4& world,
+                         const std::string& where) {
+    const json* sph = member(occ, "sphere");
+    if (!sph) return;
+    const std::string w = where + ": LINEA_occluder sphere";
+    if (!sph->is_object()) fail(w + " must be an object");
+    const json* c = member(*sph, "center");
+    glm::dvec3 center(0.0);
+    if (c) {
+      if (!c->is_array() || c->size() != 3) fail(w + " center must be an array of 3 numbers");
+      for (int i = 0; i < 3; ++i) {
+        const json& x = (*c)[std::size_t(i)];
+        if (!x.is_number() || !std::isfinite(x.get<double>()))
+          fail(w + " center must be an array of 3 finite numbers");
+        center[i] = x.get<double>();
+      }
+    }
+    const json* r = member(*sph, "radius");
+    if (!r || !r->is_number() || !std::isfinite(r->get<double>()) || !(r->get<double>() > 0.0))
+      fail(w + " radius must be a positive finite number");
+    const double s0 = glm::length(glm::dvec3(world[0])), s1 = glm::length(glm::dvec3(world[1])),
+                 s2 = glm::length(glm::dvec3(world[2]));
+    const double smax = std::max({s0, s1, s2}), smin = std::min({s0, s1, s2});
+    if (!(smin > 0.0) || smax - smin > 1e-4 * smax)
+      fail(w + " needs a uniform scale on the node (scales " + str(s0) + ", " + str(s1) + ", " +
+           str(s2) + ")");
+    if (!occluderCastsShadows(jn, where)) return;
+    const glm::dvec3 cw(world * glm::dvec4(center, 1.0));
+    const double rw = r->get<double>() * smax;
+    if (!isFinite(cw) || !std::isfinite(rw) || !(float(rw) > 0.0f))
+      fail(w + " is not finite after the node's transform");
+    scene_.spheres.push_back({glm::vec3(cw), float(rw), index});
   }
 
   int defaultMaterialIndex() {

@@ -37,11 +37,11 @@ struct Texture {
 // glTF metallic-roughness; see README "Materials").
 struct Material {
   std::string name;
-  glm::vec3 kd{0.8f};        // diffuse reflectance (linear)
-  glm::vec3 ks{0.0f};        // specular reflectance (linear)
-  float shininess = 1.0f;    // Phong exponent n, in [0, 1e4]
-  glm::vec3 emission{0.0f};  // linear radiance added to beauty only
-  int baseColorTexture = -1; // index into Scene::textures; multiplies kd
+  glm::vec3 kd{0.8f};         // diffuse reflectance (linear)
+  glm::vec3 ks{0.0f};         // specular reflectance (linear)
+  float shininess = 1.0f;     // Phong exponent n, in [0, 1e4]
+  glm::vec3 emission{0.0f};   // linear radiance added to beauty only
+  int baseColorTexture = -1;  // index into Scene::textures; multiplies kd
   bool doubleSided = false;
 };
 
@@ -52,9 +52,18 @@ struct Mesh {
   std::vector<glm::vec3> normals;    // world space, unit length, same count as positions
   std::vector<glm::vec2> uvs;        // TEXCOORD_0, empty or same count as positions
   std::vector<std::uint32_t> indices;
-  int material = 0;                  // index into Scene::materials (always valid)
-  int node = -1;                     // glTF node it came from (-1: generated)
-  bool castsShadows = true;
+  int material = 0;          // index into Scene::materials (always valid)
+  int node = -1;             // glTF node it came from (-1: generated)
+  bool castsShadows = true;  // its triangles are occluders (false: opted out, or
+                             // replaced by an exact SphereOccluder)
+};
+
+// An exact analytic sphere occluder (LINEA_occluder "sphere" on a node, or a loader's sphere
+// primitive): it shadows as one sphere while its tessellation, if any, is what gets drawn.
+struct SphereOccluder {
+  glm::vec3 center{0.0f};
+  float radius = 1.0f;
+  int node = -1;  // glTF node it came from (-1: generated)
 };
 
 // A linear light: the segment a->b with intensity (RGB) per unit length.
@@ -79,7 +88,7 @@ struct Camera {
   float yfov = 0.8f;         // radians
   float aspectRatio = 0.0f;  // 0: take the image's
   float znear = 0.01f;
-  float zfar = 0.0f;         // 0: chosen from the scene bounds
+  float zfar = 0.0f;  // 0: chosen from the scene bounds
 };
 
 struct Bounds {
@@ -102,6 +111,7 @@ struct Scene {
   std::vector<LinearLight> linearLights;
   std::vector<PointLight> pointLights;
   std::vector<Camera> cameras;
+  std::vector<SphereOccluder> spheres;
   std::vector<std::string> notes;  // things skipped or defaulted, printed once each on stderr
 
   std::size_t triangleCount() const {
@@ -113,6 +123,10 @@ struct Scene {
     Bounds b;
     for (const Mesh& m : meshes)
       for (const glm::vec3& p : m.positions) b.extend(p);
+    for (const SphereOccluder& s : spheres) {
+      b.extend(s.center - glm::vec3(s.radius));
+      b.extend(s.center + glm::vec3(s.radius));
+    }
     return b;
   }
 };

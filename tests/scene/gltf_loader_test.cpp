@@ -939,6 +939,49 @@ TEST(GltfFeatures, OccluderExtensionAndNoScenes) {
   EXPECT_FLOAT_EQ(s.meshes[2].positions[0].z, 1.0f);
 }
 
+TEST(GltfFeatures, SphereOccluderReplacesTheMeshTriangles) {
+  TempDir dir;
+  GltfBuilder g;
+  g.doc["extensionsUsed"] = {"LINEA_occluder"};
+  // A sphere on a mesh node, scaled by 2 and moved: centre and radius follow the transform.
+  g.addRoot({{"mesh", addTriangleMesh(g)},
+             {"translation", {1, 2, 3}},
+             {"scale", {2, 2, 2}},
+             {"extensions",
+              {{"LINEA_occluder", {{"sphere", {{"center", {0, 1, 0}}, {"radius", 0.5}}}}}}}});
+  // A sphere without a mesh, and one that opts out of shadows.
+  g.addRoot({{"extensions", {{"LINEA_occluder", {{"sphere", {{"radius", 1.5}}}}}}}});
+  g.addRoot({{"extensions",
+              {{"LINEA_occluder", {{"castsShadows", false}, {"sphere", {{"radius", 1}}}}}}}});
+  const Scene s = loadGltf(g.writeGltf(dir, "spheres"));
+  ASSERT_EQ(s.meshes.size(), 1u);
+  EXPECT_FALSE(s.meshes[0].castsShadows);  // the exact sphere shadows instead
+  ASSERT_EQ(s.spheres.size(), 2u);
+  EXPECT_NEAR(s.spheres[0].center.x, 1.0f, 1e-6f);
+  EXPECT_NEAR(s.spheres[0].center.y, 4.0f, 1e-6f);
+  EXPECT_NEAR(s.spheres[0].center.z, 3.0f, 1e-6f);
+  EXPECT_NEAR(s.spheres[0].radius, 1.0f, 1e-6f);
+  EXPECT_EQ(s.spheres[0].node, 0);
+  EXPECT_NEAR(s.spheres[1].radius, 1.5f, 1e-6f);
+  EXPECT_EQ(s.spheres[1].node, 1);
+}
+
+TEST(GltfErrors, BadSphereOccluders) {
+  TempDir dir;
+  auto write = [&](const json& ext, const json& scale, const char* name) {
+    GltfBuilder g;
+    g.addMesh({{0, 0, 0}, {1, 0, 0}, {0, 1, 0}}, {}, {});
+    g.addRoot({{"mesh", 0}, {"scale", scale}, {"extensions", {{"LINEA_occluder", ext}}}});
+    return g.writeGltf(dir, name);
+  };
+  expectError(write({{"sphere", {{"radius", -1}}}}, {1, 1, 1}, "neg"), {"node 0", "radius"});
+  expectError(write({{"sphere", {{"center", {0, 1}}, {"radius", 1}}}}, {1, 1, 1}, "center"),
+              {"node 0", "center"});
+  expectError(write({{"sphere", {{"radius", 1}}}}, {1, 2, 1}, "scale"),
+              {"node 0", "uniform scale"});
+  expectError(write({{"castsShadows", 1}}, {1, 1, 1}, "flag"), {"node 0", "castsShadows"});
+}
+
 TEST(GltfFeatures, NormalizedIntegerTexcoords) {
   TempDir dir;
   GltfBuilder g;
