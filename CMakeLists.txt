@@ -59,8 +59,10 @@ add_custom_command(
 # core: the model's math, no GL. Compiles shaders/lib/*.glsl as C++ (DESIGN.md section 5).
 add_library(linea_core STATIC
   src/core/chebyshev.cpp
+  src/core/light_buffer.cpp
   src/core/reference.cpp
-  src/core/reference_shading.cpp)
+  src/core/reference_shading.cpp
+  src/core/reference_visibility.cpp)
 target_include_directories(linea_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/src
                                              ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(linea_core PUBLIC glm::glm Threads::Threads PRIVATE linea_warnings)

@@ -18,16 +18,60 @@ struct GpuLinearLight {
   vec4 a;          // xyz: end point A
   vec4 b;          // xyz: end point B
   vec4 intensity;  // rgb: intensity per unit length
+  vec4 e1;         // xyz: unit, perpendicular to B - A: angle 0 of the sectors around the axis
+  vec4 e2;         // xyz: unit, (B - A) / L x e1: angle pi/2
+  ivec4 cells;     // x: index of the light's first cell (GpuCell), y: sector count S
 };
 
 struct GpuPointLight {
   vec4 position;   // xyz
   vec4 intensity;  // rgb
+  ivec4 shadow;    // x >= 0: shadow rays use the cells of that linear light (points:N);
+                   // x < 0: the light's own single cell, at index y
+};
+
+// Occluders, one array for all lights. Kind in p0.w.
+const int LINEA_OCCLUDER_TRIANGLE = 0;
+const int LINEA_OCCLUDER_SPHERE = 1;
+struct GpuOccluder {
+  vec4 p0;  // triangle: vertex 0; sphere: centre. w: kind
+  vec4 p1;  // triangle: vertex 1; sphere: x = radius
+  vec4 p2;  // triangle: vertex 2
+};
+
+// The linear light buffer (DESIGN.md section 3): per light, S sectors x 3 regions of cells
+// (cell = first + 3 * sector + region), each a run of entries sorted by axisDistance.
+const int LINEA_REGION_BEFORE = 0;  // t < 0, before A
+const int LINEA_REGION_CENTRE = 1;  // 0 <= t <= 1
+const int LINEA_REGION_AFTER = 2;   // t > 1, after B
+struct GpuCell {
+  uint first;  // index of the first GpuCellEntry
+  uint count;
+};
+struct GpuCellEntry {
+  uint occluder;       // index into the occluder array
+  float axisDistance;  // a lower bound of the occluder's distance to the light's axis (point
+                       // lights: to the light) within the cell
 };
 
 // Bindings shared by the lighting pass and the renderer.
 const int LINEA_SSBO_LINEAR_LIGHTS = 0;
 const int LINEA_SSBO_POINT_LIGHTS = 1;
+const int LINEA_SSBO_OCCLUDERS = 2;
+const int LINEA_SSBO_CELLS = 3;
+const int LINEA_SSBO_CELL_ENTRIES = 4;
+
+// The visible part of a light's parameter range [0, 1]: at most LINEA_MAX_VISIBLE sorted,
+// disjoint intervals. When a subtraction would split an interval and the set is full, the
+// shorter piece is dropped (hidden too) and overflowed is set: the result can only be darker
+// than exact, by at most that piece.
+const int LINEA_MAX_VISIBLE = 8;
+struct VisibleSet {
+  int count;
+  bool overflowed;
+  float lo[LINEA_MAX_VISIBLE];
+  float hi[LINEA_MAX_VISIBLE];
+};
 const int LINEA_TEXTURE_UNIT_CHEB = 5;
 
 // Per shininess slot, the Chebyshev table (a 1D R32F texture) holds: shininess, thetaC,

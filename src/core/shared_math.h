@@ -19,11 +19,49 @@ using namespace glm;
 #pragma GCC diagnostic ignored "-Wunused-function"
 namespace {
 // The order matters (each file uses the ones before it), so clang-format must not sort them.
+// The C++ stand-ins for the lighting pass's storage buffers, which light_buffer.glsl reads
+// through these accessors; set them with ShadowBufferBinding (below) for the current thread.
+struct ShadowBuffers {
+  const GpuLinearLight* linearLights = nullptr;
+  const GpuOccluder* occluders = nullptr;
+  const GpuCell* cells = nullptr;
+  const GpuCellEntry* entries = nullptr;
+};
+thread_local ShadowBuffers boundShadowBuffers;
+GpuLinearLight linearLightAt(int i) {
+  return boundShadowBuffers.linearLights[i];
+}
+GpuOccluder occluderAt(int i) {
+  return boundShadowBuffers.occluders[i];
+}
+GpuCell cellAt(int i) {
+  return boundShadowBuffers.cells[i];
+}
+GpuCellEntry cellEntryAt(int i) {
+  return boundShadowBuffers.entries[i];
+}
+
 // clang-format off
 #include "shaders/lib/safe_math.glsl"
 #include "shaders/lib/chebyshev.glsl"
 #include "shaders/lib/linear_light.glsl"
+#include "shaders/lib/visibility.glsl"
+#include "shaders/lib/light_buffer.glsl"
 // clang-format on
+
+// Binds buffers for the shared traversal functions on this thread while it lives.
+class ShadowBufferBinding {
+ public:
+  explicit ShadowBufferBinding(const ShadowBuffers& b) : previous_(boundShadowBuffers) {
+    boundShadowBuffers = b;
+  }
+  ~ShadowBufferBinding() { boundShadowBuffers = previous_; }
+  ShadowBufferBinding(const ShadowBufferBinding&) = delete;
+  ShadowBufferBinding& operator=(const ShadowBufferBinding&) = delete;
+
+ private:
+  ShadowBuffers previous_;
+};
 }  // namespace
 #pragma GCC diagnostic pop
 

@@ -1,0 +1,112 @@
+// Traversal of the linear light buffer (DESIGN.md section 3; built by src/core/light_buffer.cpp)
+// and the shaded terms of a light with shadows. The includer provides the buffers as
+//   GpuLinearLight linearLightAt(int), GpuOccluder occluderAt(int), GpuCell cellAt(int),
+//   GpuCellEntry cellEntryAt(int)
+// (storage buffers in the lighting pass, arrays in the C++ build).
+// Requires visibility.glsl and what it requires.
+
+// Relative margin on a fragment's distance to the axis before the sorted lists are cut off:
+// covers the rounding of the two distances, computed on different sides in different ways.
+const float LINEA_REACH_MARGIN = 1e-4f;
+
+// The cell of X around the light's axis: sector k covers angles [-pi + 2 pi k / S,
+// -pi + 2 pi (k + 1) / S) measured from e1 towards e2; the region is where X's projection onto
+// the axis falls. Returns the sector; region and the distance to the axis are written out.
+int lightSectorOf(GpuLinearLight light, vec3 X, OUT(int) region, OUT(float) axisDistance) {
+  vec3 A = vec3(light.a);
+  vec3 ab = vec3(light.b) - A;
+  vec3 ax = X - A;
+  float t = dot(ax, ab) / dot(ab, ab);
+  region = t < 0.0f ? LINEA_REGION_BEFORE : (t > 1.0f ? LINEA_REGION_AFTER : LINEA_REGION_CENTRE);
+  float x = dot(ax, vec3(light.e1));
+  float y = dot(ax, vec3(light.e2));
+  axisDistance = length(vec2(x, y));
+  float phi = (x == 0.0f && y == 0.0f) ? 0.0f : atan(y, x);
+  int sectors = light.cells.y;
+  int sector = int(floor((phi + LINEA_PI) * (float(sectors) / (2.0f * LINEA_PI))));
+  return clamp(sector, 0, sectors - 1);
+}
+
+// Subtracts what the occluders listed in one cell hide; returns how many were tested. The list
+// is sorted by distance to the axis, and no point of the light triangle is farther from the
+// axis than its apex: the first entry beyond `reach` ends the walk.
+int subtractCell(int cell, LightPlane lp, float reach, INOUT(VisibleSet) vs) {
+  GpuCell c = cellAt(cell);
+  int tested = 0;
+  for (uint k = 0u; k < c.count; ++k) {
+    GpuCellEntry e = cellEntryAt(int(c.first + k));
+    if (e.axisDistance > reach) break;
+    ++tested;
+    vec2 h = hiddenByOccluder(lp, occluderAt(int(e.occluder)));
+    if (h.x < h.y) {
+      subtractHidden(vs, h.x, h.y);
+      if (vs.count == 0) break;
+    }
+  }
+  return tested;
+}
+
+// True when a segment from O to X crosses an occluder listed in the cell; counts the tests.
+bool cellBlocksSegment(int cell, vec3 O, vec3 X, float reach, INOUT(int) tested) {
+  GpuCell c = cellAt(cell);
+  for (uint k = 0u; k < c.count; ++k) {
+    GpuCellEntry e = cellEntryAt(int(c.first + k));
+    if (e.axisDistance > reach) break;
+    ++tested;
+    if (segmentHitsOccluder(O, X, occluderAt(int(e.occluder)))) return true;
+  }
+  return false;
+}
+
+// One linear light with shadows: x = diffuse, y = specular integral (linear_light.glsl, over
+// the visible sub-intervals), z = occluders tested, w = 1 when the visible set overflowed.
+vec4 linearLightShadowed(vec3 P, vec3 N, vec3 R, GpuLinearLight light, ChebFit fit,
+                         bool shadows) {
+  vec3 A = vec3(light.a);
+  vec3 B = vec3(light.b);
+  if (!(length(B - A) > 0.0f)) return vec4(0.0f);
+  vec3 Q = liftOffLightLine(P, N, A, B);
+  float t0;
+  float t1;
+  if (!tangentPlaneCut(Q, N, A, B, t0, t1)) return vec4(0.0f);
+  VisibleSet vs = visibleSetOf(t0, t1);
+  int tested = 0;
+  if (shadows) {
+    vec3 O = shadowOrigin(Q, N, A, B);
+    LightPlane lp;
+    if (lightPlaneOf(O, A, B, t0, t1, lp)) {
+      int region;
+      float axisDistance;
+      int sector = lightSectorOf(light, O, region, axisDistance);
+      float reach = axisDistance * (1.0f + LINEA_REACH_MARGIN);
+      int base = light.cells.x + 3 * sector;
+      tested += subtractCell(base + LINEA_REGION_CENTRE, lp, reach, vs);
+      if (region != LINEA_REGION_CENTRE && vs.count > 0)
+        tested += subtractCell(base + region, lp, reach, vs);
+    }
+  }
+  vec2 sum = vec2(0.0f);
+  for (int i = 0; i < vs.count; ++i)
+    sum += linearLightSegment(Q, N, R, A, B, vs.lo[i], vs.hi[i], fit);
+  return vec4(sum, float(tested), vs.overflowed ? 1.0f : 0.0f);
+}
+
+// Whether the point light is visible from O, and the occluders tested on the way. A light that
+// stands for part of a linear light (points:N) walks that light's cells, which list everything
+// its light triangles can meet; a scene point light walks its own cell, sorted by distance to
+// the light, up to |X - O|.
+bool pointLightVisible(vec3 O, GpuPointLight light, INOUT(int) tested) {
+  vec3 X = vec3(light.position);
+  if (light.shadow.x < 0) {
+    return !cellBlocksSegment(light.shadow.y, O, X, length(X - O) * (1.0f + LINEA_REACH_MARGIN),
+                              tested);
+  }
+  GpuLinearLight source = linearLightAt(light.shadow.x);
+  int region;
+  float axisDistance;
+  int sector = lightSectorOf(source, O, region, axisDistance);
+  float reach = axisDistance * (1.0f + LINEA_REACH_MARGIN);
+  int base = source.cells.x + 3 * sector;
+  if (cellBlocksSegment(base + LINEA_REGION_CENTRE, O, X, reach, tested)) return false;
+  return region == LINEA_REGION_CENTRE || !cellBlocksSegment(base + region, O, X, reach, tested);
+}

@@ -1,0 +1,243 @@
+#include "core/light_buffer.h"
+
+#include <algorithm>
+#include <cmath>
+#include <numbers>
+
+namespace linea {
+
+namespace {
+
+using glm::dvec2;
+using glm::dvec3;
+
+constexpr double kPi = std::numbers::pi;
+
+// An occluder's coordinates in the light's frame: t along the axis (0 at A, 1 at B), and the
+// 2D position (x along e1, y along e2) in the plane perpendicular to it.
+struct AxisPoint {
+  double t;
+  dvec2 p;
+};
+
+struct Frame {
+  dvec3 a, ab, e1, e2;
+  double length2;
+  AxisPoint of(const glm::vec3& v) const {
+    const dvec3 r = dvec3(v) - a;
+    return {glm::dot(r, ab) / length2, {glm::dot(r, e1), glm::dot(r, e2)}};
+  }
+};
+
+// The part of a convex polygon with lo <= t <= hi (Sutherland-Hodgman, two planes).
+std::vector<AxisPoint> clipToSlab(const std::vector<AxisPoint>& poly, double lo, double hi) {
+  auto clip = [](const std::vector<AxisPoint>& in, double bound, double sign) {
+    std::vector<AxisPoint> out;
+    const std::size_t n = in.size();
+    for (std::size_t i = 0; i < n; ++i) {
+      const AxisPoint& p = in[i];
+      const AxisPoint& q = in[(i + 1) % n];
+      const double fp = sign * (p.t - bound), fq = sign * (q.t - bound);
+      if (fp >= 0.0) out.push_back(p);
+      if ((fp >= 0.0) != (fq >= 0.0)) {
+        const double s = fp / (fp - fq);
+        out.push_back({p.t + s * (q.t - p.t), p.p + s * (q.p - p.p)});
+      }
+    }
+    return out;
+  };
+  std::vector<AxisPoint> out = poly;
+  if (std::isfinite(lo)) out = clip(out, lo, 1.0);
+  if (!out.empty() && std::isfinite(hi)) out = clip(out, hi, -1.0);
+  return out;
+}
+
+double pointSegmentDistance(const dvec2& a, const dvec2& b) {
+  const dvec2 ab = b - a;
+  const double len2 = glm::dot(ab, ab);
+  const double s = len2 > 0.0 ? std::clamp(-glm::dot(a, ab) / len2, 0.0, 1.0) : 0.0;
+  return glm::length(a + s * ab);
+}
+
+// Where a shape lies around the axis: all angles (it meets or surrounds the axis), or the arc
+// [lo, hi] in radians, and the smallest distance of its points to the axis.
+struct AngularExtent {
+  bool all = false;
+  double lo = 0.0, hi = 0.0;
+  double distance = 0.0;
+};
+
+AngularExtent extentOfPolygon(const std::vector<AxisPoint>& poly) {
+  AngularExtent e;
+  const std::size_t n = poly.size();
+  double scale = 0.0, distance = 1e300;
+  bool pos = false, neg = false;
+  for (std::size_t i = 0; i < n; ++i) {
+    const dvec2& a = poly[i].p;
+    const dvec2& b = poly[(i + 1) % n].p;
+    scale = std::max(scale, glm::length(a));
+    distance = std::min(distance, pointSegmentDistance(a, b));
+    const double cross = a.x * b.y - a.y * b.x;
+    pos |= cross > 0.0;
+    neg |= cross < 0.0;
+  }
+  // The origin is inside when every edge turns the same way around it; a shape that passes
+  // within rounding of the axis counts as meeting it.
+  const bool inside = n >= 3 && !(pos && neg);
+  if (inside || distance <= 1e-7 * scale) {
+    e.all = true;
+    return e;
+  }
+  e.distance = distance;
+  const dvec2 ref = poly[0].p;
+  const double phi0 = std::atan2(ref.y, ref.x);
+  double lo = 0.0, hi = 0.0;
+  for (std::size_t i = 1; i < n; ++i) {
+    const dvec2& p = poly[i].p;
+    const double delta = std::atan2(ref.x * p.y - ref.y * p.x, glm::dot(ref, p));
+    lo = std::min(lo, delta);
+    hi = std::max(hi, delta);
+  }
+  e.lo = phi0 + lo;
+  e.hi = phi0 + hi;
+  return e;
+}
+
+// Region slabs in t, padded so that a fragment near a boundary finds what is just across it.
+constexpr double kSlabLo[3] = {-INFINITY, -kRegionPad, 1.0 - kRegionPad};
+constexpr double kSlabHi[3] = {kRegionPad, 1.0 + kRegionPad, INFINITY};
+
+struct Listing {
+  std::uint32_t cell;
+  float distance;
+  std::uint32_t occluder;
+};
+
+void listInSectors(std::vector<Listing>& out, const AngularExtent& e, int sectors, int region,
+                   std::uint32_t occluder) {
+  // Lower bounds are stored in float: round them down.
+  const float distance = std::max(0.0f, float(e.distance * (1.0 - 1e-6)));
+  auto push = [&](int sector) {
+    out.push_back({std::uint32_t(3 * sector + region), distance, occluder});
+  };
+  const double lo = e.lo - kSectorAnglePad, hi = e.hi + kSectorAnglePad;
+  if (e.all || hi - lo >= 2.0 * kPi) {
+    for (int k = 0; k < sectors; ++k) push(k);
+    return;
+  }
+  const double perSector = sectors / (2.0 * kPi);
+  const long first = long(std::floor((lo + kPi) * perSector));
+  const long last = long(std::floor((hi + kPi) * perSector));
+  for (long k = first; k <= std::min(last, first + sectors - 1); ++k)
+    push(int(((k % sectors) + sectors) % sectors));
+}
+
+// Sorts the listings into cells [firstCell, firstCell + cellCount) and appends them.
+int appendCells(LightBuffers& buffers, std::vector<Listing>& listings, int cellCount) {
+  std::sort(listings.begin(), listings.end(), [](const Listing& x, const Listing& y) {
+    if (x.cell != y.cell) return x.cell < y.cell;
+    if (x.distance != y.distance) return x.distance < y.distance;
+    return x.occluder < y.occluder;
+  });
+  const int firstCell = int(buffers.cells.size());
+  buffers.cells.resize(buffers.cells.size() + std::size_t(cellCount), GpuCell{0u, 0u});
+  std::size_t i = 0;
+  for (int c = 0; c < cellCount; ++c) {
+    GpuCell& cell = buffers.cells[std::size_t(firstCell + c)];
+    cell.first = std::uint32_t(buffers.entries.size());
+    for (; i < listings.size() && listings[i].cell == std::uint32_t(c); ++i)
+      buffers.entries.push_back({listings[i].occluder, listings[i].distance});
+    cell.count = std::uint32_t(buffers.entries.size()) - cell.first;
+  }
+  return firstCell;
+}
+
+}  // namespace
+
+GpuOccluder triangleOccluder(const glm::vec3& v0, const glm::vec3& v1, const glm::vec3& v2) {
+  return {glm::vec4(v0, float(shared::LINEA_OCCLUDER_TRIANGLE)), glm::vec4(v1, 0.0f),
+          glm::vec4(v2, 0.0f)};
+}
+
+GpuOccluder sphereOccluder(const glm::vec3& center, float radius) {
+  return {glm::vec4(center, float(shared::LINEA_OCCLUDER_SPHERE)), glm::vec4(radius, 0, 0, 0),
+          glm::vec4(0.0f)};
+}
+
+void lightAxisFrame(const glm::vec3& a, const glm::vec3& b, glm::vec3& e1, glm::vec3& e2) {
+  const glm::vec3 u = glm::normalize(b - a);
+  e1 = shared::anyPerpendicular(u);
+  e2 = glm::normalize(glm::cross(u, e1));
+}
+
+GpuLinearLight gpuLinearLight(const glm::vec3& a, const glm::vec3& b, const glm::vec3& intensity,
+                              int firstCell, int sectors) {
+  glm::vec3 e1, e2;
+  lightAxisFrame(a, b, e1, e2);
+  return {glm::vec4(a, 1.0f),  glm::vec4(b, 1.0f),  glm::vec4(intensity, 0.0f),
+          glm::vec4(e1, 0.0f), glm::vec4(e2, 0.0f), glm::ivec4(firstCell, sectors, 0, 0)};
+}
+
+int appendLinearLightCells(LightBuffers& buffers, const glm::vec3& a, const glm::vec3& b,
+                           int sectors) {
+  sectors = std::max(1, sectors);
+  glm::vec3 e1, e2;
+  lightAxisFrame(a, b, e1, e2);
+  Frame f{dvec3(a), dvec3(b) - dvec3(a), dvec3(e1), dvec3(e2), 0.0};
+  f.length2 = glm::dot(f.ab, f.ab);
+  const double length = std::sqrt(f.length2);
+  std::vector<Listing> listings;
+  for (std::size_t i = 0; i < buffers.occluders.size(); ++i) {
+    const GpuOccluder& o = buffers.occluders[i];
+    const auto index = std::uint32_t(i);
+    if (int(o.p0.w) == shared::LINEA_OCCLUDER_SPHERE) {
+      const AxisPoint c = f.of(glm::vec3(o.p0));
+      const double r = o.p1.x;
+      AngularExtent e;
+      const double rho = glm::length(c.p);
+      if (rho <= r) {
+        e.all = true;
+      } else {
+        const double phi = std::atan2(c.p.y, c.p.x), half = std::asin(r / rho);
+        e.lo = phi - half;
+        e.hi = phi + half;
+        e.distance = rho - r;
+      }
+      for (int region = 0; region < 3; ++region)
+        if (c.t - r / length <= kSlabHi[region] && c.t + r / length >= kSlabLo[region])
+          listInSectors(listings, e, sectors, region, index);
+      continue;
+    }
+    const std::vector<AxisPoint> tri = {f.of(glm::vec3(o.p0)), f.of(glm::vec3(o.p1)),
+                                        f.of(glm::vec3(o.p2))};
+    for (int region = 0; region < 3; ++region) {
+      const auto part = clipToSlab(tri, kSlabLo[region], kSlabHi[region]);
+      if (part.empty()) continue;
+      listInSectors(listings, extentOfPolygon(part), sectors, region, index);
+    }
+  }
+  return appendCells(buffers, listings, 3 * sectors);
+}
+
+int appendPointLightCell(LightBuffers& buffers, const glm::vec3& x) {
+  const dvec3 X(x);
+  std::vector<Listing> listings;
+  for (std::size_t i = 0; i < buffers.occluders.size(); ++i) {
+    const GpuOccluder& o = buffers.occluders[i];
+    double distance;
+    if (int(o.p0.w) == shared::LINEA_OCCLUDER_SPHERE) {
+      distance = std::max(0.0, glm::length(dvec3(glm::vec3(o.p0)) - X) - double(o.p1.x));
+    } else {
+      // Distance to the triangle's bounding box: a lower bound of the distance to it.
+      const dvec3 lo = glm::min(glm::min(dvec3(glm::vec3(o.p0)), dvec3(glm::vec3(o.p1))),
+                                dvec3(glm::vec3(o.p2)));
+      const dvec3 hi = glm::max(glm::max(dvec3(glm::vec3(o.p0)), dvec3(glm::vec3(o.p1))),
+                                dvec3(glm::vec3(o.p2)));
+      distance = glm::length(glm::max(glm::max(lo - X, X - hi), dvec3(0.0)));
+    }
+    listings.push_back({0u, std::max(0.0f, float(distance * (1.0 - 1e-6))), std::uint32_t(i)});
+  }
+  return appendCells(buffers, listings, 1);
+}
+
+}  // namespace linea

@@ -1,0 +1,62 @@
+// The linear light buffer of DESIGN.md section 3, built on the CPU (no GL): for each light, the
+// space around its axis cut into S angular sectors times three regions along it (before A,
+// between A and B, after B); every occluder is listed in each cell its extent touches, and each
+// cell's list is sorted by the occluder's distance to the axis. Point lights get one cell,
+// sorted by distance to the light. Layouts: shaders/lib/types.glsl; traversal:
+// shaders/lib/light_buffer.glsl.
+#pragma once
+
+#include <cstddef>
+#include <vector>
+
+#include <glm/glm.hpp>
+
+#include "core/shared_math.h"
+
+namespace linea {
+
+using shared::GpuCell;
+using shared::GpuCellEntry;
+using shared::GpuLinearLight;
+using shared::GpuOccluder;
+using shared::GpuPointLight;
+
+// Angular padding of every occluder's extent around the axis, in radians: covers the rounding
+// of the fragment's angle on the GPU (float) down to a distance of about 1e-4 of the light's
+// length from the axis.
+inline constexpr double kSectorAnglePad = 1e-3;
+// Padding of the region boundaries, in units of the light's parameter t.
+inline constexpr double kRegionPad = 1e-4;
+
+GpuOccluder triangleOccluder(const glm::vec3& v0, const glm::vec3& v1, const glm::vec3& v2);
+GpuOccluder sphereOccluder(const glm::vec3& center, float radius);
+
+// The unit vectors e1, e2 perpendicular to B - A from which sectors are measured.
+void lightAxisFrame(const glm::vec3& a, const glm::vec3& b, glm::vec3& e1, glm::vec3& e2);
+
+// The GPU record of a linear light whose cells start at firstCell (appendLinearLightCells).
+GpuLinearLight gpuLinearLight(const glm::vec3& a, const glm::vec3& b, const glm::vec3& intensity,
+                              int firstCell, int sectors);
+
+// Every light's cells and entries, over one shared occluder array.
+struct LightBuffers {
+  std::vector<GpuOccluder> occluders;
+  std::vector<GpuCell> cells;
+  std::vector<GpuCellEntry> entries;
+
+  std::size_t bytes() const {
+    return occluders.size() * sizeof(GpuOccluder) + cells.size() * sizeof(GpuCell) +
+           entries.size() * sizeof(GpuCellEntry);
+  }
+};
+
+// Appends the S x 3 cells of the linear light a->b (frame from lightAxisFrame) and their
+// entries; returns the index of its first cell. sectors >= 1.
+int appendLinearLightCells(LightBuffers& buffers, const glm::vec3& a, const glm::vec3& b,
+                           int sectors);
+
+// Appends one cell listing every occluder, sorted by a lower bound of its distance to x;
+// returns its index.
+int appendPointLightCell(LightBuffers& buffers, const glm::vec3& x);
+
+}  // namespace linea

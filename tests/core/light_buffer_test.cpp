@@ -1,0 +1,192 @@
+// The linear light buffer (src/core/light_buffer) against brute force: on random scenes, every
+// occluder that hides part of a fragment's light is among those the fragment's cells give it,
+// and the shaded result is bit-identical to testing every occluder, for any sector count.
+#include <algorithm>
+#include <random>
+#include <set>
+
+#include <gtest/gtest.h>
+
+#include "core/chebyshev.h"
+#include "core/light_buffer.h"
+#include "core/shared_math.h"
+
+namespace linea {
+namespace {
+
+using glm::vec2;
+using glm::vec3;
+
+vec3 randomUnit(std::mt19937& rng) {
+  std::normal_distribution<float> g;
+  vec3 v;
+  do v = vec3(g(rng), g(rng), g(rng));
+  while (glm::length(v) < 1e-3f);
+  return glm::normalize(v);
+}
+
+struct RandomScene {
+  vec3 a, b;
+  std::vector<GpuOccluder> occluders;
+};
+
+// Occluders of every kind the cells must handle: small and large triangles, triangles through
+// the axis and across the region boundaries, spheres around the axis and far from it.
+RandomScene randomScene(std::mt19937& rng) {
+  std::uniform_real_distribution<float> U(0.0f, 1.0f);
+  RandomScene s;
+  const vec3 mid = randomUnit(rng) * 2.0f * U(rng);
+  const vec3 u = randomUnit(rng);
+  const float L = 0.5f + 3.0f * U(rng);
+  s.a = mid - 0.5f * L * u;
+  s.b = mid + 0.5f * L * u;
+  for (int i = 0; i < 120; ++i) {
+    const float t = -0.5f + 2.0f * U(rng);
+    const vec3 c = glm::mix(s.a, s.b, t) + randomUnit(rng) * (3.0f * U(rng));
+    const float size = i % 10 == 0 ? 8.0f * U(rng) : 0.6f * U(rng);
+    s.occluders.push_back(triangleOccluder(c + size * randomUnit(rng), c + size * randomUnit(rng),
+                                           c + size * randomUnit(rng)));
+  }
+  for (int i = 0; i < 15; ++i) {
+    const float t = -0.5f + 2.0f * U(rng);
+    const vec3 c = glm::mix(s.a, s.b, t) + randomUnit(rng) * (2.5f * U(rng));
+    s.occluders.push_back(sphereOccluder(c, 0.05f + 0.5f * U(rng)));
+  }
+  return s;
+}
+
+TEST(LightBuffer, CellsListEveryOccluderThatHidesAndShadingIsIdenticalToBruteForce) {
+  std::mt19937 rng(2024);
+  std::uniform_real_distribution<float> U(0.0f, 1.0f);
+  const ChebFit fit = fitSpecularLobe(16.0f, {});
+  const int sectorCounts[] = {1, 3, 24, 720};
+  long fragments = 0, hiding = 0, overflowed = 0;
+  long tested[4] = {0, 0, 0, 0};
+  for (int scene = 0; scene < 6; ++scene) {
+    const RandomScene s = randomScene(rng);
+    LightBuffers buffers;
+    buffers.occluders = s.occluders;
+    std::vector<GpuLinearLight> lights;
+    for (int S : sectorCounts)
+      lights.push_back(
+          gpuLinearLight(s.a, s.b, vec3(1), appendLinearLightCells(buffers, s.a, s.b, S), S));
+    const shared::ShadowBufferBinding bind(
+        {lights.data(), buffers.occluders.data(), buffers.cells.data(), buffers.entries.data()});
+    for (int f = 0; f < 1500; ++f) {
+      // Fragments around the light, before A and after B included.
+      const vec3 P = glm::mix(s.a, s.b, -1.0f + 3.0f * U(rng)) + randomUnit(rng) * (3.0f * U(rng));
+      const vec3 N =
+          glm::normalize(glm::normalize(glm::mix(s.a, s.b, U(rng)) - P) + 0.8f * randomUnit(rng));
+      const vec3 R = randomUnit(rng);
+      // Brute force, as the shader would do it with every occluder in one list.
+      const vec3 Q = shared::liftOffLightLine(P, N, s.a, s.b);
+      float t0, t1;
+      if (!shared::tangentPlaneCut(Q, N, s.a, s.b, t0, t1)) continue;
+      const vec3 O = shared::shadowOrigin(Q, N, s.a, s.b);
+      shared::LightPlane lp;
+      if (!shared::lightPlaneOf(O, s.a, s.b, t0, t1, lp)) continue;
+      ++fragments;
+      shared::VisibleSet vs = shared::visibleSetOf(t0, t1);
+      std::set<unsigned> hides;
+      for (std::size_t i = 0; i < s.occluders.size(); ++i) {
+        const vec2 h = shared::hiddenByOccluder(lp, s.occluders[i]);
+        if (h.x < h.y) {
+          hides.insert(unsigned(i));
+          shared::subtractHidden(vs, h.x, h.y);
+        }
+      }
+      hiding += !hides.empty();
+      overflowed += vs.overflowed;
+      vec2 brute(0.0f);
+      for (int i = 0; i < vs.count; ++i)
+        brute += shared::linearLightSegment(Q, N, R, s.a, s.b, vs.lo[i], vs.hi[i], fit);
+
+      for (std::size_t k = 0; k < lights.size(); ++k) {
+        const GpuLinearLight& light = lights[k];
+        // Every occluder that hides must be reached by the walk of the fragment's cells.
+        int region;
+        float axisDistance;
+        const int sector = shared::lightSectorOf(light, O, region, axisDistance);
+        const float reach = axisDistance * (1.0f + shared::LINEA_REACH_MARGIN);
+        std::set<unsigned> reached;
+        for (int r : {shared::LINEA_REGION_CENTRE, region}) {
+          const GpuCell c = buffers.cells[std::size_t(light.cells.x + 3 * sector + r)];
+          for (unsigned e = c.first; e < c.first + c.count; ++e) {
+            if (buffers.entries[e].axisDistance > reach) break;
+            reached.insert(buffers.entries[e].occluder);
+          }
+        }
+        for (unsigned i : hides)
+          ASSERT_TRUE(reached.count(i))
+              << "occluder " << i << " missed with S = " << sectorCounts[k] << ", fragment " << f;
+        const glm::vec4 got = shared::linearLightShadowed(P, N, R, light, fit, true);
+        tested[k] += long(got.z);
+        if (!vs.overflowed) {
+          ASSERT_EQ(got.x, brute.x) << "S = " << sectorCounts[k];
+          ASSERT_EQ(got.y, brute.y) << "S = " << sectorCounts[k];
+        }
+      }
+    }
+  }
+  std::printf(
+      "%ld fragments, %ld shadowed, %ld overflowed; occluders tested per fragment "
+      "(of 135): S=1 %.1f, S=3 %.1f, S=24 %.1f, S=720 %.1f\n",
+      fragments, hiding, overflowed, double(tested[0]) / fragments, double(tested[1]) / fragments,
+      double(tested[2]) / fragments, double(tested[3]) / fragments);
+  EXPECT_GT(hiding, fragments / 4);
+  EXPECT_LT(tested[3], tested[0]) << "more sectors must test fewer occluders";
+}
+
+TEST(LightBuffer, SortedByDistanceAndSizedAsListed) {
+  std::mt19937 rng(9);
+  const RandomScene s = randomScene(rng);
+  LightBuffers buffers;
+  buffers.occluders = s.occluders;
+  const int first = appendLinearLightCells(buffers, s.a, s.b, 36);
+  EXPECT_EQ(first, 0);
+  ASSERT_EQ(buffers.cells.size(), 36u * 3u);
+  std::size_t total = 0;
+  for (const GpuCell& c : buffers.cells) {
+    EXPECT_EQ(c.first, total);
+    total += c.count;
+    for (unsigned e = c.first + 1; e < c.first + c.count; ++e)
+      EXPECT_LE(buffers.entries[e - 1].axisDistance, buffers.entries[e].axisDistance);
+  }
+  EXPECT_EQ(total, buffers.entries.size());
+  EXPECT_EQ(buffers.bytes(),
+            buffers.occluders.size() * 48 + buffers.cells.size() * 8 + buffers.entries.size() * 8);
+  // A point light's cell lists every occluder once.
+  const int cell = appendPointLightCell(buffers, s.a);
+  EXPECT_EQ(buffers.cells[std::size_t(cell)].count, s.occluders.size());
+}
+
+// Shadow rays of point lights against their cells agree with testing every occluder.
+TEST(LightBuffer, PointLightShadowRaysMatchBruteForce) {
+  std::mt19937 rng(77);
+  std::uniform_real_distribution<float> U(0.0f, 1.0f);
+  const RandomScene s = randomScene(rng);
+  LightBuffers buffers;
+  buffers.occluders = s.occluders;
+  std::vector<GpuLinearLight> lights = {
+      gpuLinearLight(s.a, s.b, vec3(1), appendLinearLightCells(buffers, s.a, s.b, 24), 24)};
+  const vec3 X = glm::mix(s.a, s.b, 0.3f);
+  const int own = appendPointLightCell(buffers, X);
+  const shared::ShadowBufferBinding bind(
+      {lights.data(), buffers.occluders.data(), buffers.cells.data(), buffers.entries.data()});
+  const GpuPointLight fromLinear{glm::vec4(X, 1), glm::vec4(1), glm::ivec4(0, 0, 0, 0)};
+  const GpuPointLight standalone{glm::vec4(X, 1), glm::vec4(1), glm::ivec4(-1, own, 0, 0)};
+  int blocked = 0;
+  for (int f = 0; f < 5000; ++f) {
+    const vec3 O = glm::mix(s.a, s.b, -1.0f + 3.0f * U(rng)) + randomUnit(rng) * (3.0f * U(rng));
+    bool brute = false;
+    for (const GpuOccluder& o : s.occluders) brute |= shared::segmentHitsOccluder(O, X, o);
+    int tested = 0;
+    ASSERT_EQ(shared::pointLightVisible(O, fromLinear, tested), !brute);
+    ASSERT_EQ(shared::pointLightVisible(O, standalone, tested), !brute);
+    blocked += brute;
+  }
+  EXPECT_GT(blocked, 500);
+}
+
+}  // namespace
+}  // namespace linea

@@ -1,0 +1,278 @@
+// The analytic visibility of shaders/lib/visibility.glsl (compiled as C++) against visibility
+// sampled by shadow rays in double precision (src/core/reference_visibility), and the visible
+// set's defined behaviour.
+#include <algorithm>
+#include <cmath>
+#include <random>
+
+#include <gtest/gtest.h>
+
+#include "core/chebyshev.h"
+#include "core/light_buffer.h"
+#include "core/reference.h"
+#include "core/reference_visibility.h"
+#include "core/shared_math.h"
+
+namespace linea {
+namespace {
+
+using glm::dvec3;
+using glm::vec2;
+using glm::vec3;
+
+dvec3 randomUnit(std::mt19937& rng) {
+  std::normal_distribution<double> g;
+  dvec3 v;
+  do v = dvec3(g(rng), g(rng), g(rng));
+  while (glm::length(v) < 1e-6);
+  return glm::normalize(v);
+}
+
+TEST(VisibleSet, SubtractionSplitsTrimsAndEmpties) {
+  shared::VisibleSet vs = shared::visibleSetOf(0.1f, 0.9f);
+  shared::subtractHidden(vs, 0.3f, 0.4f);  // split
+  ASSERT_EQ(vs.count, 2);
+  EXPECT_FLOAT_EQ(vs.hi[0], 0.3f);
+  EXPECT_FLOAT_EQ(vs.lo[1], 0.4f);
+  shared::subtractHidden(vs, 0.0f, 0.2f);  // trim the first from the left
+  EXPECT_FLOAT_EQ(vs.lo[0], 0.2f);
+  shared::subtractHidden(vs, 0.25f, 0.25f);  // empty interval: no change
+  EXPECT_EQ(vs.count, 2);
+  shared::subtractHidden(vs, 0.35f, 0.95f);  // removes the second, trims the first
+  ASSERT_EQ(vs.count, 1);
+  EXPECT_FLOAT_EQ(vs.lo[0], 0.2f);
+  EXPECT_FLOAT_EQ(vs.hi[0], 0.3f);
+  shared::subtractHidden(vs, 0.2f, 0.3f);
+  EXPECT_EQ(vs.count, 0);
+  EXPECT_FALSE(vs.overflowed);
+  EXPECT_EQ(shared::visibleSetOf(0.5f, 0.5f).count, 0);
+}
+
+TEST(VisibleSet, OverflowDropsTheShorterPieceAndSaysSo) {
+  shared::VisibleSet vs = shared::visibleSetOf(0.0f, 1.0f);
+  // Seven thin cuts fill the set with eight intervals.
+  for (int k = 1; k < shared::LINEA_MAX_VISIBLE; ++k) {
+    const float c = float(k) / shared::LINEA_MAX_VISIBLE;
+    shared::subtractHidden(vs, c - 0.001f, c + 0.001f);
+  }
+  ASSERT_EQ(vs.count, shared::LINEA_MAX_VISIBLE);
+  EXPECT_FALSE(vs.overflowed);
+  const float before = shared::visibleLength(vs);
+  // One more split of the last interval [0.876, 1]: the piece [0.876, 0.9) is shorter than
+  // (0.91, 1] and is dropped.
+  shared::subtractHidden(vs, 0.9f, 0.91f);
+  EXPECT_TRUE(vs.overflowed);
+  ASSERT_EQ(vs.count, shared::LINEA_MAX_VISIBLE);
+  EXPECT_FLOAT_EQ(vs.lo[vs.count - 1], 0.91f);
+  EXPECT_FLOAT_EQ(vs.hi[vs.count - 1], 1.0f);
+  // Never brighter than exact: the visible length lost is at least the hidden one.
+  EXPECT_LE(shared::visibleLength(vs), before - 0.01f + 1e-6f);
+}
+
+TEST(VisibleSet, ResultDoesNotDependOnTheOrder) {
+  std::mt19937 rng(7);
+  std::uniform_real_distribution<float> U(0.0f, 1.0f);
+  for (int trial = 0; trial < 2000; ++trial) {
+    std::vector<vec2> cuts;
+    for (int k = 0; k < 4; ++k) {
+      const float a = U(rng), w = 0.2f * U(rng);
+      cuts.emplace_back(a, a + w);
+    }
+    shared::VisibleSet x = shared::visibleSetOf(0.0f, 1.0f), y = x;
+    for (const vec2& c : cuts) shared::subtractHidden(x, c.x, c.y);
+    std::reverse(cuts.begin(), cuts.end());
+    for (const vec2& c : cuts) shared::subtractHidden(y, c.x, c.y);
+    ASSERT_EQ(x.count, y.count);
+    for (int i = 0; i < x.count; ++i) {
+      ASSERT_EQ(x.lo[i], y.lo[i]);
+      ASSERT_EQ(x.hi[i], y.hi[i]);
+    }
+  }
+}
+
+// A random configuration: a fragment O (its normal faces the light), a light A->B, and an
+// occluder placed near a random point of the light triangle, so that most of them cut it.
+struct Shadowing {
+  dvec3 O, N, A, B;
+  double t0, t1;
+  shared::GpuOccluder occluder;
+  reference::Occluders asReference;
+};
+
+Shadowing randomShadowing(std::mt19937& rng, bool sphere) {
+  std::uniform_real_distribution<double> U(0.0, 1.0);
+  Shadowing s;
+  for (;;) {
+    s.O = dvec3(0.0);
+    const dvec3 mid = randomUnit(rng) * (0.5 + 3.0 * U(rng));
+    const dvec3 u = randomUnit(rng);
+    const double L = 0.2 + 4.0 * U(rng);
+    s.A = mid - 0.5 * L * u;
+    s.B = mid + 0.5 * L * u;
+    s.N = glm::normalize(glm::normalize(mid) + 0.9 * randomUnit(rng));
+    float t0, t1;
+    if (!shared::tangentPlaneCut(vec3(s.O), vec3(s.N), vec3(s.A), vec3(s.B), t0, t1)) continue;
+    s.t0 = t0;
+    s.t1 = t1;
+    break;
+  }
+  // A point inside the light triangle, and a size comparable to its distance from O.
+  const double t = s.t0 + (s.t1 - s.t0) * U(rng);
+  const dvec3 X = s.A + t * (s.B - s.A);
+  const dvec3 C = s.O + (0.15 + 0.8 * U(rng)) * (X - s.O);
+  const double size = glm::length(C - s.O) * (0.05 + 0.5 * U(rng));
+  if (sphere) {
+    const float r = float(size);
+    s.occluder = sphereOccluder(vec3(C + 0.5 * size * randomUnit(rng)), r);
+    s.asReference.spheres.push_back({dvec3(vec3(s.occluder.p0)), double(r)});
+  } else {
+    vec3 v[3];
+    for (vec3& x : v) x = vec3(C + size * randomUnit(rng));
+    s.occluder = triangleOccluder(v[0], v[1], v[2]);
+    s.asReference.triangles.push_back({dvec3(v[0]), dvec3(v[1]), dvec3(v[2])});
+  }
+  return s;
+}
+
+// 4096 shadow rays per configuration: every ray whose parameter is farther than a small band
+// from the analytic interval's ends agrees with it, and the hidden lengths agree.
+void checkHiddenIntervalsAgainstRays(bool sphere) {
+  std::mt19937 rng(sphere ? 11 : 5);
+  int cutting = 0, mismatches = 0;
+  double worstLength = 0.0;
+  const int configs = 1500, rays = 4096;
+  for (int c = 0; c < configs; ++c) {
+    const Shadowing s = randomShadowing(rng, sphere);
+    shared::LightPlane lp;
+    ASSERT_TRUE(
+        shared::lightPlaneOf(vec3(s.O), vec3(s.A), vec3(s.B), float(s.t0), float(s.t1), lp));
+    const vec2 h = shared::hiddenByOccluder(lp, s.occluder);
+    const bool empty = !(h.x < h.y);
+    if (!empty) ++cutting;
+    int hiddenRays = 0;
+    const double band = 2e-4 * (s.t1 - s.t0) + 1e-5;
+    for (int k = 0; k < rays; ++k) {
+      const double t = s.t0 + (s.t1 - s.t0) * (k + 0.5) / rays;
+      const bool blocked = reference::segmentBlocked(s.O, s.A + t * (s.B - s.A), s.asReference);
+      hiddenRays += blocked;
+      const bool analytic = !empty && t > h.x && t < h.y;
+      const bool nearEnd = !empty && (std::abs(t - h.x) < band || std::abs(t - h.y) < band);
+      if (blocked != analytic && !nearEnd) ++mismatches;
+    }
+    const double analyticLength = empty ? 0.0 : double(h.y - h.x);
+    const double sampledLength = (s.t1 - s.t0) * hiddenRays / rays;
+    worstLength = std::max(worstLength, std::abs(analyticLength - sampledLength) / (s.t1 - s.t0));
+  }
+  EXPECT_EQ(mismatches, 0);
+  EXPECT_LT(worstLength, 3.0 / rays);
+  EXPECT_GT(cutting, configs / 3) << "the configurations must exercise shadows";
+  std::printf(
+      "%s: %d of %d configurations cut the light triangle; worst hidden-length "
+      "difference %.2e of the window\n",
+      sphere ? "spheres" : "triangles", cutting, configs, worstLength);
+}
+
+TEST(HiddenInterval, TrianglesAgreeWithSampledRays) {
+  checkHiddenIntervalsAgainstRays(false);
+}
+TEST(HiddenInterval, SpheresAgreeWithSampledRays) {
+  checkHiddenIntervalsAgainstRays(true);
+}
+
+TEST(HiddenInterval, DegenerateAndFarOccludersHideNothing) {
+  shared::LightPlane lp;
+  ASSERT_TRUE(shared::lightPlaneOf(vec3(0), vec3(-1, 2, 0), vec3(1, 2, 0), 0.0f, 1.0f, lp));
+  auto hides = [&](const shared::GpuOccluder& o) {
+    const vec2 h = shared::hiddenByOccluder(lp, o);
+    return h.x < h.y;
+  };
+  // Behind the light, below O, beside the light plane, and a sphere around O.
+  EXPECT_FALSE(hides(triangleOccluder(vec3(-1, 3, -1), vec3(1, 3, -1), vec3(0, 3, 1))));
+  EXPECT_FALSE(hides(triangleOccluder(vec3(-1, -1, -1), vec3(1, -1, -1), vec3(0, -1, 1))));
+  EXPECT_FALSE(hides(triangleOccluder(vec3(-1, 1, 1), vec3(1, 1, 1), vec3(0, 1, 2))));
+  EXPECT_FALSE(hides(sphereOccluder(vec3(0, 0.1f, 0), 1.0f)));
+  // A degenerate triangle (a point) and one edge-on in the plane.
+  EXPECT_FALSE(hides(triangleOccluder(vec3(0, 1, 0), vec3(0, 1, 0), vec3(0, 1, 0))));
+  // Between O and the light: hides the middle.
+  const vec2 h = shared::hiddenByOccluder(
+      lp, triangleOccluder(vec3(-0.1f, 1, -1), vec3(0.1f, 1, -1), vec3(0, 1, 1)));
+  EXPECT_NEAR(h.x, 0.45f, 1e-3f);
+  EXPECT_NEAR(h.y, 0.55f, 1e-3f);
+  // A sphere crossing the light's line: hides from its tangents to its far crossing.
+  const vec2 hs = shared::hiddenByOccluder(lp, sphereOccluder(vec3(0, 2, 0), 0.2f));
+  EXPECT_NEAR(hs.x, 0.4f, 1e-3f);  // the line's crossings at x = -0.2 and 0.2
+  EXPECT_NEAR(hs.y, 0.6f, 1e-3f);
+}
+
+// Shadowed integrals over the analytic visible set against the reference's quadrature over
+// ray-sampled visible intervals, with several occluders per configuration.
+TEST(LinearLightShadowed, AgreesWithQuadratureOverRaySampledVisibility) {
+  std::mt19937 rng(3);
+  std::uniform_real_distribution<double> U(0.0, 1.0);
+  const ChebFit fit = fitSpecularLobe(32.0f, {});
+  double worstDiffuse = 0.0, worstSpecular = 0.0;
+  int shadowed = 0;
+  for (int c = 0; c < 400; ++c) {
+    const Shadowing s = randomShadowing(rng, false);
+    LightBuffers buffers;
+    buffers.occluders.push_back(s.occluder);
+    reference::Occluders ref = s.asReference;
+    // Three more occluders in the same light triangle.
+    for (int k = 0; k < 3; ++k) {
+      const double t = s.t0 + (s.t1 - s.t0) * U(rng);
+      const dvec3 X = s.A + t * (s.B - s.A);
+      const dvec3 C = s.O + (0.2 + 0.7 * U(rng)) * (X - s.O);
+      const double size = glm::length(C - s.O) * (0.05 + 0.3 * U(rng));
+      if (k == 1) {
+        buffers.occluders.push_back(sphereOccluder(vec3(C), float(size)));
+        ref.spheres.push_back({dvec3(vec3(C)), double(float(size))});
+      } else {
+        vec3 v[3];
+        for (vec3& x : v) x = vec3(C + size * randomUnit(rng));
+        buffers.occluders.push_back(triangleOccluder(v[0], v[1], v[2]));
+        ref.triangles.push_back({dvec3(v[0]), dvec3(v[1]), dvec3(v[2])});
+      }
+    }
+    const int first = appendLinearLightCells(buffers, vec3(s.A), vec3(s.B), 16);
+    const GpuLinearLight light = gpuLinearLight(vec3(s.A), vec3(s.B), vec3(1), first, 16);
+    const shared::ShadowBufferBinding bind(
+        {&light, buffers.occluders.data(), buffers.cells.data(), buffers.entries.data()});
+    const dvec3 V = randomUnit(rng);
+    const dvec3 R = glm::normalize(2.0 * glm::dot(s.N, V) * s.N - V);
+    // The fragment sits at P; its shadow origin is P lifted by the bias, as in the renderer.
+    const dvec3 P = s.O;
+    const glm::vec4 gpu =
+        shared::linearLightShadowed(vec3(P), vec3(s.N), vec3(R), light, fit, true);
+    const dvec3 O = reference::shadowOrigin(P, s.N, s.A, s.B);
+    const auto visible = reference::sampledVisibleIntervals(O, s.A, s.B, s.t0, s.t1, ref);
+    const reference::Integrals exact =
+        reference::linearLight(P, s.N, R, 32.0, s.A, s.B, visible, 1e-9);
+    const reference::Integrals open = reference::linearLight(P, s.N, R, 32.0, s.A, s.B);
+    if (exact.diffuse < 0.99 * open.diffuse) ++shadowed;
+    // Relative to the unshadowed values (the scale of the image around this fragment).
+    worstDiffuse = std::max(worstDiffuse, std::abs(gpu.x - exact.diffuse) / open.diffuse);
+    // Specular relative to the whole lobe seen at this distance, as in linear_light_test: the
+    // Chebyshev fit's cut-off tail (eps of the peak) is part of the model, not of shadows.
+    const dvec3 u = glm::normalize(s.B - s.A);
+    const dvec3 w = (s.A + glm::dot(P - s.A, u) * u) - P;
+    const double d = glm::length(w);
+    const double ru = glm::dot(R, u), rw = glm::dot(R, w / d);
+    const double rp = std::min(1.0, std::sqrt(ru * ru + rw * rw));
+    const double lobe =
+        std::max(std::pow(rp, 32.0), 1e-3) * 2.0 * cosPowerIntegral(32.0, 1.5707963) / d;
+    worstSpecular = std::max(worstSpecular, std::abs(gpu.y - exact.specular) / lobe);
+    ASSERT_TRUE(std::isfinite(gpu.x) && std::isfinite(gpu.y));
+    ASSERT_GE(gpu.x, 0.0f);
+    ASSERT_GE(gpu.y, 0.0f);
+  }
+  std::printf(
+      "shadowed configurations: %d of 400; worst diffuse %.2e of the unshadowed "
+      "value, specular %.2e of the lobe\n",
+      shadowed, worstDiffuse, worstSpecular);
+  EXPECT_GT(shadowed, 200);
+  EXPECT_LT(worstDiffuse, 1.0 / 256);
+  EXPECT_LT(worstSpecular, 1.0 / 256);
+}
+
+}  // namespace
+}  // namespace linea
