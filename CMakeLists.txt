@@ -70,6 +70,7 @@ target_link_libraries(linea_core PUBLIC glm::glm Threads::Threads PRIVATE linea_
 # scene: scene model and loaders, no GL.
 add_library(linea_scene STATIC
   src/scene/gltf_loader.cpp
+  src/scene/occluders.cpp
   src/scene/scene_defaults.cpp)
 target_include_directories(linea_scene SYSTEM PRIVATE ${STB_INCLUDE_DIR})
 target_link_libraries(linea_scene PUBLIC linea_core PRIVATE TinyGLTF::TinyGLTF

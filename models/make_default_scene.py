@@ -250,7 +250,10 @@ def build():
 
     nodes = [
         {"name": "floor", "mesh": 0},
-        {"name": "sphere", "mesh": 1, "translation": [-0.9, 0.6, 0.0]},
+        # The tessellated sphere shadows as the exact sphere it approximates.
+        {"name": "sphere", "mesh": 1, "translation": [-0.9, 0.6, 0.0],
+         "extensions": {"LINEA_occluder": {"sphere": {"center": [0.0, 0.0, 0.0],
+                                                      "radius": 0.6}}}},
         {"name": "cube", "mesh": 2, "translation": [1.0, 0.45, 0.3],
          "rotation": rounded(cube_q)},
         {"name": "tube 1", "translation": [0.0, 2.2, -0.6],
@@ -263,7 +266,7 @@ def build():
     doc = {
         "asset": {"version": "2.0", "generator": "linea models/make_default_scene.py",
                   "copyright": "CC0 1.0, made by the linea project"},
-        "extensionsUsed": ["LINEA_lights_linear", "LINEA_materials_phong"],
+        "extensionsUsed": ["LINEA_lights_linear", "LINEA_materials_phong", "LINEA_occluder"],
         "extensions": {"LINEA_lights_linear": {"lights": [
             {"name": "tube 1", "color": [1.0, 0.95, 0.85], "intensity": 3.0, "length": 2.4},
             {"name": "tube 2", "color": [0.85, 0.9, 1.0], "intensity": 2.0, "length": 1.6},

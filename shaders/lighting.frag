@@ -1,11 +1,13 @@
 #version 450 core
-// Lighting pass: every linear light (analytic, shaders/lib/linear_light.glsl) and every point
-// light, summed per pixel from the G-buffer. Visibility plugs in where marked (issue: shadows).
+// Lighting pass: every linear light (analytic, with the visible intervals of its light buffer:
+// shaders/lib/light_buffer.glsl) and every point light (with a shadow ray), summed per pixel
+// from the G-buffer.
 #include "lib/prelude.glsl"
 #include "lib/types.glsl"
 #include "lib/safe_math.glsl"
 #include "lib/chebyshev.glsl"
 #include "lib/linear_light.glsl"
+#include "lib/visibility.glsl"
 #include "cheb_table.glsl"
 
 layout(binding = 0) uniform sampler2D gPosition;
@@ -21,14 +23,32 @@ layout(std430, binding = LINEA_SSBO_LINEAR_LIGHTS) readonly buffer LinearLights 
 layout(std430, binding = LINEA_SSBO_POINT_LIGHTS) readonly buffer PointLights {
   GpuPointLight pointLights[];
 };
+layout(std430, binding = LINEA_SSBO_OCCLUDERS) readonly buffer Occluders {
+  GpuOccluder occluders[];
+};
+layout(std430, binding = LINEA_SSBO_CELLS) readonly buffer Cells {
+  GpuCell cells[];
+};
+layout(std430, binding = LINEA_SSBO_CELL_ENTRIES) readonly buffer CellEntries {
+  GpuCellEntry cellEntries[];
+};
+
+// The buffers as light_buffer.glsl reads them.
+GpuLinearLight linearLightAt(int i) { return linearLights[i]; }
+GpuOccluder occluderAt(int i) { return occluders[i]; }
+GpuCell cellAt(int i) { return cells[i]; }
+GpuCellEntry cellEntryAt(int i) { return cellEntries[i]; }
+#include "lib/light_buffer.glsl"
 
 uniform vec3 eyeWorld;
 uniform int linearLightCount;
 uniform int pointLightCount;
+uniform bool shadows;
 
 layout(location = 0) out vec4 outDiffuse;
 layout(location = 1) out vec4 outSpecular;
 layout(location = 2) out vec4 outBeauty;
+layout(location = 3) out vec4 outStats;  // x: occluders tested, y: 1 if a visible set overflowed
 
 
 vec3 finiteOrZero(vec3 v) { return any(isnan(v)) || any(isinf(v)) ? vec3(0.0) : v; }
@@ -40,6 +60,7 @@ void main() {
     outDiffuse = vec4(0.0);
     outSpecular = vec4(0.0);
     outBeauty = vec4(0.0);
+    outStats = vec4(0.0);
     return;
   }
   vec4 normalSlot = texelFetch(gNormal, px, 0);
@@ -53,16 +74,24 @@ void main() {
 
   vec3 diffuse = vec3(0.0);
   vec3 specular = vec3(0.0);
+  int tested = 0;
+  bool overflowed = false;
   for (int i = 0; i < linearLightCount; ++i) {
     GpuLinearLight light = linearLights[i];
-    // Unshadowed for now: visibility will split [t0, t1] into visible sub-intervals here.
-    vec2 terms = linearLightUnshadowed(P, N, R, light.a.xyz, light.b.xyz, fit);
+    vec4 terms = linearLightShadowed(P, N, R, light, fit, shadows);
     diffuse += terms.x * light.intensity.rgb;
     specular += terms.y * light.intensity.rgb;
+    tested += int(terms.z);
+    overflowed = overflowed || terms.w > 0.0;
   }
   for (int i = 0; i < pointLightCount; ++i) {
     GpuPointLight light = pointLights[i];
     vec2 terms = pointLightTerms(P, N, R, light.position.xyz, fit.shininess);
+    // A shadow ray only where the light is above the horizon.
+    if (shadows && terms.x > 0.0) {
+      vec3 X = light.position.xyz;
+      if (!pointLightVisible(shadowOrigin(P, N, X, X), light, tested)) terms = vec2(0.0);
+    }
     diffuse += terms.x * light.intensity.rgb;
     specular += terms.y * light.intensity.rgb;
   }
@@ -72,4 +101,5 @@ void main() {
   outDiffuse = vec4(diffuse, 1.0);
   outSpecular = vec4(specular, 1.0);
   outBeauty = vec4(diffuse + specular + emission, 1.0);
+  outStats = vec4(float(tested), overflowed ? 1.0 : 0.0, 0.0, 1.0);
 }

@@ -79,9 +79,13 @@ options:
   --cheb-degree D          degree of the Chebyshev fit of cos^n (default 6, 1..16)
   --cheb-eps E             cut-off of the specular lobe, cos^n = E (default (1/256)^(D/6),
                            the paper's 1/256 at degree 6, smaller for higher degrees)
+  --sectors S              angular sectors of each linear light buffer (default 72, 1..4096);
+                           1 tests every occluder near the light's axis
+  --no-shadows             no visibility: every light reaches every surface above its horizon
   --add-light A:B:I        add a linear light from A=x,y,z to B=x,y,z with intensity I per
                            unit length (repeatable)
-  --reference              shade on the CPU in double precision by adaptive quadrature
+  --reference              shade on the CPU in double precision by adaptive quadrature, with
+                           visibility from shadow rays (slow: minutes for large images)
   --json                   print timings and counts as one JSON object on stdout
   -h, --help               show this help
 
@@ -132,6 +136,10 @@ RenderOptions parseRenderOptions(const std::vector<std::string>& args) {
     } else if (a == "--cheb-eps") {
       o.chebEps = parseNumber("--cheb-eps", value(i));
       if (!(o.chebEps > 0.0 && o.chebEps < 1.0)) throw UsageError("--cheb-eps: must be in (0, 1)");
+    } else if (a == "--sectors") {
+      o.sectors = parseInt("--sectors", value(i), 1, 4096);
+    } else if (a == "--no-shadows") {
+      o.shadows = false;
     } else if (a == "--add-light") {
       o.addedLights.push_back(parseAddedLight(value(i)));
     } else if (a == "--reference") {

@@ -31,6 +31,8 @@ struct RenderOptions {
   int pointsPerLight = 0;  // --method points:N; 0 = analytic
   int chebDegree = 6;
   double chebEps = 0.0;  // 0: chebEpsForDegree(chebDegree)
+  int sectors = 72;
+  bool shadows = true;
   std::vector<AddedLight> addedLights;
   bool reference = false;
   bool json = false;

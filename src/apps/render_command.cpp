@@ -8,6 +8,7 @@
 
 #include "apps/commands.h"
 #include "apps/options.h"
+#include "core/shared_math.h"
 #include "gpu/context.h"
 #include "gpu/renderer.h"
 #include "io/image_io.h"
@@ -40,16 +41,17 @@ bool endsWith(const std::string& s, const std::string& suffix) {
 }
 
 nlohmann::json frameJson(const Scene& scene, const gpu::Frame& f, const RenderOptions& o,
-                         const gpu::Context& ctx, double loadMs, std::size_t shininessCount) {
+                         const gpu::Context& ctx, double loadMs, const gpu::Renderer& renderer) {
+  const gpu::LightBufferInfo& lb = renderer.lightBufferInfo();
   std::size_t triangles = scene.triangleCount();
   nlohmann::json j;
   j["scene"] = {{"file", scene.sourceFile},
                 {"triangles", triangles},
-                {"spheres", 0},
+                {"spheres", scene.spheres.size()},
                 {"linear_lights", scene.linearLights.size()},
                 {"point_lights", scene.pointLights.size()},
                 {"materials", scene.materials.size()},
-                {"shininess_values", shininessCount},
+                {"shininess_values", renderer.shininessSlots().size()},
                 {"meshes", scene.meshes.size()}};
   j["settings"] = {{"width", o.width},
                    {"height", o.height},
@@ -58,6 +60,8 @@ nlohmann::json frameJson(const Scene& scene, const gpu::Frame& f, const RenderOp
                                                    : std::string("analytic")},
                    {"cheb_degree", o.chebDegree},
                    {"cheb_eps", o.chebEps > 0.0 ? o.chebEps : chebEpsForDegree(o.chebDegree)},
+                   {"shadows", o.shadows},
+                   {"sectors", o.sectors},
                    {"reference", o.reference},
                    {"exposure", f.exposure}};
   j["times_ms"] = {{"load", loadMs},
@@ -65,8 +69,16 @@ nlohmann::json frameJson(const Scene& scene, const gpu::Frame& f, const RenderOp
                    {"lighting", o.reference ? f.times.referenceCpu : f.times.lighting},
                    {"tonemap", f.times.tonemap},
                    {"readback", f.times.readback},
-                   {"light_buffer_build", 0.0},
+                   {"light_buffer_build", lb.buildMs},
                    {"total", f.times.total}};
+  j["shadows"] = {{"occluders", lb.occluders},
+                  {"occluder_triangles", lb.triangles},
+                  {"occluder_spheres", lb.spheres},
+                  {"cells", lb.cells},
+                  {"cell_entries", lb.entries},
+                  {"light_buffer_bytes", lb.bytes},
+                  {"mean_occluders_tested", f.meanOccludersTested},
+                  {"overflowed_pixels", f.overflowedPixels}};
   j["renderer"] = ctx.renderer();
   j["gl_version"] = ctx.glVersion();
   j["platform"] = ctx.platform();
@@ -129,6 +141,8 @@ int renderCommand(const std::vector<std::string>& args) {
   rs.cheb.degree = o.chebDegree;
   rs.cheb.eps = o.chebEps > 0.0 ? o.chebEps : chebEpsForDegree(o.chebDegree);
   rs.pointsPerLight = o.pointsPerLight;
+  rs.shadows = o.shadows;
+  rs.sectors = o.sectors;
   rs.reference = o.reference;
   rs.exposure = o.exposure;
 
@@ -139,6 +153,11 @@ int renderCommand(const std::vector<std::string>& args) {
       std::fprintf(stderr, "linea: shading %dx%d pixels on the CPU by adaptive quadrature...\n",
                    o.width, o.height);
     const gpu::Frame f = renderer.render();
+    if (f.overflowedPixels > 0)
+      std::fprintf(stderr,
+                   "linea: note: %s: %zu pixel(s) saw more than %d visible pieces of a light; "
+                   "the shortest extra pieces were treated as hidden\n",
+                   o.scene.c_str(), f.overflowedPixels, shared::LINEA_MAX_VISIBLE);
 
     OutputBatch batch;
     Image8 ldr;
@@ -162,10 +181,7 @@ int renderCommand(const std::vector<std::string>& args) {
     std::fprintf(stderr, "linea: wrote %s (%dx%d, %s, %.1f ms)%s%s\n", o.output.c_str(), f.width,
                  f.height, o.reference ? "reference" : "analytic", f.times.total,
                  o.aovDir.empty() ? "" : " and AOVs in ", o.aovDir.c_str());
-    if (o.json)
-      std::printf(
-          "%s\n",
-          frameJson(scene, f, o, *ctx, loadMs, renderer.shininessSlots().size()).dump(2).c_str());
+    if (o.json) std::printf("%s\n", frameJson(scene, f, o, *ctx, loadMs, renderer).dump(2).c_str());
   } catch (const gpu::GpuError& e) {
     std::fprintf(stderr, "linea: error: %s\n", e.what());
     return 1;

@@ -10,6 +10,22 @@ namespace linea::reference {
 
 using glm::dvec3;
 
+namespace {
+
+// The parts of the segment above P's tangent plane that shadow rays reach.
+std::vector<Interval> visibleParts(const dvec3& P, const dvec3& N, const dvec3& A, const dvec3& B,
+                                   const Occluders& occluders) {
+  if (occluders.empty()) return {{0.0, 1.0}};
+  const double h0 = glm::dot(N, A - P), h1 = glm::dot(N, B - P);
+  if (h0 <= 0.0 && h1 <= 0.0) return {};
+  double t0 = 0.0, t1 = 1.0;
+  if (h0 < 0.0) t0 = h0 / (h0 - h1);
+  if (h1 < 0.0) t1 = h0 / (h0 - h1);
+  return sampledVisibleIntervals(shadowOrigin(P, N, A, B), A, B, t0, t1, occluders);
+}
+
+}  // namespace
+
 void shadeGBuffer(const GBufferView& g, const dvec3& eye, const ShadingLights& lights,
                   std::vector<glm::vec4>& diffuse, std::vector<glm::vec4>& specular,
                   double relTol) {
@@ -30,12 +46,19 @@ void shadeGBuffer(const GBufferView& g, const dvec3& eye, const ShadingLights& l
         const dvec3 R = glm::normalize(2.0 * glm::dot(N, V) * N - V);
         dvec3 d(0.0), s(0.0);
         for (const auto& l : lights.linear) {
-          const Integrals t = linearLight(P, N, R, n, l.a, l.b, {{0.0, 1.0}}, relTol);
+          const Integrals t = linearLight(P, N, R, n, l.a, l.b,
+                                          visibleParts(P, N, l.a, l.b, lights.occluders), relTol);
           d += t.diffuse * l.intensity;
           s += t.specular * l.intensity;
         }
         for (const auto& l : lights.points) {
-          const Integrals t = pointLight(P, N, R, n, l.position);
+          Integrals t = pointLight(P, N, R, n, l.position);
+          if (t.diffuse > 0.0 && !lights.occluders.empty()) {
+            const dvec3 O = shadowOrigin(P, N, l.position, l.position);
+            if (segmentBlocked(O, l.position,
+                               occludersNear(O, l.position, l.position, lights.occluders)))
+              t = Integrals{};
+          }
           d += t.diffuse * l.intensity;
           s += t.specular * l.intensity;
         }

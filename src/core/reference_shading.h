@@ -6,6 +6,8 @@
 
 #include <glm/glm.hpp>
 
+#include "core/reference_visibility.h"
+
 namespace linea::reference {
 
 struct ShadingLights {
@@ -17,6 +19,7 @@ struct ShadingLights {
   };
   std::vector<Linear> linear;
   std::vector<Point> points;
+  Occluders occluders;  // empty: no shadows
 };
 
 // A G-buffer as the renderer reads it back: position.w = 0 where nothing was drawn;
@@ -31,7 +34,8 @@ struct GBufferView {
 };
 
 // Fills diffuse and specular (kd, ks and intensities applied, summed over lights), in parallel
-// over rows. relTol is the quadrature's relative accuracy.
+// over rows. relTol is the quadrature's relative accuracy. Visibility is ray-sampled
+// (sampledVisibleIntervals) from the shadow origin of each pixel.
 void shadeGBuffer(const GBufferView& g, const glm::dvec3& eye, const ShadingLights& lights,
                   std::vector<glm::vec4>& diffuse, std::vector<glm::vec4>& specular,
                   double relTol = 1e-7);

@@ -74,7 +74,20 @@ std::vector<Interval> sampledVisibleIntervals(const dvec3& O, const dvec3& A, co
   std::vector<Interval> out;
   if (!(t1 > t0)) return out;
   const dvec3 ab = B - A;
-  const Occluders near = occludersNear(O, A + t0 * ab, A + t1 * ab, occluders);
+  Occluders near = occludersNear(O, A + t0 * ab, A + t1 * ab, occluders);
+  // Only what reaches the plane through O and the light can block a ray to the light.
+  const dvec3 m = glm::cross(A - O, ab);
+  const double mlen = glm::length(m);
+  if (mlen > 0.0) {
+    const dvec3 mu = m / mlen;
+    auto side = [&](const dvec3& p) { return glm::dot(mu, p - O); };
+    std::erase_if(near.triangles, [&](const Occluders::Triangle& t) {
+      const double a = side(t.v0), b = side(t.v1), c = side(t.v2);
+      return std::min({a, b, c}) > 0.0 || std::max({a, b, c}) < 0.0;
+    });
+    std::erase_if(near.spheres,
+                  [&](const Occluders::Sphere& s) { return std::abs(side(s.center)) > s.radius; });
+  }
   if (near.empty()) return {{t0, t1}};
   auto visible = [&](double t) { return !segmentBlocked(O, A + t * ab, near); };
   samples = std::max(1, samples);

@@ -7,15 +7,29 @@
 
 namespace linea::gpu {
 
+using shared::GpuCell;
+using shared::GpuCellEntry;
 using shared::GpuLinearLight;
+using shared::GpuOccluder;
 using shared::GpuPointLight;
 
-static_assert(sizeof(GpuLinearLight) == 48, "std430 GpuLinearLight is 3 vec4");
+static_assert(sizeof(GpuLinearLight) == 96, "std430 GpuLinearLight is 5 vec4 and an ivec4");
 static_assert(offsetof(GpuLinearLight, a) == 0);
 static_assert(offsetof(GpuLinearLight, b) == 16);
 static_assert(offsetof(GpuLinearLight, intensity) == 32);
-static_assert(sizeof(GpuPointLight) == 32, "std430 GpuPointLight is 2 vec4");
+static_assert(offsetof(GpuLinearLight, e1) == 48);
+static_assert(offsetof(GpuLinearLight, e2) == 64);
+static_assert(offsetof(GpuLinearLight, cells) == 80);
+static_assert(sizeof(GpuPointLight) == 48, "std430 GpuPointLight is 2 vec4 and an ivec4");
 static_assert(offsetof(GpuPointLight, position) == 0);
 static_assert(offsetof(GpuPointLight, intensity) == 16);
+static_assert(offsetof(GpuPointLight, shadow) == 32);
+static_assert(sizeof(GpuOccluder) == 48, "std430 GpuOccluder is 3 vec4");
+static_assert(offsetof(GpuOccluder, p1) == 16);
+static_assert(offsetof(GpuOccluder, p2) == 32);
+static_assert(sizeof(GpuCell) == 8, "std430 GpuCell is 2 uint");
+static_assert(offsetof(GpuCell, count) == 4);
+static_assert(sizeof(GpuCellEntry) == 8, "std430 GpuCellEntry is a uint and a float");
+static_assert(offsetof(GpuCellEntry, axisDistance) == 4);
 
 }  // namespace linea::gpu

@@ -11,6 +11,7 @@
 #include "core/reference_shading.h"
 #include "gpu/gpu_layouts.h"
 #include "gpu/shader.h"
+#include "scene/occluders.h"
 
 namespace linea::gpu {
 
@@ -78,14 +79,17 @@ Texture makeChebTexture(const std::vector<float>& table) {
   return t;
 }
 
-LightSet lightsForMethod(const Scene& scene, int pointsPerLight) {
+LightSet lightsForMethod(const std::vector<LinearLight>& linear,
+                         const std::vector<PointLight>& points, int pointsPerLight) {
   LightSet set;
-  set.points = scene.pointLights;
+  set.points = points;
+  set.pointSource.assign(points.size(), -1);
   if (pointsPerLight <= 0) {
-    set.linear = scene.linearLights;
+    set.linear = linear;
     return set;
   }
-  for (const LinearLight& l : scene.linearLights) {
+  for (std::size_t j = 0; j < linear.size(); ++j) {
+    const LinearLight& l = linear[j];
     const float length = glm::length(l.b - l.a);
     for (int k = 0; k < pointsPerLight; ++k) {
       PointLight p;
@@ -93,6 +97,7 @@ LightSet lightsForMethod(const Scene& scene, int pointsPerLight) {
       p.position = glm::mix(l.a, l.b, (k + 0.5f) / pointsPerLight);
       p.intensity = l.intensity * (length / pointsPerLight);
       set.points.push_back(p);
+      set.pointSource.push_back(int(j));
     }
   }
   return set;
@@ -134,27 +139,37 @@ float autoExposure(const std::vector<glm::vec4>& beauty, const std::vector<glm::
 struct Renderer::Impl {
   const Scene& scene;
   RenderSettings settings;
-  Bounds bounds;  // of the static geometry, for the far plane
+  Bounds bounds;                         // of the static geometry, for the far plane
+  std::vector<LinearLight> sceneLinear;  // the scene's linear lights where they are now
   LightSet lights;
+  LightBuffers shadowData;  // occluders (static) and every light's cells (rebuilt)
+  bool shadowsActive = false;
+  LightBufferInfo bufferInfo;
   std::vector<float> shininessOfSlot;
   std::vector<int> slotOfMaterial;
 
   Program gbufferProgram, lightingProgram, tonemapProgram;
   Buffer vertexBuffer, indexBuffer, linearLightBuffer, pointLightBuffer;
+  Buffer occluderBuffer, cellBuffer, entryBuffer;
   VertexArray meshVao, emptyVao;
   std::vector<Draw> draws;
   std::vector<Texture> materialTextures;  // per scene texture
   Texture chebTable;
 
   Texture gPosition, gNormal, gDiffuse, gSpecular, gEmission, gDepth;
-  Texture lDiffuse, lSpecular, lBeauty, ldr;
+  Texture lDiffuse, lSpecular, lBeauty, lStats, ldr;
   Framebuffer gbufferFb, lightingFb, tonemapFb;
   Query stamps[6];  // GL_TIMESTAMP before/after each pass
 
   Impl(const Scene& s, const RenderSettings& rs) : scene(s), settings(rs) {
     if (settings.width <= 0 || settings.height <= 0) throw GpuError("image size must be positive");
-    lights = lightsForMethod(scene, settings.pointsPerLight);
+    if (settings.sectors < 1) throw GpuError("the sector count must be at least 1");
+    sceneLinear = scene.linearLights;
+    lights = lightsForMethod(sceneLinear, scene.pointLights, settings.pointsPerLight);
     bounds = scene.bounds();
+    if (settings.shadows) shadowData.occluders = gatherOccluders(scene);
+    shadowsActive = !shadowData.occluders.empty();
+    uploadOccluders();
     buildChebTable();
     uploadGeometry();
     uploadTextures();
@@ -244,32 +259,61 @@ struct Renderer::Impl {
     }
   }
 
+  // A storage buffer holding `data`, or one zeroed element when it is empty (GL does not allow
+  // empty buffer storage).
+  template <typename T>
+  static void fillStorage(Buffer& buffer, const std::vector<T>& data) {
+    buffer = Buffer::create();
+    const std::size_t count = std::max<std::size_t>(1, data.size());
+    const std::vector<T> one(data.empty() ? 1 : 0, T{});
+    gl::NamedBufferStorage(buffer.get(), static_cast<GLsizeiptr>(count * sizeof(T)),
+                           data.empty() ? one.data() : data.data(), 0);
+  }
+
+  void uploadOccluders() {
+    for (const GpuOccluder& o : shadowData.occluders)
+      ++(int(o.p0.w) == shared::LINEA_OCCLUDER_SPHERE ? bufferInfo.spheres : bufferInfo.triangles);
+    bufferInfo.occluders = shadowData.occluders.size();
+    fillStorage(occluderBuffer, shadowData.occluders);
+  }
+
+  // Builds every light's cells (CPU) and uploads the lights and the cells. Linear lights are
+  // uploaded even for points:N, whose shadow rays walk their cells.
   void uploadLights() {
+    const auto t0 = Clock::now();
+    shadowData.cells.clear();
+    shadowData.entries.clear();
     std::vector<GpuLinearLight> lin;
-    for (const LinearLight& l : lights.linear)
-      lin.push_back({glm::vec4(l.a, 1.0f), glm::vec4(l.b, 1.0f), glm::vec4(l.intensity, 0.0f)});
+    for (const LinearLight& l : sceneLinear) {
+      const int first =
+          shadowsActive ? appendLinearLightCells(shadowData, l.a, l.b, settings.sectors) : 0;
+      lin.push_back(gpuLinearLight(l.a, l.b, l.intensity, first, settings.sectors));
+    }
     std::vector<GpuPointLight> pts;
-    for (const PointLight& p : lights.points)
-      pts.push_back({glm::vec4(p.position, 1.0f), glm::vec4(p.intensity, 0.0f)});
-    // Zero-sized buffers are not allowed: keep one unused element.
-    linearLightBuffer = Buffer::create();
-    pointLightBuffer = Buffer::create();
-    gl::NamedBufferStorage(
-        linearLightBuffer.get(),
-        static_cast<GLsizeiptr>(std::max<std::size_t>(1, lin.size()) * sizeof(GpuLinearLight)),
-        nullptr, GL_DYNAMIC_STORAGE_BIT);
-    gl::NamedBufferStorage(
-        pointLightBuffer.get(),
-        static_cast<GLsizeiptr>(std::max<std::size_t>(1, pts.size()) * sizeof(GpuPointLight)),
-        nullptr, GL_DYNAMIC_STORAGE_BIT);
-    if (!lin.empty())
-      gl::NamedBufferSubData(linearLightBuffer.get(), 0,
-                             static_cast<GLsizeiptr>(lin.size() * sizeof(GpuLinearLight)),
-                             lin.data());
-    if (!pts.empty())
-      gl::NamedBufferSubData(pointLightBuffer.get(), 0,
-                             static_cast<GLsizeiptr>(pts.size() * sizeof(GpuPointLight)),
-                             pts.data());
+    for (std::size_t k = 0; k < lights.points.size(); ++k) {
+      const PointLight& p = lights.points[k];
+      const int source = lights.pointSource[k];
+      const int own =
+          shadowsActive && source < 0 ? appendPointLightCell(shadowData, p.position) : 0;
+      pts.push_back({glm::vec4(p.position, 1.0f), glm::vec4(p.intensity, 0.0f),
+                     glm::ivec4(source, own, 0, 0)});
+    }
+    bufferInfo.buildMs = msSince(t0);
+    bufferInfo.cells = shadowData.cells.size();
+    bufferInfo.entries = shadowData.entries.size();
+    bufferInfo.bytes = shadowData.bytes();
+    fillStorage(linearLightBuffer, lin);
+    fillStorage(pointLightBuffer, pts);
+    fillStorage(cellBuffer, shadowData.cells);
+    fillStorage(entryBuffer, shadowData.entries);
+  }
+
+  void setLinearLights(const std::vector<LinearLight>& moved) {
+    if (moved.size() != sceneLinear.size())
+      throw GpuError("setLinearLights: the number of linear lights cannot change");
+    sceneLinear = moved;
+    lights = lightsForMethod(sceneLinear, scene.pointLights, settings.pointsPerLight);
+    uploadLights();
   }
 
   void createTargets() {
@@ -299,12 +343,13 @@ struct Renderer::Impl {
     lDiffuse = makeTexture2D(GL_RGBA32F, w, h);
     lSpecular = makeTexture2D(GL_RGBA32F, w, h);
     lBeauty = makeTexture2D(GL_RGBA32F, w, h);
+    lStats = makeTexture2D(GL_RGBA32F, w, h);
     lightingFb = Framebuffer::create();
-    const Texture* lTargets[3] = {&lDiffuse, &lSpecular, &lBeauty};
-    for (int i = 0; i < 3; ++i)
+    const Texture* lTargets[4] = {&lDiffuse, &lSpecular, &lBeauty, &lStats};
+    for (int i = 0; i < 4; ++i)
       gl::NamedFramebufferTexture(lightingFb.get(), GL_COLOR_ATTACHMENT0 + i, lTargets[i]->get(),
                                   0);
-    gl::NamedFramebufferDrawBuffers(lightingFb.get(), 3, bufs);
+    gl::NamedFramebufferDrawBuffers(lightingFb.get(), 4, bufs);
     checkFramebuffer(lightingFb, "lighting");
 
     ldr = makeTexture2D(GL_RGBA8, w, h);
@@ -379,6 +424,12 @@ struct Renderer::Impl {
                        linearLightBuffer.get());
     gl::BindBufferBase(GL_SHADER_STORAGE_BUFFER, shared::LINEA_SSBO_POINT_LIGHTS,
                        pointLightBuffer.get());
+    gl::BindBufferBase(GL_SHADER_STORAGE_BUFFER, shared::LINEA_SSBO_OCCLUDERS,
+                       occluderBuffer.get());
+    gl::BindBufferBase(GL_SHADER_STORAGE_BUFFER, shared::LINEA_SSBO_CELLS, cellBuffer.get());
+    gl::BindBufferBase(GL_SHADER_STORAGE_BUFFER, shared::LINEA_SSBO_CELL_ENTRIES,
+                       entryBuffer.get());
+    gl::ProgramUniform1i(prog, gl::GetUniformLocation(prog, "shadows"), shadowsActive ? 1 : 0);
     const glm::vec3 eye(camera().worldFromView[3]);
     gl::ProgramUniform3fv(prog, gl::GetUniformLocation(prog, "eyeWorld"), 1, glm::value_ptr(eye));
     gl::ProgramUniform1i(prog, gl::GetUniformLocation(prog, "linearLightCount"),
@@ -408,6 +459,7 @@ struct Renderer::Impl {
       rl.linear.push_back({glm::dvec3(l.a), glm::dvec3(l.b), glm::dvec3(l.intensity)});
     for (const PointLight& p : lights.points)
       rl.points.push_back({glm::dvec3(p.position), glm::dvec3(p.intensity)});
+    if (shadowsActive) rl.occluders = referenceOccluders(scene);
     reference::GBufferView g{f.width,     f.height,    f.position.data(), f.normal.data(),
                              f.kd.data(), f.ks.data(), &shininessOfSlot};
     const auto t0 = Clock::now();
@@ -449,6 +501,18 @@ struct Renderer::Impl {
       f.diffuse = readFloat(lightingFb, 0, f.width, f.height);
       f.specular = readFloat(lightingFb, 1, f.width, f.height);
       f.beauty = readFloat(lightingFb, 2, f.width, f.height);
+      const auto stats = readFloat(lightingFb, 3, f.width, f.height);
+      f.occludersTested.resize(stats.size());
+      double sum = 0.0;
+      std::size_t covered = 0;
+      for (std::size_t i = 0; i < stats.size(); ++i) {
+        f.occludersTested[i] = stats[i].x;
+        if (f.position[i].w == 0.0f) continue;
+        sum += stats[i].x;
+        ++covered;
+        f.overflowedPixels += stats[i].y > 0.0f;
+      }
+      f.meanOccludersTested = covered ? sum / double(covered) : 0.0;
     }
     // The shading normal AOV is 0 on the background; strip the slot index from w.
     for (std::size_t i = 0; i < f.normal.size(); ++i)
@@ -493,6 +557,12 @@ Frame Renderer::render() {
 }
 const std::vector<float>& Renderer::shininessSlots() const {
   return impl_->shininessOfSlot;
+}
+const LightBufferInfo& Renderer::lightBufferInfo() const {
+  return impl_->bufferInfo;
+}
+void Renderer::setLinearLights(const std::vector<LinearLight>& lights) {
+  impl_->setLinearLights(lights);
 }
 
 }  // namespace linea::gpu

@@ -22,6 +22,8 @@ struct RenderSettings {
   int camera = 0;
   ChebSettings cheb;
   int pointsPerLight = 0;         // 0: analytic; N: each linear light as N point lights
+  bool shadows = true;            // visibility against every occluder (--no-shadows: off)
+  int sectors = 72;               // S, angular sectors of each linear light buffer
   bool reference = false;         // shade the G-buffer on the CPU by adaptive quadrature
   std::optional<float> exposure;  // linear multiplier; automatic when empty
 };
@@ -36,12 +38,26 @@ struct FrameTimes {
   double total = 0.0;
 };
 
+// What the light buffers hold (all lights together) and what building them took.
+struct LightBufferInfo {
+  std::size_t occluders = 0;
+  std::size_t triangles = 0;
+  std::size_t spheres = 0;
+  std::size_t cells = 0;
+  std::size_t entries = 0;
+  std::size_t bytes = 0;  // occluders, cells and entries as uploaded
+  double buildMs = 0.0;   // CPU time of the last build (all lights)
+};
+
 // One rendered frame, every image with its first row at the top.
 struct Frame {
   int width = 0;
   int height = 0;
   std::vector<glm::vec4> beauty, diffuse, specular, position, normal;
-  std::vector<glm::vec4> kd, ks;  // read back for --reference only
+  std::vector<glm::vec4> kd, ks;       // read back for --reference only
+  std::vector<float> occludersTested;  // per pixel, summed over lights (0 for --reference)
+  double meanOccludersTested = 0.0;    // over covered pixels
+  std::size_t overflowedPixels = 0;    // pixels where a visible set overflowed (types.glsl)
   std::vector<std::uint8_t> rgba8;
   float exposure = 1.0f;
   FrameTimes times;
@@ -52,8 +68,13 @@ struct Frame {
 struct LightSet {
   std::vector<LinearLight> linear;
   std::vector<PointLight> points;
+  std::vector<int> pointSource;  // per point: the scene linear light it stands for, or -1
 };
-LightSet lightsForMethod(const Scene& scene, int pointsPerLight);
+LightSet lightsForMethod(const std::vector<LinearLight>& linear,
+                         const std::vector<PointLight>& points, int pointsPerLight);
+inline LightSet lightsForMethod(const Scene& scene, int pointsPerLight) {
+  return lightsForMethod(scene.linearLights, scene.pointLights, pointsPerLight);
+}
 
 // The packed Chebyshev table (packChebTable) as a 1D R32F texture.
 Texture makeChebTexture(const std::vector<float>& table);
@@ -74,6 +95,11 @@ class Renderer {
 
   Frame render();
   const std::vector<float>& shininessSlots() const;
+  const LightBufferInfo& lightBufferInfo() const;
+
+  // Moves the scene's linear lights (same count, as a walkthrough's animation does) and
+  // rebuilds their light buffers.
+  void setLinearLights(const std::vector<LinearLight>& lights);
 
  private:
   struct Impl;

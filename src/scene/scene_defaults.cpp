@@ -3,6 +3,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <optional>
 #include <sstream>
 
 namespace linea {
@@ -68,18 +69,20 @@ Camera framingCamera(const Bounds& bounds, float aspect) {
   return cam;
 }
 
-LinearLight defaultLinearLight(const Bounds& bounds) {
-  const Bounds b = usable(bounds);
-  const glm::dvec3 lo(b.lo), hi(b.hi), c(b.center()), e(b.extent());
+namespace {
+
+// A horizontal light along the longer horizontal extent through the centre, at `height`,
+// `lengthFraction` of that extent long, normalised as defaultLinearLight documents.
+LinearLight horizontalLight(const Bounds& b, double height, double lengthFraction) {
+  const glm::dvec3 lo(b.lo), c(b.center()), e(b.extent());
   const bool alongX = e.x >= e.z;
   double span = std::max(e.x, e.z);
   // A vertical line or a point has no horizontal extent: size the light from what there is.
   if (!(span > 0.0)) span = e.y > 0.0 ? e.y : 1.0;
-  const double height = hi.y + 0.5 * span;  // > hi.y even for a flat scene
   const glm::dvec3 axis = alongX ? glm::dvec3(1.0, 0.0, 0.0) : glm::dvec3(0.0, 0.0, 1.0);
   const glm::dvec3 mid(c.x, height, c.z);
-  const glm::dvec3 a = mid - 0.4 * span * axis;
-  const glm::dvec3 bb = mid + 0.4 * span * axis;
+  const glm::dvec3 a = mid - 0.5 * lengthFraction * span * axis;
+  const glm::dvec3 bb = mid + 0.5 * lengthFraction * span * axis;
 
   const glm::dvec3 target(c.x, lo.y, c.z);
   const double integral =
@@ -93,6 +96,71 @@ LinearLight defaultLinearLight(const Bounds& bounds) {
   return light;
 }
 
+struct DownHit {
+  double y;
+  bool facesDown;
+};
+
+// Every triangle a ray straight down through (x, z) meets, from the top, and which way their
+// shading normals face.
+std::vector<DownHit> hitsFromAbove(const Scene& s, double x, double z) {
+  std::vector<DownHit> hits;
+  for (const Mesh& m : s.meshes) {
+    for (std::size_t i = 0; i + 2 < m.indices.size(); i += 3) {
+      const std::uint32_t k[3] = {m.indices[i], m.indices[i + 1], m.indices[i + 2]};
+      const glm::dvec3 p0(m.positions[k[0]]), p1(m.positions[k[1]]), p2(m.positions[k[2]]);
+      // Barycentrics of (x, z) in the triangle's projection onto the XZ plane.
+      const double det = (p1.x - p0.x) * (p2.z - p0.z) - (p2.x - p0.x) * (p1.z - p0.z);
+      if (det == 0.0) continue;
+      const double b1 = ((x - p0.x) * (p2.z - p0.z) - (p2.x - p0.x) * (z - p0.z)) / det;
+      const double b2 = ((p1.x - p0.x) * (z - p0.z) - (x - p0.x) * (p1.z - p0.z)) / det;
+      if (b1 < 0.0 || b2 < 0.0 || b1 + b2 > 1.0) continue;
+      const glm::vec3 n = m.normals[k[0]] + m.normals[k[1]] + m.normals[k[2]];
+      hits.push_back({p0.y + b1 * (p1.y - p0.y) + b2 * (p2.y - p0.y), n.y < 0.0f});
+    }
+  }
+  std::sort(hits.begin(), hits.end(), [](const DownHit& p, const DownHit& q) { return p.y > q.y; });
+  return hits;
+}
+
+// The underside of a ceiling over (x, z): the first down-facing surface within the top 15% of
+// the bounds, below a first surface in the top 10%. Empty when the scene is open there.
+std::optional<double> ceilingAt(const Scene& s, const Bounds& b, double x, double z) {
+  const double top = double(b.hi.y), height = double(b.hi.y - b.lo.y);
+  const auto hits = hitsFromAbove(s, x, z);
+  if (hits.empty() || hits.front().y < top - 0.1 * height) return std::nullopt;
+  for (const DownHit& h : hits) {
+    if (h.y < top - 0.15 * height) break;
+    if (h.facesDown) return h.y;
+  }
+  return std::nullopt;
+}
+
+}  // namespace
+
+LinearLight defaultLinearLight(const Bounds& bounds) {
+  const Bounds b = usable(bounds);
+  const glm::dvec3 e(b.extent());
+  double span = std::max(e.x, e.z);
+  if (!(span > 0.0)) span = e.y > 0.0 ? e.y : 1.0;
+  return horizontalLight(b, double(b.hi.y) + 0.5 * span, 0.8);  // > hi.y even when flat
+}
+
+LinearLight defaultLinearLight(const Scene& scene) {
+  const Bounds b = usable(scene.bounds());
+  const glm::dvec3 c(b.center()), e(b.extent());
+  if (!(e.y > 0.0)) return defaultLinearLight(b);
+  // A ceiling spans the room: look for it at the centre and at four points around it.
+  double ceiling = double(b.hi.y);
+  const double offsets[5][2] = {{0, 0}, {-0.3, -0.3}, {0.3, -0.3}, {-0.3, 0.3}, {0.3, 0.3}};
+  for (const auto& o : offsets) {
+    const auto y = ceilingAt(scene, b, c.x + o[0] * e.x, c.z + o[1] * e.z);
+    if (!y) return defaultLinearLight(b);
+    ceiling = std::min(ceiling, *y);
+  }
+  return horizontalLight(b, ceiling - 0.08 * (ceiling - double(b.lo.y)), 0.5);
+}
+
 void completeScene(Scene& s) {
   const Bounds b = s.bounds();
   if (s.cameras.empty()) {
@@ -104,10 +172,12 @@ void completeScene(Scene& s) {
     s.notes.push_back("no camera: added a framing camera");
   }
   if (s.linearLights.empty() && s.pointLights.empty()) {
-    const LinearLight light = defaultLinearLight(b);
+    const LinearLight light = defaultLinearLight(s);
+    const bool inside = light.a.y <= b.hi.y;
     std::ostringstream note;
     note << "no light: added a default linear light of length " << glm::length(light.b - light.a)
-         << " and intensity " << light.intensity.x << " above the scene";
+         << " and intensity " << light.intensity.x
+         << (inside ? " under the ceiling" : " above the scene");
     s.linearLights.push_back(light);
     s.notes.push_back(note.str());
   }

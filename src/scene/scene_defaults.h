@@ -18,8 +18,14 @@ Camera framingCamera(const Bounds& b, float aspect);
 // Empty bounds are taken as the unit cube centred on the origin.
 LinearLight defaultLinearLight(const Bounds& b);
 
+// The default light for a scene: defaultLinearLight(bounds) for an open scene. A scene closed
+// above (the first surface straight down through the centre of the bounds faces down, as a
+// ceiling seen from outside does) gets the light inside instead, 8% of the room's height below
+// that ceiling and half the extent long, so that the ceiling does not shadow it.
+LinearLight defaultLinearLight(const Scene& scene);
+
 // Adds framingCamera(bounds, 4/3) (with aspectRatio 0, i.e. the image's) when the scene has no
-// camera, and defaultLinearLight(bounds) when it has neither linear nor point lights; one note
+// camera, and defaultLinearLight(scene) when it has neither linear nor point lights; one note
 // each. A scene with a camera and a light is left unchanged.
 void completeScene(Scene& s);
 
