@@ -34,6 +34,6 @@ linea_test(gpu_tests
   LIBS linea_gpu linea_io LABELS gpu)
 
 linea_test(apps_tests
-  SOURCES apps/render_cli_test.cpp
+  SOURCES apps/render_cli_test.cpp apps/shadow_cli_test.cpp
   LIBS linea_io linea_scene OpenImageIO::OpenImageIO LABELS apps)
 add_dependencies(apps_tests linea)

@@ -7,6 +7,7 @@
 #include <unistd.h>
 
 #include <algorithm>
+#include <array>
 #include <atomic>
 #include <cmath>
 #include <cstdint>
@@ -290,6 +291,27 @@ inline void writeDiagnostics(const fs::path& dir, const std::string& name,
 // one perspective camera; one buffer as a base64 data URI. It keeps the world-space triangles
 // for the ray cast below.
 
+// Renders `scene` into dir/NAME.png and its AOVs into dir/NAME/ with extra options; the AOVs,
+// or nothing (with a test failure) when the run fails.
+inline std::optional<Aovs> renderAovs(const fs::path& dir, const std::string& scene,
+                                      const std::string& name, int width, int height,
+                                      const std::vector<std::string>& extra = {}) {
+  std::vector<std::string> args = {"render", scene,
+                                   "-o",     (dir / (name + ".png")).string(),
+                                   "--size", std::to_string(width) + "x" + std::to_string(height),
+                                   "--aov",  (dir / name).string()};
+  args.insert(args.end(), extra.begin(), extra.end());
+  const RunResult r = runLinea(args, dir);
+  EXPECT_EQ(r.status, 0) << describe(r);
+  if (r.status != 0) return std::nullopt;
+  try {
+    return readAovs(dir / name);
+  } catch (const linea::ImageError& e) {
+    ADD_FAILURE() << e.what();
+    return std::nullopt;
+  }
+}
+
 inline std::string base64(const std::vector<unsigned char>& bytes) {
   static const char* table = "ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789+/";
   std::string out;
@@ -397,6 +419,58 @@ class GltfBuilder {
                  {"mode", 4}};
     doc_["meshes"].push_back({{"name", name}, {"primitives", json::array({prim})}});
     addNode({{"name", name}, {"mesh", int(doc_["meshes"].size()) - 1}});
+  }
+
+  // A UV sphere (smooth normals, `segments` around Y, `rings` from pole to pole). With
+  // `exact`, the node declares LINEA_occluder's exact sphere, which shadows instead of the
+  // triangles; the triangles are still recorded for the test's ray casts.
+  void addSphere(const std::string& name, const glm::dvec3& centre, double radius, int material,
+                 int segments, int rings, bool exact) {
+    std::vector<float> positions, normals;
+    std::vector<std::uint32_t> indices;
+    std::vector<glm::dvec3> points;
+    for (int j = 0; j <= rings; ++j)
+      for (int i = 0; i <= segments; ++i) {
+        const double th = M_PI * j / rings, ph = 2.0 * M_PI * i / segments;
+        const glm::dvec3 n(std::sin(th) * std::cos(ph), std::cos(th), -std::sin(th) * std::sin(ph));
+        points.push_back(centre + radius * n);
+        positions.insert(positions.end(),
+                         {float(points.back().x), float(points.back().y), float(points.back().z)});
+        normals.insert(normals.end(), {float(n.x), float(n.y), float(n.z)});
+      }
+    const auto at = [&](int i, int j) { return std::uint32_t(j * (segments + 1) + i); };
+    for (int j = 0; j < rings; ++j)
+      for (int i = 0; i < segments; ++i) {
+        const std::uint32_t q[4] = {at(i, j), at(i, j + 1), at(i + 1, j + 1), at(i + 1, j)};
+        for (const auto& t : {std::array<int, 3>{0, 1, 2}, std::array<int, 3>{0, 2, 3}}) {
+          const glm::dvec3 a = points[q[t[0]]], b = points[q[t[1]]], c = points[q[t[2]]];
+          const glm::dvec3 n = glm::cross(b - a, c - a);
+          if (glm::dot(n, n) < 1e-24) continue;  // the poles' degenerate triangles
+          indices.insert(indices.end(), {q[t[0]], q[t[1]], q[t[2]]});
+          triangles_.push_back({a, b, c, glm::normalize(n), faceCount_++, material});
+        }
+      }
+    const auto count = positions.size() / 3;
+    const glm::dvec3 lo = centre - glm::dvec3(radius), hi = centre + glm::dvec3(radius);
+    const int pos = addAccessor(positions.data(), positions.size() * 4, 5126, count, "VEC3");
+    doc_["accessors"][std::size_t(pos)]["min"] = {lo.x, lo.y, lo.z};
+    doc_["accessors"][std::size_t(pos)]["max"] = {hi.x, hi.y, hi.z};
+    const int nrm = addAccessor(normals.data(), normals.size() * 4, 5126, count, "VEC3");
+    const int idx = addAccessor(indices.data(), indices.size() * 4, 5125, indices.size(), "SCALAR");
+    json prim = {{"attributes", {{"POSITION", pos}, {"NORMAL", nrm}}},
+                 {"indices", idx},
+                 {"material", material},
+                 {"mode", 4}};
+    doc_["meshes"].push_back({{"name", name}, {"primitives", json::array({prim})}});
+    json node = {{"name", name}, {"mesh", int(doc_["meshes"].size()) - 1}};
+    if (exact) {
+      node["extensions"]["LINEA_occluder"] = {
+          {"sphere", {{"center", {centre.x, centre.y, centre.z}}, {"radius", radius}}}};
+      if (std::find(doc_["extensionsUsed"].begin(), doc_["extensionsUsed"].end(),
+                    "LINEA_occluder") == doc_["extensionsUsed"].end())
+        doc_["extensionsUsed"].push_back("LINEA_occluder");
+    }
+    addNode(node);
   }
 
   // A linear light of the given length on the local X axis of a node at `at`, turned by `q`.

@@ -240,21 +240,7 @@ class RenderCli : public ::testing::Test {
   // Renders the test scene analytically with extra options into AOV folder `name`.
   static std::optional<Aovs> renderVariant(const std::string& name,
                                            const std::vector<std::string>& extra) {
-    std::vector<std::string> args = {
-        "render", scenePath_,
-        "-o",     (*dir_ / (name + ".png")).string(),
-        "--size", std::to_string(kWidth) + "x" + std::to_string(kHeight),
-        "--aov",  (*dir_ / name).string()};
-    args.insert(args.end(), extra.begin(), extra.end());
-    const RunResult r = runLinea(args, dir_->path());
-    EXPECT_EQ(r.status, 0) << describe(r);
-    if (r.status != 0) return std::nullopt;
-    try {
-      return readAovs(*dir_ / name);
-    } catch (const linea::ImageError& e) {
-      ADD_FAILURE() << e.what();
-      return std::nullopt;
-    }
+    return renderAovs(dir_->path(), scenePath_, name, kWidth, kHeight, extra);
   }
 
   static std::vector<bool> coveredMask(const Aovs& a) {

@@ -173,6 +173,48 @@ TEST(DefaultLight, HorizontalAlongTheLongerExtentAboveTheBounds) {
   }
 }
 
+// A box of six quads with normals facing in (a room) or out (a solid).
+Mesh boxMesh(glm::vec3 lo, glm::vec3 hi, bool facingIn) {
+  Mesh m;
+  for (int axis = 0; axis < 3; ++axis)
+    for (int side = 0; side < 2; ++side) {
+      const int u = (axis + 1) % 3, v = (axis + 2) % 3;
+      glm::vec3 n(0.0f);
+      n[axis] = (side ? 1.0f : -1.0f) * (facingIn ? -1.0f : 1.0f);
+      const auto base = std::uint32_t(m.positions.size());
+      for (int k = 0; k < 4; ++k) {
+        glm::vec3 p;
+        p[axis] = side ? hi[axis] : lo[axis];
+        p[u] = (k == 1 || k == 2) ? hi[u] : lo[u];
+        p[v] = (k >= 2) ? hi[v] : lo[v];
+        m.positions.push_back(p);
+        m.normals.push_back(n);
+      }
+      m.indices.insert(m.indices.end(), {base, base + 1, base + 2, base, base + 2, base + 3});
+    }
+  return m;
+}
+
+TEST(DefaultLight, InsideAClosedRoomUnderItsCeiling) {
+  Scene room;
+  room.meshes.push_back(boxMesh({-3, 0, -2}, {3, 2.5f, 2}, true));
+  const LinearLight l = defaultLinearLight(room);
+  EXPECT_FLOAT_EQ(l.a.y, l.b.y);
+  EXPECT_NEAR(l.a.y, 2.5f - 0.08f * 2.5f, 1e-4f);  // under the ceiling, inside
+  EXPECT_NEAR(std::abs(l.b.x - l.a.x), 0.5f * 6.0f, 1e-4f);
+  EXPECT_GT(l.intensity.x, 0.0f);
+
+  // A closed solid seen from outside is no room: the light goes above it.
+  Scene solid;
+  solid.meshes.push_back(boxMesh({-3, 0, -2}, {3, 2.5f, 2}, false));
+  EXPECT_GT(defaultLinearLight(solid).a.y, 2.5f);
+
+  // A room whose ceiling is a thick slab (Cornell box style): under the slab's underside.
+  Scene slab = room;
+  slab.meshes.push_back(boxMesh({-3.2f, 2.5f, -2.2f}, {3.2f, 2.7f, 2.2f}, false));
+  EXPECT_NEAR(defaultLinearLight(slab).a.y, 2.5f - 0.08f * 2.5f, 1e-3f);
+}
+
 TEST(CompleteScene, EmptySceneGetsCameraAndLightAroundTheUnitCube) {
   Scene s;
   completeScene(s);
