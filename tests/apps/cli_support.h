@@ -407,18 +407,7 @@ class GltfBuilder {
       }
       ++faceCount_;
     }
-    const auto count = positions.size() / 3;
-    const int pos = addAccessor(positions.data(), positions.size() * 4, 5126, count, "VEC3");
-    doc_["accessors"][std::size_t(pos)]["min"] = {lo.x, lo.y, lo.z};
-    doc_["accessors"][std::size_t(pos)]["max"] = {hi.x, hi.y, hi.z};
-    const int nrm = addAccessor(normals.data(), normals.size() * 4, 5126, count, "VEC3");
-    const int idx = addAccessor(indices.data(), indices.size() * 4, 5125, indices.size(), "SCALAR");
-    json prim = {{"attributes", {{"POSITION", pos}, {"NORMAL", nrm}}},
-                 {"indices", idx},
-                 {"material", material},
-                 {"mode", 4}};
-    doc_["meshes"].push_back({{"name", name}, {"primitives", json::array({prim})}});
-    addNode({{"name", name}, {"mesh", int(doc_["meshes"].size()) - 1}});
+    addNode(meshNode(name, positions, normals, indices, lo, hi, material));
   }
 
   // A UV sphere (smooth normals, `segments` around Y, `rings` from pole to pole). With
@@ -450,19 +439,8 @@ class GltfBuilder {
           triangles_.push_back({a, b, c, glm::normalize(n), faceCount_++, material});
         }
       }
-    const auto count = positions.size() / 3;
-    const glm::dvec3 lo = centre - glm::dvec3(radius), hi = centre + glm::dvec3(radius);
-    const int pos = addAccessor(positions.data(), positions.size() * 4, 5126, count, "VEC3");
-    doc_["accessors"][std::size_t(pos)]["min"] = {lo.x, lo.y, lo.z};
-    doc_["accessors"][std::size_t(pos)]["max"] = {hi.x, hi.y, hi.z};
-    const int nrm = addAccessor(normals.data(), normals.size() * 4, 5126, count, "VEC3");
-    const int idx = addAccessor(indices.data(), indices.size() * 4, 5125, indices.size(), "SCALAR");
-    json prim = {{"attributes", {{"POSITION", pos}, {"NORMAL", nrm}}},
-                 {"indices", idx},
-                 {"material", material},
-                 {"mode", 4}};
-    doc_["meshes"].push_back({{"name", name}, {"primitives", json::array({prim})}});
-    json node = {{"name", name}, {"mesh", int(doc_["meshes"].size()) - 1}};
+    json node = meshNode(name, positions, normals, indices, centre - glm::dvec3(radius),
+                         centre + glm::dvec3(radius), material);
     if (exact) {
       node["extensions"]["LINEA_occluder"] = {
           {"sphere", {{"center", {centre.x, centre.y, centre.z}}, {"radius", radius}}}};
@@ -526,6 +504,25 @@ class GltfBuilder {
   const std::vector<MaterialDef>& materials() const { return materials_; }
 
  private:
+  // A mesh of one indexed triangle list (positions with bounds lo..hi, normals) and a node
+  // that refers to it, not yet added.
+  json meshNode(const std::string& name, const std::vector<float>& positions,
+                const std::vector<float>& normals, const std::vector<std::uint32_t>& indices,
+                const glm::dvec3& lo, const glm::dvec3& hi, int material) {
+    const auto count = positions.size() / 3;
+    const int pos = addAccessor(positions.data(), positions.size() * 4, 5126, count, "VEC3");
+    doc_["accessors"][std::size_t(pos)]["min"] = {lo.x, lo.y, lo.z};
+    doc_["accessors"][std::size_t(pos)]["max"] = {hi.x, hi.y, hi.z};
+    const int nrm = addAccessor(normals.data(), normals.size() * 4, 5126, count, "VEC3");
+    const int idx = addAccessor(indices.data(), indices.size() * 4, 5125, indices.size(), "SCALAR");
+    json prim = {{"attributes", {{"POSITION", pos}, {"NORMAL", nrm}}},
+                 {"indices", idx},
+                 {"material", material},
+                 {"mode", 4}};
+    doc_["meshes"].push_back({{"name", name}, {"primitives", json::array({prim})}});
+    return {{"name", name}, {"mesh", int(doc_["meshes"].size()) - 1}};
+  }
+
   int addAccessor(const void* data, std::size_t bytes, int componentType, std::size_t count,
                   const char* type) {
     const std::size_t offset = bin_.size();

@@ -10,6 +10,7 @@
 #include "core/chebyshev.h"
 #include "core/light_buffer.h"
 #include "core/shared_math.h"
+#include "random_directions.h"
 
 namespace linea {
 namespace {
@@ -18,11 +19,7 @@ using glm::vec2;
 using glm::vec3;
 
 vec3 randomUnit(std::mt19937& rng) {
-  std::normal_distribution<float> g;
-  vec3 v;
-  do v = vec3(g(rng), g(rng), g(rng));
-  while (glm::length(v) < 1e-3f);
-  return glm::normalize(v);
+  return vec3(test::randomUnit(rng));
 }
 
 struct RandomScene {

@@ -11,6 +11,7 @@
 #include "core/chebyshev.h"
 #include "core/reference.h"
 #include "core/shared_math.h"
+#include "random_directions.h"
 
 namespace linea {
 namespace {
@@ -57,11 +58,7 @@ Errors compare(const Config& c, const ChebFit& fit, vec3* outGpu = nullptr) {
   return e;
 }
 
-dvec3 randomUnit(std::mt19937& rng) {
-  std::normal_distribution<double> g;
-  dvec3 v(g(rng), g(rng), g(rng));
-  return glm::normalize(v);
-}
+using test::randomUnit;
 
 TEST(LinearLight, RandomConfigurationsAgainstQuadrature) {
   std::mt19937 rng(2024);

@@ -12,6 +12,7 @@
 #include "core/reference.h"
 #include "core/reference_visibility.h"
 #include "core/shared_math.h"
+#include "random_directions.h"
 
 namespace linea {
 namespace {
@@ -20,13 +21,7 @@ using glm::dvec3;
 using glm::vec2;
 using glm::vec3;
 
-dvec3 randomUnit(std::mt19937& rng) {
-  std::normal_distribution<double> g;
-  dvec3 v;
-  do v = dvec3(g(rng), g(rng), g(rng));
-  while (glm::length(v) < 1e-6);
-  return glm::normalize(v);
-}
+using test::randomUnit;
 
 TEST(VisibleSet, SubtractionSplitsTrimsAndEmpties) {
   shared::VisibleSet vs = shared::visibleSetOf(0.1f, 0.9f);
