@@ -29,6 +29,11 @@ vec3 shadowOrigin(vec3 P, vec3 N, vec3 A, vec3 B) {
 
 // ---- The visible set ----------------------------------------------------------------------
 
+// Pieces a cut leaves shorter than this (in t) are dropped: they are the cracks that rounding
+// opens between the hidden intervals of adjacent triangles of one closed mesh, which would
+// otherwise fill the bounded set with slivers. What they let through is below 4e-6 of the tube.
+const float LINEA_MIN_VISIBLE_PIECE = 4e-6f;
+
 VisibleSet visibleSetOf(float t0, float t1) {
   VisibleSet vs;
   vs.count = t1 > t0 ? 1 : 0;
@@ -58,8 +63,8 @@ void subtractHidden(INOUT(VisibleSet) vs, float h0, float h1) {
       ++vs.count;
       continue;
     }
-    bool left = lo < h0;
-    bool right = hi > h1;
+    bool left = h0 - lo >= LINEA_MIN_VISIBLE_PIECE;
+    bool right = hi - h1 >= LINEA_MIN_VISIBLE_PIECE;
     if (left && right && src.count == LINEA_MAX_VISIBLE) {
       vs.overflowed = true;
       if (h0 - lo >= hi - h1) {

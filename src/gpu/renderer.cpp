@@ -145,6 +145,7 @@ struct Renderer::Impl {
   LightBuffers shadowData;  // occluders (static) and every light's cells (rebuilt)
   bool shadowsActive = false;
   LightBufferInfo bufferInfo;
+  double warmUpMs = 0.0;
   std::vector<float> shininessOfSlot;
   std::vector<int> slotOfMaterial;
 
@@ -186,6 +187,23 @@ struct Renderer::Impl {
     // reports the time since the context was created.
     for (Query& q : stamps) q = Query(GL_TIMESTAMP);
     checkGlError("renderer setup");
+    warmUp();
+  }
+
+  // Draws every pass once into a single pixel, so that a driver which compiles shaders at
+  // their first draw (llvmpipe's JIT takes seconds for the lighting pass) does it here and not
+  // inside the first frame's timings.
+  void warmUp() {
+    const auto t0 = Clock::now();
+    gl::Enable(GL_SCISSOR_TEST);
+    gl::Scissor(0, 0, 1, 1);
+    gbufferPass();
+    lightingPass();
+    tonemapPass(lBeauty.get(), 1.0f);
+    gl::Finish();
+    gl::Disable(GL_SCISSOR_TEST);
+    checkGlError("shader warm-up");
+    warmUpMs = msSince(t0);
   }
 
   // One Chebyshev fit per shininess value present in the scene's materials.
@@ -541,6 +559,7 @@ struct Renderer::Impl {
     f.times.lighting = settings.reference ? 0.0 : ms(1, 2);
     f.times.tonemap = ms(3, 4);
     f.times.total = msSince(t0);
+    f.times.warmUp = warmUpMs;
     return f;
   }
 };

@@ -36,6 +36,7 @@ struct FrameTimes {
   double referenceCpu = 0.0;  // --reference: CPU shading time (replaces the lighting pass)
   double readback = 0.0;
   double total = 0.0;
+  double warmUp = 0.0;  // compiling shaders at their first draw, before the frame (not in total)
 };
 
 // What the light buffers hold (all lights together) and what building them took.
