@@ -16,20 +16,14 @@ option(LINEA_BUILD_TESTS "Build the test suite" ON)
 find_package(glm CONFIG REQUIRED)
 find_package(TinyGLTF CONFIG REQUIRED)
 find_package(nlohmann_json CONFIG REQUIRED)
-find_package(OpenImageIO CONFIG REQUIRED)
-# Debian 12's OpenImageIO config names /usr/include/opencv4 although libopenimageio-dev does not
-# need OpenCV; drop the missing directory instead of pulling in OpenCV's headers.
-foreach(prop INTERFACE_INCLUDE_DIRECTORIES INTERFACE_SYSTEM_INCLUDE_DIRECTORIES)
-  get_target_property(dirs OpenImageIO::OpenImageIO ${prop})
-  if(dirs)
-    list(FILTER dirs EXCLUDE REGEX "opencv4")
-    set_target_properties(OpenImageIO::OpenImageIO PROPERTIES ${prop} "${dirs}")
-  endif()
-endforeach()
 find_package(glfw3 CONFIG REQUIRED)
 find_package(Threads REQUIRED)
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(OSMESA REQUIRED IMPORTED_TARGET osmesa)
+# OpenImageIO through pkg-config: Debian 12's CMake config for it fails unless the optional
+# openimageio-tools and python3-imath are installed (it names their files), and it adds a
+# missing /usr/include/opencv4.
+pkg_check_modules(OIIO REQUIRED IMPORTED_TARGET OpenImageIO Imath)
 find_path(STB_INCLUDE_DIR stb_image.h PATH_SUFFIXES stb REQUIRED)
 if(LINEA_BUILD_TESTS)
   find_package(GTest CONFIG REQUIRED)
@@ -70,15 +64,19 @@ target_link_libraries(linea_core PUBLIC glm::glm Threads::Threads PRIVATE linea_
 # scene: scene model and loaders, no GL.
 add_library(linea_scene STATIC
   src/scene/gltf_loader.cpp
+  src/scene/gltf_writer.cpp
+  src/scene/nff_loader.cpp
   src/scene/occluders.cpp
-  src/scene/scene_defaults.cpp)
+  src/scene/scene_defaults.cpp
+  src/scene/scene_generators.cpp
+  src/scene/shapes.cpp)
 target_include_directories(linea_scene SYSTEM PRIVATE ${STB_INCLUDE_DIR})
 target_link_libraries(linea_scene PUBLIC linea_core PRIVATE TinyGLTF::TinyGLTF
                       nlohmann_json::nlohmann_json linea_warnings)
 
 # io: images in and out (OpenImageIO), written atomically.
 add_library(linea_io STATIC src/io/image_io.cpp)
-target_link_libraries(linea_io PUBLIC linea_core PRIVATE OpenImageIO::OpenImageIO linea_warnings)
+target_link_libraries(linea_io PUBLIC linea_core PRIVATE PkgConfig::OIIO linea_warnings)
 
 # gpu: the only code that includes GL.
 add_library(linea_gpu STATIC
@@ -94,6 +92,7 @@ target_link_libraries(linea_gpu PUBLIC linea_scene linea_core PRIVATE PkgConfig:
 add_executable(linea
   src/apps/main.cpp
   src/apps/render_command.cpp
+  src/apps/scene_command.cpp
   src/apps/options.cpp)
 target_link_libraries(linea PRIVATE linea_gpu linea_scene linea_io linea_core
                       nlohmann_json::nlohmann_json linea_warnings)

@@ -27,7 +27,7 @@ linea_test(scene_tests
 
 linea_test(io_tests
   SOURCES io/image_io_test.cpp
-  LIBS linea_io OpenImageIO::OpenImageIO LABELS io)
+  LIBS linea_io PkgConfig::OIIO LABELS io)
 
 linea_test(gpu_tests
   SOURCES gpu/shared_math_gpu_test.cpp gpu/renderer_test.cpp
@@ -35,5 +35,5 @@ linea_test(gpu_tests
 
 linea_test(apps_tests
   SOURCES apps/render_cli_test.cpp apps/shadow_cli_test.cpp
-  LIBS linea_io linea_scene OpenImageIO::OpenImageIO LABELS apps)
+  LIBS linea_io linea_scene PkgConfig::OIIO LABELS apps)
 add_dependencies(apps_tests linea)

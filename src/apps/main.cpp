@@ -14,7 +14,8 @@ linea renders scenes lit by linear light sources (tubes), shaded analytically pe
 (Poulin & Amanatides 1990).
 
 commands:
-  render SCENE   render a glTF scene headless to PNG / EXR (linea render --help)
+  render SCENE   render a glTF or NFF scene headless to PNG / EXR (linea render --help)
+  scene NAME     write one of linea's scenes as glTF (linea scene --help)
 
 exit status: 0 success, 2 bad input (usage or scene), 1 other failure.
 )";
@@ -31,6 +32,7 @@ int main(int argc, char** argv) {
   args.erase(args.begin());
   try {
     if (command == "render") return linea::app::renderCommand(args);
+    if (command == "scene") return linea::app::sceneCommand(args);
   } catch (const std::exception& e) {
     std::fprintf(stderr, "linea: error: %s\n", e.what());
     return 1;

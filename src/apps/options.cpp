@@ -64,7 +64,7 @@ AddedLight parseAddedLight(const std::string& text) {
 std::string renderUsage() {
   return R"(usage: linea render SCENE [options]
 
-Renders a glTF (.gltf/.glb) scene headless through OSMesa to a PNG (and float EXR AOVs).
+Renders a glTF (.gltf/.glb) or NFF (.nff) scene headless through OSMesa to a PNG (and float EXR AOVs).
 
 options:
   -o, --output FILE        PNG to write (default: SCENE's name with .png, current folder)

@@ -12,7 +12,7 @@
 #include "gpu/context.h"
 #include "gpu/renderer.h"
 #include "io/image_io.h"
-#include "scene/gltf_loader.h"
+#include "scene/nff_loader.h"
 #include "scene/scene_defaults.h"
 
 namespace linea::app {
@@ -70,6 +70,7 @@ nlohmann::json frameJson(const Scene& scene, const gpu::Frame& f, const RenderOp
                    {"tonemap", f.times.tonemap},
                    {"readback", f.times.readback},
                    {"light_buffer_build", lb.buildMs},
+                   {"shader_warm_up", f.times.warmUp},
                    {"total", f.times.total}};
   j["shadows"] = {{"occluders", lb.occluders},
                   {"occluder_triangles", lb.triangles},
@@ -110,7 +111,7 @@ int renderCommand(const std::vector<std::string>& args) {
   const auto t0 = std::chrono::steady_clock::now();
   Scene scene;
   try {
-    scene = loadGltf(o.scene);
+    scene = loadScene(o.scene);
   } catch (const SceneError& e) {
     std::fprintf(stderr, "linea: error: %s\n", e.what());
     return 2;

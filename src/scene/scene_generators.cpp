@@ -1,0 +1,381 @@
+#include "scene/scene_generators.h"
+
+#include <cmath>
+#include <functional>
+#include <map>
+#include <numbers>
+
+namespace linea {
+
+namespace {
+
+using glm::quat;
+using glm::vec3;
+using shapes::MeshData;
+
+constexpr float kPi = std::numbers::pi_v<float>;
+const char* kGenerator = "linea scene (src/scene/scene_generators.cpp)";
+const char* kCopyright = "CC0 1.0, made by the linea project";
+
+quat yaw(float radians) {
+  return glm::angleAxis(radians, vec3(0, 1, 0));
+}
+
+// One unit mesh per shape and material, instanced by nodes.
+class Builder {
+ public:
+  Builder() : w(kGenerator, kCopyright) {}
+  GltfWriter w;
+
+  int material(const PhongDef& m) { return w.addMaterial(m); }
+
+  // A box of the given half extents centred at `centre`, turned by `q`.
+  void box(const std::string& name, int material, const vec3& centre, const vec3& half,
+           const quat& q = quat(1, 0, 0, 0)) {
+    NodeDef n;
+    n.name = name;
+    n.mesh = unitMesh("box", material, [] { return shapes::box(vec3(1.0f)); });
+    n.translation = centre;
+    n.rotation = q;
+    n.scale = half;
+    w.addNode(n);
+  }
+  // A tessellated sphere that shadows as an exact sphere.
+  void sphere(const std::string& name, int material, const vec3& centre, float radius,
+              int segments = 48) {
+    NodeDef n;
+    n.name = name;
+    n.mesh = unitMesh("sphere" + std::to_string(segments), material,
+                      [segments] { return shapes::uvSphere(segments, segments / 2); });
+    n.translation = centre;
+    n.scale = vec3(radius);
+    n.sphere = glm::vec4(0, 0, 0, 1);
+    w.addNode(n);
+  }
+  // An open cylinder standing on `base`.
+  void cylinder(const std::string& name, int material, const vec3& base, float radius, float height,
+                const quat& q = quat(1, 0, 0, 0)) {
+    NodeDef n;
+    n.name = name;
+    n.mesh = unitMesh("cylinder", material, [] { return shapes::cone(1, 1, 1, 32); });
+    n.translation = base;
+    n.rotation = q;
+    n.scale = vec3(radius, height, radius);
+    w.addNode(n);
+  }
+  void mesh(const std::string& name, int material, const MeshData& m, const vec3& at = vec3(0.0f)) {
+    NodeDef n;
+    n.name = name;
+    n.mesh = w.addMesh(name, m, material);
+    n.translation = at;
+    w.addNode(n);
+  }
+  // A floor (or any horizontal quad) of half size hx, hz at height y.
+  void floor(const std::string& name, int material, float hx, float hz, float y = 0.0f) {
+    MeshData m;
+    m.addConvexPolygon({{-hx, y, hz}, {hx, y, hz}, {hx, y, -hz}, {-hx, y, -hz}});
+    mesh(name, material, m);
+  }
+
+ private:
+  std::map<std::pair<std::string, int>, int> meshes_;
+  int unitMesh(const std::string& shape, int material, const std::function<MeshData()>& make) {
+    const auto key = std::make_pair(shape, material);
+    const auto it = meshes_.find(key);
+    if (it != meshes_.end()) return it->second;
+    const int index = w.addMesh(shape, make(), material);
+    meshes_[key] = index;
+    return index;
+  }
+};
+
+PhongDef phong(const std::string& name, vec3 kd, vec3 ks, float n, bool twoSided = false) {
+  PhongDef m;
+  m.name = name;
+  m.kd = kd;
+  m.ks = ks;
+  m.shininess = n;
+  m.doubleSided = twoSided;
+  return m;
+}
+
+// ---- The paper's Table I and plates 1-2 ------------------------------------------------------
+// "A linear light source of length 10 is positioned at 5 units above a primitive located at 1
+// unit above a plane. Each primitive has been scaled so the shadow area would cover a similar
+// area. The specular coefficient n is 64 for the primitive and 32 for the plane."
+
+enum class Primitive { kSquare, kCube, kSphere, kDisk, kPatch };
+
+GltfWriter tableOneScene(Primitive p, int pointLights) {
+  Builder b;
+  const int plane = b.material(phong("plane", {0.75f, 0.72f, 0.68f}, {0.3f, 0.3f, 0.3f}, 32));
+  const int prim =
+      b.material(phong("primitive", {0.8f, 0.3f, 0.2f}, {0.5f, 0.5f, 0.5f}, 64,
+                       p == Primitive::kSquare || p == Primitive::kDisk || p == Primitive::kPatch));
+  b.floor("plane", plane, 12.0f, 12.0f);
+  float top = 1.0f;  // height of the primitive's top; its bottom is at 1
+  switch (p) {
+    case Primitive::kSquare: {
+      MeshData m = shapes::square();
+      for (vec3& v : m.positions) v = vec3(v.x, 1.0f, v.z);  // 2 x 2 at y = 1
+      b.mesh("square", prim, m);
+      break;
+    }
+    case Primitive::kCube:
+      b.box("cube", prim, {0, 1.8f, 0}, vec3(0.8f), yaw(0.4f));
+      top = 2.6f;
+      break;
+    case Primitive::kSphere:
+      b.sphere("sphere", prim, {0, 2.0f, 0}, 1.0f);
+      top = 3.0f;
+      break;
+    case Primitive::kDisk: {
+      MeshData m = shapes::disk(64);
+      const float r = 2.0f / std::sqrt(kPi);  // the square's area
+      for (vec3& v : m.positions) v = vec3(r * v.x, 1.0f, r * v.z);
+      b.mesh("disk", prim, m);
+      break;
+    }
+    case Primitive::kPatch: {
+      std::array<vec3, 16> cp;
+      const float h[16] = {0.0f, 0.3f, 0.3f, 0.0f, 0.2f, 0.9f, 0.6f, 0.1f,
+                           0.1f, 0.7f, 1.0f, 0.3f, 0.0f, 0.2f, 0.4f, 0.0f};
+      for (int r = 0; r < 4; ++r)
+        for (int c = 0; c < 4; ++c)
+          cp[std::size_t(r * 4 + c)] = vec3(-1.1f + 2.2f * float(c) / 3.0f, 1.0f + h[r * 4 + c],
+                                            1.1f - 2.2f * float(r) / 3.0f);
+      b.mesh("patch", prim, shapes::bezierPatch(cp, 24));
+      top = 1.8f;
+      break;
+    }
+  }
+  const vec3 a(-5.0f, top + 5.0f, 0.0f), c(5.0f, top + 5.0f, 0.0f);
+  const float intensity = 3.0f;
+  if (pointLights > 0) {
+    for (int k = 0; k < pointLights; ++k)
+      b.w.addPointLight("point " + std::to_string(k),
+                        glm::mix(a, c, (float(k) + 0.5f) / float(pointLights)), vec3(1.0f),
+                        intensity * 10.0f / float(pointLights));
+  } else {
+    b.w.addLinearLight("tube", a, c, vec3(1.0f), intensity);
+  }
+  b.w.addCamera("camera", {1.6f, 7.5f, 9.0f}, {0.0f, 0.6f, 0.0f}, {0, 1, 0}, 0.75f, 4.0f / 3.0f);
+  return std::move(b.w);
+}
+
+// ---- Sphereflake (Haines' "balls") and the tetrahedral pyramid --------------------------------
+
+// Nine children of a sphere, radius 1/3 of their parent's: six around its equator and three
+// above, in the frame whose axis points away from the grandparent (Haines 1987).
+void sphereflake(Builder& b, int material, const vec3& centre, float radius, const vec3& axis,
+                 int depth) {
+  b.sphere("ball", material, centre, radius, depth > 1 ? 48 : 24);
+  if (depth <= 1) return;
+  const vec3 t = std::abs(axis.y) < 0.9f ? vec3(0, 1, 0) : vec3(1, 0, 0);
+  const vec3 u = glm::normalize(glm::cross(t, axis)), v = glm::cross(axis, u);
+  const float child = radius / 3.0f;
+  for (int k = 0; k < 9; ++k) {
+    const bool ring = k < 6;
+    const float az =
+        ring ? 2.0f * kPi * float(k) / 6.0f : 2.0f * kPi * (float(k - 6) + 0.5f) / 3.0f;
+    const float el = ring ? 0.0f : kPi / 3.0f;  // 60 degrees up from the equator
+    const vec3 dir = std::cos(el) * (std::cos(az) * u + std::sin(az) * v) + std::sin(el) * axis;
+    sphereflake(b, material, centre + (radius + child) * dir, child, dir, depth - 1);
+  }
+}
+
+GltfWriter sphereflakeScene(int level) {
+  Builder b;
+  const int floorM = b.material(phong("floor", {0.7f, 0.7f, 0.65f}, {0.2f, 0.2f, 0.2f}, 16));
+  const int ballM = b.material(phong("ball", {0.75f, 0.55f, 0.3f}, {0.6f, 0.6f, 0.6f}, 100));
+  b.floor("square", floorM, 3.0f, 3.0f, 0.0f);
+  sphereflake(b, ballM, {0, 0.5f, 0}, 0.5f, {0, 1, 0}, level);
+  b.w.addLinearLight("tube", {-1.5f, 2.4f, -0.6f}, {1.5f, 2.6f, 0.6f}, vec3(1.0f, 0.97f, 0.9f),
+                     2.0f);
+  b.w.addCamera("camera", {2.1f, 1.7f, 2.6f}, {0, 0.45f, 0}, {0, 1, 0}, 0.8f, 4.0f / 3.0f);
+  return std::move(b.w);
+}
+
+GltfWriter tetrahedronScene(int level) {
+  Builder b;
+  const int floorM = b.material(phong("floor", {0.7f, 0.7f, 0.7f}, {0.2f, 0.2f, 0.2f}, 16));
+  const int tetM = b.material(phong("tetrahedron", {0.3f, 0.55f, 0.8f}, {0.5f, 0.5f, 0.5f}, 50));
+  b.floor("floor", floorM, 3.0f, 3.0f, -1.0f / 3.0f);
+  b.mesh("tetrahedron", tetM, shapes::sierpinskiTetrahedron(level));
+  b.w.addLinearLight("tube", {-1.4f, 2.0f, 0.5f}, {1.4f, 2.3f, -0.5f}, vec3(1.0f), 2.0f);
+  b.w.addCamera("camera", {1.6f, 1.3f, 2.6f}, {0, 0.1f, 0}, {0, 1, 0}, 0.8f, 4.0f / 3.0f);
+  return std::move(b.w);
+}
+
+// ---- The cafeteria (plate 3) ----------------------------------------------------------------
+// A 20 m x 14 m hall, 3.2 m high, lit by 12 tubes in three ceiling rows; tables with trays,
+// chairs, a serving counter along the back wall.
+
+GltfWriter cafeteriaScene() {
+  Builder b;
+  const int floorM = b.material(phong("floor", {0.55f, 0.5f, 0.45f}, {0.35f, 0.35f, 0.35f}, 40));
+  const int wallM = b.material(phong("wall", {0.78f, 0.76f, 0.7f}, {0.05f, 0.05f, 0.05f}, 4));
+  const int tableM = b.material(phong("table", {0.6f, 0.42f, 0.25f}, {0.4f, 0.4f, 0.4f}, 60));
+  const int metalM = b.material(phong("metal", {0.25f, 0.25f, 0.27f}, {0.7f, 0.7f, 0.7f}, 120));
+  const int chairM = b.material(phong("chair", {0.2f, 0.35f, 0.6f}, {0.3f, 0.3f, 0.3f}, 30));
+  const int trayM = b.material(phong("tray", {0.75f, 0.2f, 0.15f}, {0.5f, 0.5f, 0.5f}, 80));
+  const int counterM = b.material(phong("counter", {0.45f, 0.45f, 0.42f}, {0.6f, 0.6f, 0.6f}, 200));
+  const float X = 10.0f, Z = 7.0f, H = 3.2f;
+  // The hall, every wall facing in.
+  MeshData room;
+  room.addConvexPolygon({{-X, H, -Z}, {X, H, -Z}, {X, H, Z}, {-X, H, Z}});    // ceiling
+  room.addConvexPolygon({{-X, 0, -Z}, {-X, H, -Z}, {-X, H, Z}, {-X, 0, Z}});  // left
+  room.addConvexPolygon({{X, 0, -Z}, {X, 0, Z}, {X, H, Z}, {X, H, -Z}});      // right
+  room.addConvexPolygon({{-X, 0, -Z}, {X, 0, -Z}, {X, H, -Z}, {-X, H, -Z}});  // back
+  room.addConvexPolygon({{-X, 0, Z}, {-X, H, Z}, {X, H, Z}, {X, 0, Z}});      // front
+  b.mesh("walls", wallM, room);
+  b.floor("floor", floorM, X, Z);
+  // Tables of 1.6 x 0.8 m, 0.75 m high, in a 4 x 3 grid, each with four chairs and two trays.
+  for (int i = 0; i < 4; ++i)
+    for (int j = 0; j < 3; ++j) {
+      const vec3 c(-6.75f + 4.5f * float(i), 0.0f, -2.5f + 3.6f * float(j));
+      const std::string id = std::to_string(i) + std::to_string(j);
+      b.box("table top " + id, tableM, c + vec3(0, 0.73f, 0), {0.8f, 0.02f, 0.4f});
+      for (int k = 0; k < 4; ++k) {
+        const vec3 leg(k % 2 ? 0.72f : -0.72f, 0.36f, k / 2 ? 0.32f : -0.32f);
+        b.box("table leg " + id, metalM, c + leg, {0.025f, 0.36f, 0.025f});
+      }
+      for (int t = 0; t < 2; ++t)
+        b.box("tray " + id, trayM, c + vec3(t ? 0.4f : -0.4f, 0.765f, t ? 0.12f : -0.12f),
+              {0.22f, 0.015f, 0.16f}, yaw(t ? 0.15f : -0.1f));
+      for (int k = 0; k < 4; ++k) {
+        const float side = k / 2 ? 1.0f : -1.0f;  // which long side of the table
+        const vec3 seat = c + vec3(k % 2 ? 0.4f : -0.4f, 0.45f, side * 0.62f);
+        const std::string cid = id + std::to_string(k);
+        b.box("chair seat " + cid, chairM, seat, {0.21f, 0.02f, 0.2f});
+        b.box("chair back " + cid, chairM, seat + vec3(0, 0.3f, side * 0.19f),
+              {0.21f, 0.2f, 0.015f});
+        for (int l = 0; l < 4; ++l)
+          b.box("chair leg " + cid, metalM,
+                seat + vec3(l % 2 ? 0.18f : -0.18f, -0.225f, l / 2 ? 0.17f : -0.17f),
+                {0.015f, 0.225f, 0.015f});
+      }
+    }
+  // The serving counter along the back wall, with a glass-less sneeze guard shelf above it.
+  b.box("counter", counterM, {0.0f, 0.5f, -6.2f}, {6.0f, 0.5f, 0.45f});
+  b.box("shelf", metalM, {0.0f, 1.45f, -6.35f}, {6.0f, 0.02f, 0.25f});
+  for (int k = 0; k < 5; ++k)
+    b.box("shelf post", metalM, {-6.0f + 3.0f * float(k), 1.22f, -6.45f}, {0.02f, 0.23f, 0.02f});
+  // Twelve 1.5 m tubes, three rows of four, 0.2 m under the ceiling.
+  for (int row = 0; row < 3; ++row)
+    for (int k = 0; k < 4; ++k) {
+      const float x = -7.5f + 5.0f * float(k), z = -4.0f + 4.0f * float(row);
+      b.w.addLinearLight("tube " + std::to_string(row * 4 + k), {x - 0.75f, H - 0.2f, z},
+                         {x + 0.75f, H - 0.2f, z}, vec3(1.0f, 0.97f, 0.92f), 6.0f);
+    }
+  b.w.addCamera("entrance", {8.5f, 1.65f, 6.2f}, {-2.0f, 0.8f, -3.0f}, {0, 1, 0}, 1.0f, 1.5f);
+  b.w.addCamera("counter", {-8.0f, 1.6f, -5.0f}, {3.0f, 0.6f, 2.0f}, {0, 1, 0}, 1.0f, 1.5f);
+  return std::move(b.w);
+}
+
+// ---- The desk (plate 4) ---------------------------------------------------------------------
+// A desk against a wall under a linear desk lamp: books, a pen holder, a paperweight sphere, and
+// the lamp's arm, which stands between the tube and the back of the desk.
+
+GltfWriter deskScene() {
+  Builder b;
+  const int floorM = b.material(phong("floor", {0.45f, 0.35f, 0.28f}, {0.2f, 0.2f, 0.2f}, 20));
+  const int wallM = b.material(phong("wall", {0.75f, 0.73f, 0.68f}, {0.05f, 0.05f, 0.05f}, 4));
+  const int deskM = b.material(phong("desk", {0.55f, 0.36f, 0.2f}, {0.45f, 0.45f, 0.4f}, 70));
+  const int lampM = b.material(phong("lamp", {0.15f, 0.15f, 0.16f}, {0.7f, 0.7f, 0.7f}, 150));
+  const int glassM = b.material(phong("paperweight", {0.3f, 0.5f, 0.7f}, {0.9f, 0.9f, 0.9f}, 400));
+  const int holderM =
+      b.material(phong("pen holder", {0.6f, 0.6f, 0.62f}, {0.8f, 0.8f, 0.8f}, 200, true));
+  const vec3 bookColours[5] = {{0.6f, 0.1f, 0.1f},
+                               {0.1f, 0.3f, 0.55f},
+                               {0.15f, 0.45f, 0.2f},
+                               {0.7f, 0.6f, 0.2f},
+                               {0.35f, 0.2f, 0.45f}};
+  int bookM[5];
+  for (int k = 0; k < 5; ++k)
+    bookM[k] = b.material(phong("book " + std::to_string(k), bookColours[k], vec3(0.25f), 30));
+  b.floor("floor", floorM, 2.5f, 2.0f);
+  MeshData wall;
+  wall.addConvexPolygon(
+      {{-2.5f, 0, -0.45f}, {2.5f, 0, -0.45f}, {2.5f, 2.6f, -0.45f}, {-2.5f, 2.6f, -0.45f}});
+  b.mesh("wall", wallM, wall);
+  // Desk: a 1.4 x 0.7 m top at 0.75 m on two side panels.
+  b.box("desk top", deskM, {0, 0.735f, 0}, {0.7f, 0.015f, 0.35f});
+  b.box("desk side", deskM, {-0.67f, 0.36f, 0}, {0.015f, 0.36f, 0.33f});
+  b.box("desk side", deskM, {0.67f, 0.36f, 0}, {0.015f, 0.36f, 0.33f});
+  const float top = 0.75f;
+  // Books: a stack of three, one standing, one leaning on it.
+  b.box("book", bookM[0], {0.35f, top + 0.02f, -0.12f}, {0.15f, 0.02f, 0.11f}, yaw(0.1f));
+  b.box("book", bookM[1], {0.36f, top + 0.06f, -0.12f}, {0.13f, 0.02f, 0.1f}, yaw(-0.15f));
+  b.box("book", bookM[2], {0.34f, top + 0.095f, -0.13f}, {0.12f, 0.015f, 0.09f}, yaw(0.3f));
+  b.box("book", bookM[3], {0.58f, top + 0.12f, -0.2f}, {0.02f, 0.12f, 0.09f});
+  b.box("book", bookM[4], {0.53f, top + 0.11f, -0.2f}, {0.018f, 0.115f, 0.085f},
+        glm::angleAxis(0.35f, vec3(0, 0, 1)));
+  // Pen holder with three pens.
+  b.cylinder("pen holder", holderM, {-0.45f, top, -0.15f}, 0.04f, 0.11f);
+  for (int k = 0; k < 3; ++k)
+    b.cylinder("pen", bookM[k], {-0.45f + 0.015f * float(k - 1), top + 0.01f, -0.15f}, 0.005f,
+               0.15f, glm::angleAxis(0.12f * float(k - 1), vec3(0, 0, 1)));
+  // Paperweight.
+  b.sphere("paperweight", glassM, {0.05f, top + 0.045f, 0.12f}, 0.045f);
+  // Lamp: a base at the back left, an arm rising to a head over the desk's middle, the tube
+  // under the head.
+  b.cylinder("lamp base", lampM, {-0.35f, top, -0.25f}, 0.07f, 0.02f);
+  const vec3 foot(-0.35f, top + 0.02f, -0.25f), elbow(-0.3f, top + 0.42f, -0.05f),
+      head(0.0f, top + 0.45f, 0.05f);
+  auto bar = [&](const vec3& p, const vec3& q, float r) {
+    const vec3 d = q - p;
+    const float len = glm::length(d);
+    quat qq(1.0f + d.y / len, d.z / len, 0.0f, -d.x / len);  // +Y onto d
+    b.cylinder("lamp arm", lampM, p, r, len, glm::normalize(qq));
+  };
+  bar(foot, elbow, 0.012f);
+  bar(elbow, head, 0.012f);
+  b.box("lamp head", lampM, head + vec3(0, 0.015f, 0), {0.26f, 0.012f, 0.035f});
+  b.w.addLinearLight("desk tube", head + vec3(-0.23f, -0.02f, 0), head + vec3(0.23f, -0.02f, 0),
+                     vec3(1.0f, 0.95f, 0.85f), 0.6f);
+  b.w.addCamera("chair", {0.3f, 1.15f, 0.95f}, {0.0f, 0.86f, -0.15f}, {0, 1, 0}, 0.9f, 4.0f / 3.0f);
+  return std::move(b.w);
+}
+
+}  // namespace
+
+const std::vector<SceneGenerator>& sceneGenerators() {
+  static const std::vector<SceneGenerator> list = {
+      {"plate1", "a sphere above a plane under 7 point lights (the paper's plate 1)"},
+      {"plate2", "the same sphere under one linear light (plate 2)"},
+      {"table1-square", "Table I: a square 1 unit above a plane, a tube of length 10 above"},
+      {"table1-cube", "Table I: a cube"},
+      {"table1-sphere", "Table I: a sphere"},
+      {"table1-disk", "Table I: a disk"},
+      {"table1-patch", "Table I: a bicubic patch"},
+      {"cafeteria", "a hall with tables, chairs, trays and a counter under 12 tubes (plate 3)"},
+      {"desk", "a desk under a linear desk lamp (plate 4)"},
+      {"sphereflake", "Haines' sphereflake over a square, 91 spheres at level 3 (Tables II-III)",
+       true, 3, 5},
+      {"tetrahedron", "Haines' tetrahedral pyramid, 4^level triangles (4096 at 6)", true, 6, 8},
+  };
+  return list;
+}
+
+std::optional<GltfWriter> generateScene(const std::string& name, int level) {
+  const SceneGenerator* g = nullptr;
+  for (const SceneGenerator& s : sceneGenerators())
+    if (s.name == name) g = &s;
+  if (!g) return std::nullopt;
+  if (level == 0) level = g->defaultLevel;
+  if (name == "plate1") return tableOneScene(Primitive::kSphere, 7);
+  if (name == "plate2") return tableOneScene(Primitive::kSphere, 0);
+  if (name == "table1-square") return tableOneScene(Primitive::kSquare, 0);
+  if (name == "table1-cube") return tableOneScene(Primitive::kCube, 0);
+  if (name == "table1-sphere") return tableOneScene(Primitive::kSphere, 0);
+  if (name == "table1-disk") return tableOneScene(Primitive::kDisk, 0);
+  if (name == "table1-patch") return tableOneScene(Primitive::kPatch, 0);
+  if (name == "cafeteria") return cafeteriaScene();
+  if (name == "desk") return deskScene();
+  if (name == "sphereflake") return sphereflakeScene(level);
+  if (name == "tetrahedron") return tetrahedronScene(level);
+  return std::nullopt;
+}
+
+}  // namespace linea
