@@ -3,6 +3,7 @@
 get_filename_component(LINEA_SHARED_DIR ${CMAKE_SOURCE_DIR}/../shared ABSOLUTE)
 set(LINEA_TEST_DEFS LINEA_SHARED_DIR="${LINEA_SHARED_DIR}"
                     LINEA_SOURCE_DIR="${CMAKE_SOURCE_DIR}"
+                    LINEA_BINARY_DIR="${CMAKE_BINARY_DIR}"
                     LINEA_BINARY="$<TARGET_FILE:linea>")
 
 include(GoogleTest)
@@ -22,7 +23,8 @@ linea_test(core_tests
   LIBS linea_core LABELS core)
 
 linea_test(scene_tests
-  SOURCES scene/gltf_loader_test.cpp scene/scene_defaults_test.cpp
+  SOURCES scene/gltf_loader_test.cpp scene/scene_defaults_test.cpp scene/nff_loader_test.cpp
+           scene/shapes_test.cpp scene/scene_generators_test.cpp
   LIBS linea_scene LABELS scene)
 
 linea_test(io_tests
@@ -34,6 +36,13 @@ linea_test(gpu_tests
   LIBS linea_gpu linea_io LABELS gpu)
 
 linea_test(apps_tests
-  SOURCES apps/render_cli_test.cpp apps/shadow_cli_test.cpp
+  SOURCES apps/render_cli_test.cpp apps/shadow_cli_test.cpp apps/scene_cli_test.cpp
   LIBS linea_io linea_scene PkgConfig::OIIO LABELS apps)
 add_dependencies(apps_tests linea)
+
+# Golden regression renders of every shipped scene (tests/golden/cases.txt); re-bless with
+# tools/bless-goldens.sh.
+linea_test(golden_tests
+  SOURCES apps/golden_test.cpp
+  LIBS linea_io PkgConfig::OIIO LABELS golden)
+add_dependencies(golden_tests linea)

@@ -70,6 +70,9 @@ options:
   -o, --output FILE        PNG to write (default: SCENE's name with .png, current folder)
   --size WxH               image size in pixels (default 640x480; at most 16.7 megapixels)
   --camera N               scene camera to use (default 0, the first)
+  --look-from X,Y,Z        a camera of your own at X,Y,Z (scene units; needs --look-at),
+  --look-at X,Y,Z          looking at X,Y,Z with +Y up
+  --fov DEGREES            its vertical field of view (default 60)
   --aov DIR                also write linear float32 EXRs before exposure: beauty, diffuse,
                            specular, position, normal (.exr) into DIR
   --exposure E             linear exposure multiplier (default: automatic, 99th percentile
@@ -93,7 +96,22 @@ exit status: 0 success, 2 bad input (usage or scene), 1 other failure (GL, I/O).
 )";
 }
 
-RenderOptions parseRenderOptions(const std::vector<std::string>& args) {
+std::vector<std::string> splitLongOptions(const std::vector<std::string>& args) {
+  std::vector<std::string> out;
+  for (const std::string& a : args) {
+    const auto eq = a.find('=');
+    if (a.rfind("--", 0) == 0 && eq != std::string::npos) {
+      out.push_back(a.substr(0, eq));
+      out.push_back(a.substr(eq + 1));
+    } else {
+      out.push_back(a);
+    }
+  }
+  return out;
+}
+
+RenderOptions parseRenderOptions(const std::vector<std::string>& rawArgs) {
+  const std::vector<std::string> args = splitLongOptions(rawArgs);
   RenderOptions o;
   auto value = [&](std::size_t& i) -> const std::string& {
     if (i + 1 >= args.size()) throw UsageError(args[i] + ": missing value");
@@ -116,6 +134,14 @@ RenderOptions parseRenderOptions(const std::vector<std::string>& args) {
         throw UsageError("--size: " + v + " is too large (at most 16.7 megapixels)");
     } else if (a == "--camera") {
       o.camera = parseInt("--camera", value(i), 0, 1 << 20);
+    } else if (a == "--look-from") {
+      o.lookFrom = parsePoint(a, value(i));
+    } else if (a == "--look-at") {
+      o.lookAt = parsePoint(a, value(i));
+    } else if (a == "--fov") {
+      const double f = parseNumber(a, value(i));
+      if (!(f > 0.0 && f < 180.0)) throw UsageError("--fov: must be in (0, 180) degrees");
+      o.fovDegrees = static_cast<float>(f);
     } else if (a == "--aov") {
       o.aovDir = value(i);
     } else if (a == "--exposure") {
@@ -155,6 +181,18 @@ RenderOptions parseRenderOptions(const std::vector<std::string>& args) {
     }
   }
   if (!o.help && o.scene.empty()) throw UsageError("no scene given (see linea render --help)");
+  if (o.lookFrom.has_value() != o.lookAt.has_value())
+    throw UsageError("--look-from and --look-at go together");
+  if (o.fovDegrees > 0.0f && !o.lookFrom)
+    throw UsageError("--fov: needs --look-from and --look-at");
+  if (o.lookFrom) {
+    const glm::vec3 view = *o.lookAt - *o.lookFrom;
+    if (!(glm::length(view) > 0.0f) ||
+        glm::length(glm::cross(glm::normalize(view), glm::vec3(0, 1, 0))) < 1e-4f)
+      throw UsageError(
+          "--look-at: must differ from --look-from and not be straight above or below it");
+    if (o.camera != 0) throw UsageError("--camera: not with --look-from");
+  }
   return o;
 }
 

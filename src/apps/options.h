@@ -26,6 +26,9 @@ struct RenderOptions {
   int width = 640;
   int height = 480;
   int camera = 0;
+  // --look-from / --look-at: a camera of the user's instead of the scene's (both or neither).
+  std::optional<glm::vec3> lookFrom, lookAt;
+  float fovDegrees = 0.0f;  // --fov: vertical field of view of that camera (0: the default)
   std::string aovDir;
   std::optional<float> exposure;
   int pointsPerLight = 0;  // --method points:N; 0 = analytic
@@ -39,6 +42,10 @@ struct RenderOptions {
   bool help = false;
 };
 
+// "--option=value" as the two arguments "--option" "value"; everything else unchanged.
+std::vector<std::string> splitLongOptions(const std::vector<std::string>& args);
+
+// `linea render`'s arguments (after the command name).
 RenderOptions parseRenderOptions(const std::vector<std::string>& args);
 std::string renderUsage();
 

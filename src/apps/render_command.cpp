@@ -124,6 +124,15 @@ int renderCommand(const std::vector<std::string>& args) {
     l.intensity = glm::vec3(a.intensity);
     scene.linearLights.push_back(l);
   }
+  if (o.lookFrom) {
+    Camera cam = lookAtCamera(*o.lookFrom, *o.lookAt, glm::dvec3(0.0, 1.0, 0.0),
+                              glm::radians(o.fovDegrees > 0.0f ? o.fovDegrees : 60.0f));
+    // Near plane: a ten-thousandth of the scene's size, whatever its units.
+    const Bounds b = scene.bounds();
+    if (!b.empty()) cam.znear = std::max(1e-4f * glm::length(b.extent()), 1e-6f);
+    cam.name = "--look-from";
+    scene.cameras.insert(scene.cameras.begin(), cam);
+  }
   completeScene(scene);
   const double loadMs =
       std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();

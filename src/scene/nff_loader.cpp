@@ -10,6 +10,7 @@
 #include <sstream>
 
 #include "scene/gltf_loader.h"
+#include "scene/scene_defaults.h"
 #include "scene/shapes.h"
 
 namespace linea {
@@ -96,9 +97,21 @@ struct SphereDef {
   int material;
 };
 
+// Whether a planar polygon turns against its front normal anywhere (a concave corner).
+bool hasReflexCorner(const std::vector<glm::dvec3>& v, const glm::dvec3& normal) {
+  const std::size_t n = v.size();
+  for (std::size_t i = 0; i < n; ++i) {
+    const glm::dvec3& a = v[(i + n - 1) % n];
+    const glm::dvec3& b = v[i];
+    const glm::dvec3& c = v[(i + 1) % n];
+    if (glm::dot(glm::cross(b - a, c - b), normal) < 0.0) return true;
+  }
+  return false;
+}
+
 }  // namespace
 
-Scene loadNff(const std::string& path) {
+Scene loadNff(const std::string& path, NffCounts* counts) {
   std::ifstream in(path, std::ios::binary);
   if (!in) throw SceneError(path, "cannot open the file");
   std::stringstream buffer;
@@ -119,6 +132,7 @@ Scene loadNff(const std::string& path) {
   glm::dvec3 from(0.0), at(0.0, 0.0, -1.0), up(0.0, 1.0, 0.0);
   double angle = 45.0, hither = 0.01, aspect = 1.0;
   int clampedShininess = 0;
+  NffCounts found;
 
   auto currentMaterial = [&]() {
     if (material < 0) {
@@ -162,6 +176,7 @@ Scene loadNff(const std::string& path) {
           p.fail(t.line, "negative light colour");
       }
       lights.push_back(l);
+      ++found.lights;
     } else if (k == "f") {
       Material m;
       glm::dvec3 rgb;
@@ -185,6 +200,7 @@ Scene loadNff(const std::string& path) {
       const double r = p.number("sphere radius");
       if (!(r > 0.0)) p.fail(t.line, "sphere radius must be positive");
       spheres.push_back({c, r, currentMaterial()});
+      ++found.spheres;
     } else if (k == "c") {
       const glm::dvec3 base = p.point("cone base");
       const double r0 = p.number("cone base radius");
@@ -206,6 +222,7 @@ Scene loadNff(const std::string& path) {
       for (glm::vec3& n : cone.normals)
         n = glm::vec3(glm::normalize(double(n.x) * x + double(n.y) * y + double(n.z) * z));
       polygons[currentMaterial()].append(cone);
+      ++found.cones;
     } else if (k == "p" || k == "pp") {
       const bool patch = k == "pp";
       const int n = p.count("vertex count", 3, 1 << 20);
@@ -229,6 +246,8 @@ Scene loadNff(const std::string& path) {
         mesh.normals.push_back(glm::vec3(glm::normalize(normal)));
       }
       for (std::uint32_t idx : tris) mesh.indices.push_back(base + idx);
+      ++(patch ? found.patches : found.polygons);
+      found.concavePolygons += hasReflexCorner(v, face);
     } else {
       p.fail(t.line, "unknown entity '" + k + "'");
     }
@@ -269,14 +288,8 @@ Scene loadNff(const std::string& path) {
   if (scene.materials.empty()) scene.materials.push_back(Material{});
 
   if (hasCamera) {
-    Camera cam;
+    Camera cam = lookAtCamera(from, at, up, float(glm::radians(angle)));
     cam.name = "nff view";
-    const glm::dvec3 z = glm::normalize(from - at);
-    const glm::dvec3 x = glm::normalize(glm::cross(up, z));
-    const glm::dvec3 y = glm::cross(z, x);
-    cam.worldFromView = glm::mat4(glm::dmat4(glm::dvec4(x, 0.0), glm::dvec4(y, 0.0),
-                                             glm::dvec4(z, 0.0), glm::dvec4(from, 1.0)));
-    cam.yfov = float(glm::radians(angle));
     cam.aspectRatio = float(aspect);
     cam.znear = float(std::max(hither, 1e-4 * glm::length(at - from)));
     scene.cameras.push_back(cam);
@@ -290,6 +303,7 @@ Scene loadNff(const std::string& path) {
     l.intensity = glm::vec3(lights[i].color * (std::max(d2, 1e-12) / double(lights.size())));
     scene.pointLights.push_back(l);
   }
+  if (counts) *counts = found;
   if (clampedShininess > 0)
     scene.notes.push_back("clamped the shininess of " + std::to_string(clampedShininess) +
                           " material(s) to 10^4");

@@ -27,7 +27,19 @@
 
 namespace linea {
 
-Scene loadNff(const std::string& path);
+// What a file held, by entity (before tessellation): what the SPD's documentation counts.
+struct NffCounts {
+  int spheres = 0;
+  int polygons = 0;  // p
+  int patches = 0;   // pp
+  int cones = 0;
+  int lights = 0;
+  int concavePolygons = 0;  // p or pp with a reflex corner (the gears' faces)
+};
+
+// Throws SceneError (file, line and problem) on anything it cannot read; `counts`, when given,
+// receives the entity counts.
+Scene loadNff(const std::string& path, NffCounts* counts = nullptr);
 
 // glTF or NFF, by the file's extension (.nff) and otherwise glTF's rules.
 Scene loadScene(const std::string& path);

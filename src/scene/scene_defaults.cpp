@@ -39,6 +39,20 @@ double diffuseIntegral(const glm::dvec3& a, const glm::dvec3& b, const glm::dvec
 
 }  // namespace
 
+Camera lookAtCamera(const glm::dvec3& eye, const glm::dvec3& target, const glm::dvec3& up,
+                    float yfov) {
+  const glm::dvec3 z = glm::normalize(eye - target);  // the camera looks down -Z
+  const glm::dvec3 x = glm::normalize(glm::cross(up, z));
+  const glm::dvec3 y = glm::cross(z, x);
+  Camera cam;
+  cam.name = "look-at";
+  cam.worldFromView = glm::mat4(
+      glm::dmat4(glm::dvec4(x, 0.0), glm::dvec4(y, 0.0), glm::dvec4(z, 0.0), glm::dvec4(eye, 1.0)));
+  cam.yfov = yfov;
+  cam.aspectRatio = 0.0f;
+  return cam;
+}
+
 Camera framingCamera(const Bounds& bounds, float aspect) {
   const Bounds b = usable(bounds);
   const glm::dvec3 c(b.center());
@@ -51,16 +65,9 @@ Camera framingCamera(const Bounds& bounds, float aspect) {
   const double halfH = std::atan(a * std::tan(halfV));
   const double distance = radius / std::sin(std::min(halfV, halfH));
 
-  const glm::dvec3 z = glm::normalize(glm::dvec3(1.0, 0.7, 1.4));  // from the centre to the eye
-  const glm::dvec3 x = glm::normalize(glm::cross(glm::dvec3(0.0, 1.0, 0.0), z));
-  const glm::dvec3 y = glm::cross(z, x);
-  const glm::dvec3 eye = c + distance * z;
-
-  Camera cam;
+  const glm::dvec3 toEye = glm::normalize(glm::dvec3(1.0, 0.7, 1.4));
+  Camera cam = lookAtCamera(c + distance * toEye, c, glm::dvec3(0.0, 1.0, 0.0), float(kYfov));
   cam.name = "framing";
-  cam.worldFromView = glm::mat4(
-      glm::dmat4(glm::dvec4(x, 0.0), glm::dvec4(y, 0.0), glm::dvec4(z, 0.0), glm::dvec4(eye, 1.0)));
-  cam.yfov = float(kYfov);
   cam.aspectRatio = float(a);
   // The nearest geometry is at distance - radius (>= 1.5 radius); distance/1000 keeps depth
   // precision, and 0.1 radius caps it for very narrow aspects where the camera is far away.

@@ -6,6 +6,11 @@
 
 namespace linea {
 
+// A perspective camera at `eye` looking at `target`, its up as close to `up` as the view allows
+// (callers make sure eye != target and up is not along the view). aspectRatio 0: the image's.
+Camera lookAtCamera(const glm::dvec3& eye, const glm::dvec3& target, const glm::dvec3& up,
+                    float yfov);
+
 // A perspective camera (yfov 0.8 rad) looking at the bounds' centre from the direction
 // normalize(1, 0.7, 1.4), far enough that the bounding sphere fits the frustum at `aspect`
 // (width / height; <= 0 means 4/3). aspectRatio is set to `aspect`. Empty bounds frame the unit

@@ -1,9 +1,11 @@
 #include "scene/scene_generators.h"
 
+#include <algorithm>
 #include <cmath>
 #include <functional>
 #include <map>
 #include <numbers>
+#include <stdexcept>
 
 namespace linea {
 
@@ -144,8 +146,10 @@ GltfWriter tableOneScene(Primitive p, int pointLights) {
         for (int c = 0; c < 4; ++c)
           cp[std::size_t(r * 4 + c)] = vec3(-1.1f + 2.2f * float(c) / 3.0f, 1.0f + h[r * 4 + c],
                                             1.1f - 2.2f * float(r) / 3.0f);
-      b.mesh("patch", prim, shapes::bezierPatch(cp, 24));
-      top = 1.8f;
+      const MeshData m = shapes::bezierPatch(cp, 24);
+      top = 1.0f;
+      for (const vec3& v : m.positions) top = std::max(top, v.y);
+      b.mesh("patch", prim, m);
       break;
     }
   }
@@ -364,6 +368,9 @@ std::optional<GltfWriter> generateScene(const std::string& name, int level) {
     if (s.name == name) g = &s;
   if (!g) return std::nullopt;
   if (level == 0) level = g->defaultLevel;
+  if (g->hasLevel && (level < 1 || level > g->maxLevel))
+    throw std::invalid_argument(name + ": level must be in [1, " + std::to_string(g->maxLevel) +
+                                "]");
   if (name == "plate1") return tableOneScene(Primitive::kSphere, 7);
   if (name == "plate2") return tableOneScene(Primitive::kSphere, 0);
   if (name == "table1-square") return tableOneScene(Primitive::kSquare, 0);

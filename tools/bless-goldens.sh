@@ -1,0 +1,10 @@
+#!/usr/bin/env bash
+# Re-blesses the golden regression renders: renders every case of tests/golden/cases.txt and
+# writes it over tests/golden/NAME.png. Look at the changed images (git diff --stat, or the
+# pictures) before committing them: a golden is only as good as the render it was blessed from.
+set -euo pipefail
+cd "$(dirname "$0")/.."
+[ -f build/CMakeCache.txt ] || cmake -S . -B build -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo
+cmake --build build -j"$(nproc)"
+LINEA_BLESS_GOLDENS=1 ctest --test-dir build -j"$(nproc)" -R '^Scenes/Golden\.' "$@"
+git status --short tests/golden
