@@ -91,16 +91,12 @@ vec4 linearLightShadowed(vec3 P, vec3 N, vec3 R, GpuLinearLight light, ChebFit f
   return vec4(sum, float(tested), vs.overflowed ? 1.0f : 0.0f);
 }
 
-// Whether the point light is visible from O, and the occluders tested on the way. A light that
-// stands for part of a linear light (points:N) walks that light's cells, which list everything
-// its light triangles can meet; a scene point light walks its own cell, sorted by distance to
-// the light, up to |X - O|.
+// Whether the point light is visible from O, and the occluders tested on the way. The light's
+// shadow.x names the linear light record whose cells it walks: for points:N the linear light it
+// stands for, whose cells list everything its light triangles can meet; for a scene point
+// light a virtual segment through it (appendPointLightCells).
 bool pointLightVisible(vec3 O, GpuPointLight light, INOUT(int) tested) {
   vec3 X = vec3(light.position);
-  if (light.shadow.x < 0) {
-    return !cellBlocksSegment(light.shadow.y, O, X, length(X - O) * (1.0f + LINEA_REACH_MARGIN),
-                              tested);
-  }
   GpuLinearLight source = linearLightAt(light.shadow.x);
   int region;
   float axisDistance;

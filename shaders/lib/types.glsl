@@ -26,8 +26,8 @@ struct GpuLinearLight {
 struct GpuPointLight {
   vec4 position;   // xyz
   vec4 intensity;  // rgb
-  ivec4 shadow;    // x >= 0: shadow rays use the cells of that linear light (points:N);
-                   // x < 0: the light's own single cell, at index y
+  ivec4 shadow;    // x: the linear light record whose cells shadow rays walk: the light a
+                   // points:N light stands for, or the point light's own virtual segment
 };
 
 // Occluders, one array for all lights. Kind in p0.w.

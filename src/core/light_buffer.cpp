@@ -219,25 +219,12 @@ int appendLinearLightCells(LightBuffers& buffers, const glm::vec3& a, const glm:
   return appendCells(buffers, listings, 3 * sectors);
 }
 
-int appendPointLightCell(LightBuffers& buffers, const glm::vec3& x) {
-  const dvec3 X(x);
-  std::vector<Listing> listings;
-  for (std::size_t i = 0; i < buffers.occluders.size(); ++i) {
-    const GpuOccluder& o = buffers.occluders[i];
-    double distance;
-    if (int(o.p0.w) == shared::LINEA_OCCLUDER_SPHERE) {
-      distance = std::max(0.0, glm::length(dvec3(glm::vec3(o.p0)) - X) - double(o.p1.x));
-    } else {
-      // Distance to the triangle's bounding box: a lower bound of the distance to it.
-      const dvec3 lo = glm::min(glm::min(dvec3(glm::vec3(o.p0)), dvec3(glm::vec3(o.p1))),
-                                dvec3(glm::vec3(o.p2)));
-      const dvec3 hi = glm::max(glm::max(dvec3(glm::vec3(o.p0)), dvec3(glm::vec3(o.p1))),
-                                dvec3(glm::vec3(o.p2)));
-      distance = glm::length(glm::max(glm::max(lo - X, X - hi), dvec3(0.0)));
-    }
-    listings.push_back({0u, std::max(0.0f, float(distance * (1.0 - 1e-6))), std::uint32_t(i)});
-  }
-  return appendCells(buffers, listings, 1);
+GpuLinearLight appendPointLightCells(LightBuffers& buffers, const glm::vec3& x,
+                                     const glm::vec3& axis, float halfLength, int sectors) {
+  const glm::vec3 u = glm::normalize(axis);
+  const glm::vec3 a = x - halfLength * u, b = x + halfLength * u;
+  const int first = appendLinearLightCells(buffers, a, b, sectors);
+  return gpuLinearLight(a, b, glm::vec3(0.0f), first, sectors);
 }
 
 }  // namespace linea

@@ -55,8 +55,12 @@ struct LightBuffers {
 int appendLinearLightCells(LightBuffers& buffers, const glm::vec3& a, const glm::vec3& b,
                            int sectors);
 
-// Appends one cell listing every occluder, sorted by a lower bound of its distance to x;
-// returns its index.
-int appendPointLightCell(LightBuffers& buffers, const glm::vec3& x);
+// A point light's shadow cells: those of a short virtual segment through x along `axis`
+// (2 * halfLength long; halfLength > 0). A shadow ray from O ends at x, on the axis, so every
+// point of it lies in O's sector and no farther from the axis than O: the linear light's
+// traversal (pointLightVisible) walks it unchanged, S times fewer occluders than one list of
+// all. Appends the cells and returns the virtual light's record, which is never shaded.
+GpuLinearLight appendPointLightCells(LightBuffers& buffers, const glm::vec3& x,
+                                     const glm::vec3& axis, float halfLength, int sectors);
 
 }  // namespace linea

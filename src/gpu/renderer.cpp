@@ -307,14 +307,23 @@ struct Renderer::Impl {
           shadowsActive ? appendLinearLightCells(shadowData, l.a, l.b, settings.sectors) : 0;
       lin.push_back(gpuLinearLight(l.a, l.b, l.intensity, first, settings.sectors));
     }
+    // Scene point lights walk the cells of a virtual segment through them (never shaded: the
+    // records go after the scene's linear lights), along the direction to the scene's centre so
+    // that the sectors slice the scene as the light sees it.
     std::vector<GpuPointLight> pts;
+    const float halfLength = 1e-4f * std::max(glm::length(bounds.extent()), 1e-6f);
     for (std::size_t k = 0; k < lights.points.size(); ++k) {
       const PointLight& p = lights.points[k];
-      const int source = lights.pointSource[k];
-      const int own =
-          shadowsActive && source < 0 ? appendPointLightCell(shadowData, p.position) : 0;
+      int source = lights.pointSource[k];
+      if (source < 0 && shadowsActive) {
+        glm::vec3 axis = bounds.center() - p.position;
+        if (!(glm::length(axis) > halfLength)) axis = glm::vec3(0.0f, 1.0f, 0.0f);
+        source = int(lin.size());
+        lin.push_back(
+            appendPointLightCells(shadowData, p.position, axis, halfLength, settings.sectors));
+      }
       pts.push_back({glm::vec4(p.position, 1.0f), glm::vec4(p.intensity, 0.0f),
-                     glm::ivec4(source, own, 0, 0)});
+                     glm::ivec4(std::max(source, 0), 0, 0, 0)});
     }
     bufferInfo.buildMs = msSince(t0);
     bufferInfo.cells = shadowData.cells.size();

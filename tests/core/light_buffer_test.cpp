@@ -152,9 +152,11 @@ TEST(LightBuffer, SortedByDistanceAndSizedAsListed) {
   EXPECT_EQ(total, buffers.entries.size());
   EXPECT_EQ(buffers.bytes(),
             buffers.occluders.size() * 48 + buffers.cells.size() * 8 + buffers.entries.size() * 8);
-  // A point light's cell lists every occluder once.
-  const int cell = appendPointLightCell(buffers, s.a);
-  EXPECT_EQ(buffers.cells[std::size_t(cell)].count, s.occluders.size());
+  // A point light's virtual segment appends its own S x 3 cells after the linear light's.
+  const GpuLinearLight virtualLight = appendPointLightCells(buffers, s.a, vec3(0, 1, 0), 1e-3f, 24);
+  EXPECT_EQ(virtualLight.cells.x, 36 * 3);
+  EXPECT_EQ(virtualLight.cells.y, 24);
+  EXPECT_EQ(buffers.cells.size(), 36u * 3u + 24u * 3u);
 }
 
 // Shadow rays of point lights against their cells agree with testing every occluder.
@@ -167,22 +169,31 @@ TEST(LightBuffer, PointLightShadowRaysMatchBruteForce) {
   std::vector<GpuLinearLight> lights = {
       gpuLinearLight(s.a, s.b, vec3(1), appendLinearLightCells(buffers, s.a, s.b, 24), 24)};
   const vec3 X = glm::mix(s.a, s.b, 0.3f);
-  const int own = appendPointLightCell(buffers, X);
+  // The point light's own cells, along an axis across the scene's light (any axis will do).
+  lights.push_back(appendPointLightCells(buffers, X, randomUnit(rng), 1e-4f, 36));
   const shared::ShadowBufferBinding bind(
       {lights.data(), buffers.occluders.data(), buffers.cells.data(), buffers.entries.data()});
   const GpuPointLight fromLinear{glm::vec4(X, 1), glm::vec4(1), glm::ivec4(0, 0, 0, 0)};
-  const GpuPointLight standalone{glm::vec4(X, 1), glm::vec4(1), glm::ivec4(-1, own, 0, 0)};
+  const GpuPointLight standalone{glm::vec4(X, 1), glm::vec4(1), glm::ivec4(1, 0, 0, 0)};
   int blocked = 0;
+  long testedOwn = 0, unblockedRays = 0;
   for (int f = 0; f < 5000; ++f) {
     const vec3 O = glm::mix(s.a, s.b, -1.0f + 3.0f * U(rng)) + randomUnit(rng) * (3.0f * U(rng));
     bool brute = false;
     for (const GpuOccluder& o : s.occluders) brute |= shared::segmentHitsOccluder(O, X, o);
     int tested = 0;
     ASSERT_EQ(shared::pointLightVisible(O, fromLinear, tested), !brute);
+    tested = 0;
     ASSERT_EQ(shared::pointLightVisible(O, standalone, tested), !brute);
+    if (!brute) {
+      testedOwn += tested;
+      ++unblockedRays;
+    }
     blocked += brute;
   }
   EXPECT_GT(blocked, 500);
+  // An unblocked ray tests a small part of the occluders: those of one sector, near enough.
+  EXPECT_LT(double(testedOwn) / double(unblockedRays), 0.25 * double(s.occluders.size()));
 }
 
 }  // namespace
