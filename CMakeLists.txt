@@ -54,6 +54,7 @@ add_custom_command(
 add_library(linea_core STATIC
   src/core/chebyshev.cpp
   src/core/light_buffer.cpp
+  src/core/occluder_grid.cpp
   src/core/reference.cpp
   src/core/reference_shading.cpp
   src/core/reference_visibility.cpp)

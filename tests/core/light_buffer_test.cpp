@@ -11,6 +11,7 @@
 #include "core/light_buffer.h"
 #include "core/shared_math.h"
 #include "random_directions.h"
+#include "random_scene.h"
 
 namespace linea {
 namespace {
@@ -21,36 +22,8 @@ using glm::vec3;
 vec3 randomUnit(std::mt19937& rng) {
   return vec3(test::randomUnit(rng));
 }
-
-struct RandomScene {
-  vec3 a, b;
-  std::vector<GpuOccluder> occluders;
-};
-
-// Occluders of every kind the cells must handle: small and large triangles, triangles through
-// the axis and across the region boundaries, spheres around the axis and far from it.
-RandomScene randomScene(std::mt19937& rng) {
-  std::uniform_real_distribution<float> U(0.0f, 1.0f);
-  RandomScene s;
-  const vec3 mid = randomUnit(rng) * 2.0f * U(rng);
-  const vec3 u = randomUnit(rng);
-  const float L = 0.5f + 3.0f * U(rng);
-  s.a = mid - 0.5f * L * u;
-  s.b = mid + 0.5f * L * u;
-  for (int i = 0; i < 120; ++i) {
-    const float t = -0.5f + 2.0f * U(rng);
-    const vec3 c = glm::mix(s.a, s.b, t) + randomUnit(rng) * (3.0f * U(rng));
-    const float size = i % 10 == 0 ? 8.0f * U(rng) : 0.6f * U(rng);
-    s.occluders.push_back(triangleOccluder(c + size * randomUnit(rng), c + size * randomUnit(rng),
-                                           c + size * randomUnit(rng)));
-  }
-  for (int i = 0; i < 15; ++i) {
-    const float t = -0.5f + 2.0f * U(rng);
-    const vec3 c = glm::mix(s.a, s.b, t) + randomUnit(rng) * (2.5f * U(rng));
-    s.occluders.push_back(sphereOccluder(c, 0.05f + 0.5f * U(rng)));
-  }
-  return s;
-}
+using test::RandomScene;
+using test::randomScene;
 
 TEST(LightBuffer, CellsListEveryOccluderThatHidesAndShadingIsIdenticalToBruteForce) {
   std::mt19937 rng(2024);

@@ -1,0 +1,45 @@
+// Random occluder scenes around a linear light, for the light buffer and grid tests.
+#pragma once
+
+#include <random>
+#include <vector>
+
+#include <glm/glm.hpp>
+
+#include "core/light_buffer.h"
+#include "random_directions.h"
+
+namespace linea::test {
+
+struct RandomScene {
+  glm::vec3 a, b;
+  std::vector<GpuOccluder> occluders;
+};
+
+// Occluders of every kind the cells must handle: small and large triangles, triangles through
+// the axis and across the region boundaries, spheres around the axis and far from it.
+inline RandomScene randomScene(std::mt19937& rng) {
+  std::uniform_real_distribution<float> U(0.0f, 1.0f);
+  RandomScene s;
+  const glm::vec3 mid = glm::vec3(randomUnit(rng)) * 2.0f * U(rng);
+  const glm::vec3 u = glm::vec3(randomUnit(rng));
+  const float L = 0.5f + 3.0f * U(rng);
+  s.a = mid - 0.5f * L * u;
+  s.b = mid + 0.5f * L * u;
+  for (int i = 0; i < 120; ++i) {
+    const float t = -0.5f + 2.0f * U(rng);
+    const glm::vec3 c = glm::mix(s.a, s.b, t) + glm::vec3(randomUnit(rng)) * (3.0f * U(rng));
+    const float size = i % 10 == 0 ? 8.0f * U(rng) : 0.6f * U(rng);
+    s.occluders.push_back(triangleOccluder(c + size * glm::vec3(randomUnit(rng)),
+                                           c + size * glm::vec3(randomUnit(rng)),
+                                           c + size * glm::vec3(randomUnit(rng))));
+  }
+  for (int i = 0; i < 15; ++i) {
+    const float t = -0.5f + 2.0f * U(rng);
+    const glm::vec3 c = glm::mix(s.a, s.b, t) + glm::vec3(randomUnit(rng)) * (2.5f * U(rng));
+    s.occluders.push_back(sphereOccluder(c, 0.05f + 0.5f * U(rng)));
+  }
+  return s;
+}
+
+}  // namespace linea::test
