@@ -94,9 +94,13 @@ add_executable(linea
   src/apps/main.cpp
   src/apps/render_command.cpp
   src/apps/scene_command.cpp
+  src/apps/bench_command.cpp
+  src/apps/bench_suites.cpp
   src/apps/options.cpp)
 target_link_libraries(linea PRIVATE linea_gpu linea_scene linea_io linea_core
                       nlohmann_json::nlohmann_json linea_warnings)
+# linea bench draws its plots with tools/plot-bench.sh of this source tree.
+target_compile_definitions(linea PRIVATE LINEA_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
 set_target_properties(linea PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
 
 if(LINEA_BUILD_TESTS)

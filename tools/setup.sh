@@ -5,7 +5,8 @@ set -euo pipefail
 cd "$(dirname "$0")/.."
 
 packages=(cmake ninja-build g++ pkg-config libglfw3-dev libglm-dev libosmesa6-dev
-          libtinygltf-dev nlohmann-json3-dev libstb-dev libopenimageio-dev libgtest-dev)
+          libtinygltf-dev nlohmann-json3-dev libstb-dev libopenimageio-dev libgtest-dev
+          gnuplot-nox)
 missing=()
 for p in "${packages[@]}"; do
   dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")

@@ -8,5 +8,6 @@ namespace linea::app {
 
 int renderCommand(const std::vector<std::string>& args);
 int sceneCommand(const std::vector<std::string>& args);
+int benchCommand(const std::vector<std::string>& args);
 
 }  // namespace linea::app

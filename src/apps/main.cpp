@@ -16,6 +16,7 @@ linea renders scenes lit by linear light sources (tubes), shaded analytically pe
 commands:
   render SCENE   render a glTF or NFF scene headless to PNG / EXR (linea render --help)
   scene NAME     write one of linea's scenes as glTF (linea scene --help)
+  bench          measure speed and accuracy: the paper's tables, curves (linea bench --help)
 
 exit status: 0 success, 2 bad input (usage or scene), 1 other failure.
 )";
@@ -33,6 +34,7 @@ int main(int argc, char** argv) {
   try {
     if (command == "render") return linea::app::renderCommand(args);
     if (command == "scene") return linea::app::sceneCommand(args);
+    if (command == "bench") return linea::app::benchCommand(args);
   } catch (const std::exception& e) {
     std::fprintf(stderr, "linea: error: %s\n", e.what());
     return 1;
