@@ -27,15 +27,41 @@ int lightSectorOf(GpuLinearLight light, vec3 X, OUT(int) region, OUT(float) axis
   return clamp(sector, 0, sectors - 1);
 }
 
+// The light triangle's cone test (the shaded fragment's light triangle is O, A', B' with A', B'
+// at t = lo, hi on the axis): a point of it at axial position t is at most alpha(t) times O's
+// distance from the axis, with alpha the largest weight of O among the triangle's points there
+// (distance to the axis is convex, and zero at A' and B'). alpha is 1 at t = tO and falls
+// linearly to each end, so over an occluder's axial extent [ta, tb] it peaks at clamp(tO, ta,
+// tb). Returns that peak; an occluder farther from the axis than peak * reach cannot meet the
+// triangle.
+float lightTriangleReach(float tO, float lo, float hi, float ta, float tb) {
+  float t = clamp(tO, ta, tb);
+  float alpha = 1.0f;
+  if (tO > lo) alpha = min(alpha, (t - lo) / (tO - lo));
+  if (hi > tO) alpha = min(alpha, (hi - t) / (hi - tO));
+  return max(alpha, 0.0f);
+}
+
+// Relative slack of the cone test against rounding (t and the distances are float).
+const float LINEA_CONE_SLACK = 1e-4f;
+
+bool outsideLightTriangle(GpuCellEntry e, float tO, float lo, float hi, float reach) {
+  return e.axisDistance >
+         reach * (lightTriangleReach(tO, lo, hi, e.tLo, e.tHi) + LINEA_CONE_SLACK);
+}
+
 // Subtracts what the occluders listed in one cell hide; returns how many were tested. The list
 // is sorted by distance to the axis, and no point of the light triangle is farther from the
-// axis than its apex: the first entry beyond `reach` ends the walk.
-int subtractCell(int cell, LightPlane lp, float reach, INOUT(VisibleSet) vs) {
+// axis than its apex: the first entry beyond `reach` ends the walk. Entries the light triangle's
+// cone test rules out are skipped; the triangle shrinks to the visible set's span as occluders
+// hide its ends. tO is the apex's axial position.
+int subtractCell(int cell, LightPlane lp, float tO, float reach, INOUT(VisibleSet) vs) {
   GpuCell c = cellAt(cell);
   int tested = 0;
   for (uint k = 0u; k < c.count; ++k) {
     GpuCellEntry e = cellEntryAt(int(c.first + k));
     if (e.axisDistance > reach) break;
+    if (outsideLightTriangle(e, tO, vs.lo[0], vs.hi[vs.count - 1], reach)) continue;
     ++tested;
     vec2 h = hiddenByOccluder(lp, occluderAt(int(e.occluder)));
     if (h.x < h.y) {
@@ -46,16 +72,25 @@ int subtractCell(int cell, LightPlane lp, float reach, INOUT(VisibleSet) vs) {
   return tested;
 }
 
-// True when a segment from O to X crosses an occluder listed in the cell; counts the tests.
-bool cellBlocksSegment(int cell, vec3 O, vec3 X, float reach, INOUT(int) tested) {
+// True when a segment from O (axial position tO) to X (on the axis at tX) crosses an occluder
+// listed in the cell; counts the tests. The segment is a light triangle with A' = B' = X.
+bool cellBlocksSegment(int cell, vec3 O, vec3 X, float tO, float tX, float reach,
+                       INOUT(int) tested) {
   GpuCell c = cellAt(cell);
   for (uint k = 0u; k < c.count; ++k) {
     GpuCellEntry e = cellEntryAt(int(c.first + k));
     if (e.axisDistance > reach) break;
+    if (outsideLightTriangle(e, tO, tX, tX, reach)) continue;
     ++tested;
     if (segmentHitsOccluder(O, X, occluderAt(int(e.occluder)))) return true;
   }
   return false;
+}
+
+// X's position along the light's axis: 0 at A, 1 at B.
+float axialPosition(GpuLinearLight light, vec3 X) {
+  vec3 ab = vec3(light.b) - vec3(light.a);
+  return dot(X - vec3(light.a), ab) / dot(ab, ab);
 }
 
 // One linear light with shadows: x = diffuse, y = specular integral (linear_light.glsl, over
@@ -80,9 +115,10 @@ vec4 linearLightShadowed(vec3 P, vec3 N, vec3 R, GpuLinearLight light, ChebFit f
       int sector = lightSectorOf(light, O, region, axisDistance);
       float reach = axisDistance * (1.0f + LINEA_REACH_MARGIN);
       int base = light.cells.x + 3 * sector;
-      tested += subtractCell(base + LINEA_REGION_CENTRE, lp, reach, vs);
+      float tO = axialPosition(light, O);
+      tested += subtractCell(base + LINEA_REGION_CENTRE, lp, tO, reach, vs);
       if (region != LINEA_REGION_CENTRE && vs.count > 0)
-        tested += subtractCell(base + region, lp, reach, vs);
+        tested += subtractCell(base + region, lp, tO, reach, vs);
     }
   }
   vec2 sum = vec2(0.0f);
@@ -103,6 +139,9 @@ bool pointLightVisible(vec3 O, GpuPointLight light, INOUT(int) tested) {
   int sector = lightSectorOf(source, O, region, axisDistance);
   float reach = axisDistance * (1.0f + LINEA_REACH_MARGIN);
   int base = source.cells.x + 3 * sector;
-  if (cellBlocksSegment(base + LINEA_REGION_CENTRE, O, X, reach, tested)) return false;
-  return region == LINEA_REGION_CENTRE || !cellBlocksSegment(base + region, O, X, reach, tested);
+  float tO = axialPosition(source, O);
+  float tX = axialPosition(source, X);
+  if (cellBlocksSegment(base + LINEA_REGION_CENTRE, O, X, tO, tX, reach, tested)) return false;
+  return region == LINEA_REGION_CENTRE ||
+         !cellBlocksSegment(base + region, O, X, tO, tX, reach, tested);
 }

@@ -50,8 +50,10 @@ struct GpuCell {
 };
 struct GpuCellEntry {
   uint occluder;       // index into the occluder array
-  float axisDistance;  // a lower bound of the occluder's distance to the light's axis (point
-                       // lights: to the light) within the cell
+  float axisDistance;  // a lower bound of the occluder's distance to the light's axis within
+                       // the cell
+  float tLo, tHi;      // the occluder's extent along the axis within the cell (t: 0 at A, 1 at
+                       // B), padded: what the light triangle's cone test needs
 };
 
 // Bindings shared by the lighting pass and the renderer.

@@ -82,8 +82,9 @@ void benchTable1(BenchRun& run) {
      << "| scene | shadows | no light ms | linear ms | a ms | b ms/light | linear = k points "
      << "| paper | linear max / mean err | 4 points max / mean err | smallest k with max < 1 |\n"
      << "|---|---|---|---|---|---|---|---|---|---|---|\n";
-  const char* paper[2][5] = {{"4.3", "5.0", "6.3", "4.6", "5.3"},
-                             {"8.4", "12.1", "23.5", "11.2", "16.7"}};
+  // Poulin & Amanatides, Table I, "Equivalent" columns (ray tracer, 1990).
+  const char* paper[2][5] = {{"4.36", "6.00", "6.27", "4.29", "6.25"},
+                             {"8.35", "8.50", "8.40", "16.28", "23.50"}};
   for (int shadows = 0; shadows < 2; ++shadows) {
     PlotData cost, error;
     cost.title = std::string("Table I: lighting time against point lights, ") +
@@ -215,7 +216,11 @@ void benchTable3(BenchRun& run) {
   md << "## Table III: sectors of the linear light buffer\n\n"
      << "Lighting-pass GPU time for S sectors, normalised by S = 1 (every occluder of the "
      << "fragment's region tested), and the mean number of occluders tested per covered pixel "
-     << "(machine-independent). Same image for every S (tested in the suite).\n\n"
+     << "(machine-independent). Same image for every S (tested in the suite). The paper's "
+     << "Table III without a grid (1^3) normalised by S = 1 at S = 1, 24, 36, 72, 144, 360, 720: "
+     << "sphereflake 1, 0.666, 0.629, 0.575, 0.551, 0.533, 0.528; tetrahedron 1, 0.973, 0.951, "
+     << "0.943, 0.924, 0.912, 0.913 (its best, with a 25^3 or 50^3 grid as well: 0.399 and "
+     << "0.0114).\n\n"
      << "| scene | S | lighting ms | time / time(S=1) | speed-up | occluders tested | build ms | "
         "buffer bytes |\n|---|---|---|---|---|---|---|---|\n";
   PlotData plot;
@@ -277,7 +282,10 @@ void benchTable2(BenchRun& run) {
      << "grid of the occluders and tests those of every voxel it touches (each once). Both "
      << "methods run on the CPU in one thread over the same fragments (the covered pixels of the "
      << "scene's camera, " << (run.options.full ? "all" : "every 4th") << "), with the same "
-     << "hidden-interval code; the light buffer at S = 72 and 720.\n\n"
+     << "hidden-interval code; the light buffer at S = 72 and 720. The paper's Table II gives "
+     << "times normalised by no grid: for 5^3 ... 50^3 with the light triangle scan-converted, "
+     << "sphereflake 1.23, 0.80, 0.97, 0.82, 0.87, 1.57 and tetrahedron 1.25, 0.52, 0.29, 0.27, "
+     << "0.24, 0.37.\n\n"
      << "| scene | method | build ms | occluders tested per fragment | voxels per fragment | "
         "CPU ms per 1000 fragments |\n|---|---|---|---|---|---|\n";
   PlotData plot;

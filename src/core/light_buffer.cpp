@@ -29,26 +29,32 @@ struct Frame {
   }
 };
 
-// The part of a convex polygon with lo <= t <= hi (Sutherland-Hodgman, two planes).
-std::vector<AxisPoint> clipToSlab(const std::vector<AxisPoint>& poly, double lo, double hi) {
-  auto clip = [](const std::vector<AxisPoint>& in, double bound, double sign) {
-    std::vector<AxisPoint> out;
-    const std::size_t n = in.size();
-    for (std::size_t i = 0; i < n; ++i) {
-      const AxisPoint& p = in[i];
-      const AxisPoint& q = in[(i + 1) % n];
+// A convex polygon of at most 8 corners (a triangle clipped by two planes has at most 5).
+struct Polygon {
+  AxisPoint v[8];
+  int n = 0;
+};
+
+// The part of a convex polygon with lo <= t <= hi (Sutherland-Hodgman, two planes); no heap:
+// this runs for every occluder, region and light at every rebuild.
+Polygon clipToSlab(const Polygon& poly, double lo, double hi) {
+  auto clip = [](const Polygon& in, double bound, double sign) {
+    Polygon out;
+    for (int i = 0; i < in.n; ++i) {
+      const AxisPoint& p = in.v[i];
+      const AxisPoint& q = in.v[(i + 1) % in.n];
       const double fp = sign * (p.t - bound), fq = sign * (q.t - bound);
-      if (fp >= 0.0) out.push_back(p);
+      if (fp >= 0.0) out.v[out.n++] = p;
       if ((fp >= 0.0) != (fq >= 0.0)) {
         const double s = fp / (fp - fq);
-        out.push_back({p.t + s * (q.t - p.t), p.p + s * (q.p - p.p)});
+        out.v[out.n++] = {p.t + s * (q.t - p.t), p.p + s * (q.p - p.p)};
       }
     }
     return out;
   };
-  std::vector<AxisPoint> out = poly;
+  Polygon out = poly;
   if (std::isfinite(lo)) out = clip(out, lo, 1.0);
-  if (!out.empty() && std::isfinite(hi)) out = clip(out, hi, -1.0);
+  if (out.n > 0 && std::isfinite(hi)) out = clip(out, hi, -1.0);
   return out;
 }
 
@@ -67,14 +73,14 @@ struct AngularExtent {
   double distance = 0.0;
 };
 
-AngularExtent extentOfPolygon(const std::vector<AxisPoint>& poly) {
+AngularExtent extentOfPolygon(const Polygon& poly) {
   AngularExtent e;
-  const std::size_t n = poly.size();
+  const int n = poly.n;
   double scale = 0.0, distance = 1e300;
   bool pos = false, neg = false;
-  for (std::size_t i = 0; i < n; ++i) {
-    const dvec2& a = poly[i].p;
-    const dvec2& b = poly[(i + 1) % n].p;
+  for (int i = 0; i < n; ++i) {
+    const dvec2& a = poly.v[i].p;
+    const dvec2& b = poly.v[(i + 1) % n].p;
     scale = std::max(scale, glm::length(a));
     distance = std::min(distance, pointSegmentDistance(a, b));
     const double cross = a.x * b.y - a.y * b.x;
@@ -89,11 +95,11 @@ AngularExtent extentOfPolygon(const std::vector<AxisPoint>& poly) {
     return e;
   }
   e.distance = distance;
-  const dvec2 ref = poly[0].p;
+  const dvec2 ref = poly.v[0].p;
   const double phi0 = std::atan2(ref.y, ref.x);
   double lo = 0.0, hi = 0.0;
-  for (std::size_t i = 1; i < n; ++i) {
-    const dvec2& p = poly[i].p;
+  for (int i = 1; i < n; ++i) {
+    const dvec2& p = poly.v[i].p;
     const double delta = std::atan2(ref.x * p.y - ref.y * p.x, glm::dot(ref, p));
     lo = std::min(lo, delta);
     hi = std::max(hi, delta);
@@ -111,14 +117,20 @@ struct Listing {
   std::uint32_t cell;
   float distance;
   std::uint32_t occluder;
+  float tLo, tHi;
 };
 
+// Lists an occluder whose part in `region` has angular extent e and axial extent [tLo, tHi].
 void listInSectors(std::vector<Listing>& out, const AngularExtent& e, int sectors, int region,
-                   std::uint32_t occluder) {
-  // Lower bounds are stored in float: round them down.
+                   std::uint32_t occluder, double tLo, double tHi) {
+  // Lower bounds are stored in float: round them down, and the axial extent outwards.
   const float distance = std::max(0.0f, float(e.distance * (1.0 - 1e-6)));
+  // Relative too: a point light's virtual segment is short, so its t values are large, and the
+  // fragment's t is rounded in float.
+  const float tA = float(tLo - kRegionPad - 1e-5 * std::abs(tLo));
+  const float tB = float(tHi + kRegionPad + 1e-5 * std::abs(tHi));
   auto push = [&](int sector) {
-    out.push_back({std::uint32_t(3 * sector + region), distance, occluder});
+    out.push_back({std::uint32_t(3 * sector + region), distance, occluder, tA, tB});
   };
   const double lo = e.lo - kSectorAnglePad, hi = e.hi + kSectorAnglePad;
   if (e.all || hi - lo >= 2.0 * kPi) {
@@ -146,7 +158,8 @@ int appendCells(LightBuffers& buffers, std::vector<Listing>& listings, int cellC
     GpuCell& cell = buffers.cells[std::size_t(firstCell + c)];
     cell.first = std::uint32_t(buffers.entries.size());
     for (; i < listings.size() && listings[i].cell == std::uint32_t(c); ++i)
-      buffers.entries.push_back({listings[i].occluder, listings[i].distance});
+      buffers.entries.push_back(
+          {listings[i].occluder, listings[i].distance, listings[i].tLo, listings[i].tHi});
     cell.count = std::uint32_t(buffers.entries.size()) - cell.first;
   }
   return firstCell;
@@ -203,17 +216,27 @@ int appendLinearLightCells(LightBuffers& buffers, const glm::vec3& a, const glm:
         e.hi = phi + half;
         e.distance = rho - r;
       }
-      for (int region = 0; region < 3; ++region)
-        if (c.t - r / length <= kSlabHi[region] && c.t + r / length >= kSlabLo[region])
-          listInSectors(listings, e, sectors, region, index);
+      for (int region = 0; region < 3; ++region) {
+        const double lo = std::max(c.t - r / length, kSlabLo[region]);
+        const double hi = std::min(c.t + r / length, kSlabHi[region]);
+        if (lo <= hi) listInSectors(listings, e, sectors, region, index, lo, hi);
+      }
       continue;
     }
-    const std::vector<AxisPoint> tri = {f.of(glm::vec3(o.p0)), f.of(glm::vec3(o.p1)),
-                                        f.of(glm::vec3(o.p2))};
+    Polygon tri;
+    tri.n = 3;
+    tri.v[0] = f.of(glm::vec3(o.p0));
+    tri.v[1] = f.of(glm::vec3(o.p1));
+    tri.v[2] = f.of(glm::vec3(o.p2));
     for (int region = 0; region < 3; ++region) {
-      const auto part = clipToSlab(tri, kSlabLo[region], kSlabHi[region]);
-      if (part.empty()) continue;
-      listInSectors(listings, extentOfPolygon(part), sectors, region, index);
+      const Polygon part = clipToSlab(tri, kSlabLo[region], kSlabHi[region]);
+      if (part.n == 0) continue;
+      double lo = part.v[0].t, hi = part.v[0].t;
+      for (int k = 1; k < part.n; ++k) {
+        lo = std::min(lo, part.v[k].t);
+        hi = std::max(hi, part.v[k].t);
+      }
+      listInSectors(listings, extentOfPolygon(part), sectors, region, index, lo, hi);
     }
   }
   return appendCells(buffers, listings, 3 * sectors);

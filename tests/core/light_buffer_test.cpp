@@ -124,7 +124,7 @@ TEST(LightBuffer, SortedByDistanceAndSizedAsListed) {
   }
   EXPECT_EQ(total, buffers.entries.size());
   EXPECT_EQ(buffers.bytes(),
-            buffers.occluders.size() * 48 + buffers.cells.size() * 8 + buffers.entries.size() * 8);
+            buffers.occluders.size() * 48 + buffers.cells.size() * 8 + buffers.entries.size() * 16);
   // A point light's virtual segment appends its own S x 3 cells after the linear light's.
   const GpuLinearLight virtualLight = appendPointLightCells(buffers, s.a, vec3(0, 1, 0), 1e-3f, 24);
   EXPECT_EQ(virtualLight.cells.x, 36 * 3);
