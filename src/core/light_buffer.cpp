@@ -109,6 +109,24 @@ AngularExtent extentOfPolygon(const Polygon& poly) {
   return e;
 }
 
+// Whether the segment a-b meets the box [lo, hi] (slab test).
+bool segmentMeetsBox(const dvec3& a, const dvec3& b, const glm::vec3& lo, const glm::vec3& hi) {
+  double s0 = 0.0, s1 = 1.0;
+  const dvec3 d = b - a;
+  for (int k = 0; k < 3; ++k) {
+    if (d[k] == 0.0) {
+      if (a[k] < lo[k] || a[k] > hi[k]) return false;
+      continue;
+    }
+    double u = (double(lo[k]) - a[k]) / d[k], v = (double(hi[k]) - a[k]) / d[k];
+    if (u > v) std::swap(u, v);
+    s0 = std::max(s0, u);
+    s1 = std::min(s1, v);
+    if (s0 > s1) return false;
+  }
+  return true;
+}
+
 // Region slabs in t, padded so that a fragment near a boundary finds what is just across it.
 constexpr double kSlabLo[3] = {-INFINITY, -kRegionPad, 1.0 - kRegionPad};
 constexpr double kSlabHi[3] = {kRegionPad, 1.0 + kRegionPad, INFINITY};
@@ -167,8 +185,9 @@ int appendCells(LightBuffers& buffers, std::vector<Listing>& listings, int cellC
 
 }  // namespace
 
-GpuOccluder triangleOccluder(const glm::vec3& v0, const glm::vec3& v1, const glm::vec3& v2) {
-  return {glm::vec4(v0, float(shared::LINEA_OCCLUDER_TRIANGLE)), glm::vec4(v1, 0.0f),
+GpuOccluder triangleOccluder(const glm::vec3& v0, const glm::vec3& v1, const glm::vec3& v2,
+                             int solid) {
+  return {glm::vec4(v0, float(shared::LINEA_OCCLUDER_TRIANGLE)), glm::vec4(v1, float(solid + 1)),
           glm::vec4(v2, 0.0f)};
 }
 
@@ -199,10 +218,27 @@ int appendLinearLightCells(LightBuffers& buffers, const glm::vec3& a, const glm:
   Frame f{dvec3(a), dvec3(b) - dvec3(a), dvec3(e1), dvec3(e2), 0.0};
   f.length2 = glm::dot(f.ab, f.ab);
   const double length = std::sqrt(f.length2);
+  // Solids the light stays clear of (padded bounds): their faces that turn their back on the
+  // whole light cannot shadow it (SolidBounds).
+  const dvec3 A(a), B(b);
+  std::vector<char> clear(buffers.solids.size());
+  for (std::size_t k = 0; k < buffers.solids.size(); ++k) {
+    const glm::vec3 pad = 1e-4f * (buffers.solids[k].hi - buffers.solids[k].lo) + 1e-6f;
+    clear[k] = !segmentMeetsBox(A, B, buffers.solids[k].lo - pad, buffers.solids[k].hi + pad);
+  }
   std::vector<Listing> listings;
+  listings.reserve(2 * buffers.occluders.size());
   for (std::size_t i = 0; i < buffers.occluders.size(); ++i) {
     const GpuOccluder& o = buffers.occluders[i];
     const auto index = std::uint32_t(i);
+    const int solid = int(o.p0.w) == shared::LINEA_OCCLUDER_SPHERE ? -1 : int(o.p1.w) - 1;
+    if (solid >= 0 && solid < int(clear.size()) && clear[std::size_t(solid)]) {
+      const dvec3 p0(glm::vec3(o.p0));
+      const dvec3 n = glm::cross(dvec3(glm::vec3(o.p1)) - p0, dvec3(glm::vec3(o.p2)) - p0);
+      // Strictly behind, beyond rounding: a plane through the light keeps its face.
+      const double tol = 1e-6 * glm::length(n) * (glm::length(B - A) + glm::length(A - p0));
+      if (glm::dot(n, A - p0) < -tol && glm::dot(n, B - p0) < -tol) continue;
+    }
     if (int(o.p0.w) == shared::LINEA_OCCLUDER_SPHERE) {
       const AxisPoint c = f.of(glm::vec3(o.p0));
       const double r = o.p1.x;

@@ -28,7 +28,8 @@ inline constexpr double kSectorAnglePad = 1e-3;
 // Padding of the region boundaries, in units of the light's parameter t.
 inline constexpr double kRegionPad = 1e-4;
 
-GpuOccluder triangleOccluder(const glm::vec3& v0, const glm::vec3& v1, const glm::vec3& v2);
+GpuOccluder triangleOccluder(const glm::vec3& v0, const glm::vec3& v1, const glm::vec3& v2,
+                             int solid = -1);
 GpuOccluder sphereOccluder(const glm::vec3& center, float radius);
 
 // The unit vectors e1, e2 perpendicular to B - A from which sectors are measured.
@@ -38,9 +39,18 @@ void lightAxisFrame(const glm::vec3& a, const glm::vec3& b, glm::vec3& e1, glm::
 GpuLinearLight gpuLinearLight(const glm::vec3& a, const glm::vec3& b, const glm::vec3& intensity,
                               int firstCell, int sectors);
 
+// The bounds of a closed, outward-wound mesh (a solid). Its triangles carry the solid's index + 1
+// in p1.w (0: not part of a solid). A shadow ray that crosses a solid leaves it through a face
+// with the light in front; so for a light outside the solid's bounds, a face with the whole
+// light behind its plane can never be that face, and the light's cells leave it out.
+struct SolidBounds {
+  glm::vec3 lo, hi;
+};
+
 // Every light's cells and entries, over one shared occluder array.
 struct LightBuffers {
   std::vector<GpuOccluder> occluders;
+  std::vector<SolidBounds> solids;
   std::vector<GpuCell> cells;
   std::vector<GpuCellEntry> entries;
 

@@ -168,7 +168,7 @@ struct Renderer::Impl {
     sceneLinear = scene.linearLights;
     lights = lightsForMethod(sceneLinear, scene.pointLights, settings.pointsPerLight);
     bounds = scene.bounds();
-    if (settings.shadows) shadowData.occluders = gatherOccluders(scene);
+    if (settings.shadows) shadowData.occluders = gatherOccluders(scene, &shadowData.solids);
     shadowsActive = !shadowData.occluders.empty();
     uploadOccluders();
     buildChebTable();

@@ -10,8 +10,16 @@
 
 namespace linea {
 
-// For the GPU's light buffers; triangles with no area are left out (they hide nothing).
-std::vector<GpuOccluder> gatherOccluders(const Scene& scene);
+// For the GPU's light buffers; triangles with no area are left out (they hide nothing). When
+// `solids` is given, the meshes that are closed and wound outwards (every edge, by position,
+// shared by exactly two triangles in opposite directions; positive volume) are recorded there
+// and their triangles marked with the solid's index (light_buffer.h, SolidBounds), so that each
+// light's cells can leave out the faces that turn their back on it.
+std::vector<GpuOccluder> gatherOccluders(const Scene& scene,
+                                         std::vector<SolidBounds>* solids = nullptr);
+
+// Whether the mesh is a closed surface wound outwards (as gatherOccluders decides).
+bool isOutwardClosedSolid(const Mesh& mesh);
 
 // The same occluders in double precision for the ray-sampled reference.
 reference::Occluders referenceOccluders(const Scene& scene);
