@@ -8,10 +8,13 @@ namespace linea {
 
 namespace {
 
-template <typename F>
-void forEachShadowTriangle(const Scene& scene, const F& f) {
+// Calls onMesh(mesh) for every mesh that casts shadows, then f(a, b, c) for each of its
+// triangles with an area.
+template <typename M, typename F>
+void forEachShadowTriangle(const Scene& scene, const M& onMesh, const F& f) {
   for (const Mesh& m : scene.meshes) {
     if (!m.castsShadows) continue;
+    onMesh(m);
     for (std::size_t i = 0; i + 2 < m.indices.size(); i += 3) {
       const glm::vec3& a = m.positions[m.indices[i]];
       const glm::vec3& b = m.positions[m.indices[i + 1]];
@@ -63,36 +66,34 @@ bool isOutwardClosedSolid(const Mesh& m) {
 
 std::vector<GpuOccluder> gatherOccluders(const Scene& scene, std::vector<SolidBounds>* solids) {
   std::vector<GpuOccluder> out;
-  for (const Mesh& m : scene.meshes) {
-    if (!m.castsShadows) continue;
-    int solid = -1;
-    if (solids && isOutwardClosedSolid(m)) {
-      SolidBounds b{glm::vec3(1e30f), glm::vec3(-1e30f)};
-      for (const glm::vec3& p : m.positions) {
-        b.lo = glm::min(b.lo, p);
-        b.hi = glm::max(b.hi, p);
-      }
-      solid = int(solids->size());
-      solids->push_back(b);
-    }
-    for (std::size_t i = 0; i + 2 < m.indices.size(); i += 3) {
-      const glm::vec3& a = m.positions[m.indices[i]];
-      const glm::vec3& b = m.positions[m.indices[i + 1]];
-      const glm::vec3& c = m.positions[m.indices[i + 2]];
-      const glm::dvec3 n = glm::cross(glm::dvec3(b) - glm::dvec3(a), glm::dvec3(c) - glm::dvec3(a));
-      if (!(glm::dot(n, n) > 0.0)) continue;
-      out.push_back(triangleOccluder(a, b, c, solid));
-    }
-  }
+  int solid = -1;
+  forEachShadowTriangle(
+      scene,
+      [&](const Mesh& m) {
+        solid = -1;
+        if (!solids || !isOutwardClosedSolid(m)) return;
+        SolidBounds b{glm::vec3(1e30f), glm::vec3(-1e30f)};
+        for (const glm::vec3& p : m.positions) {
+          b.lo = glm::min(b.lo, p);
+          b.hi = glm::max(b.hi, p);
+        }
+        solid = int(solids->size());
+        solids->push_back(b);
+      },
+      [&](const glm::vec3& a, const glm::vec3& b, const glm::vec3& c) {
+        out.push_back(triangleOccluder(a, b, c, solid));
+      });
   for (const SphereOccluder& s : scene.spheres) out.push_back(sphereOccluder(s.center, s.radius));
   return out;
 }
 
 reference::Occluders referenceOccluders(const Scene& scene) {
   reference::Occluders out;
-  forEachShadowTriangle(scene, [&](const glm::vec3& a, const glm::vec3& b, const glm::vec3& c) {
-    out.triangles.push_back({glm::dvec3(a), glm::dvec3(b), glm::dvec3(c)});
-  });
+  forEachShadowTriangle(
+      scene, [](const Mesh&) {},
+      [&](const glm::vec3& a, const glm::vec3& b, const glm::vec3& c) {
+        out.triangles.push_back({glm::dvec3(a), glm::dvec3(b), glm::dvec3(c)});
+      });
   for (const SphereOccluder& s : scene.spheres)
     out.spheres.push_back({glm::dvec3(s.center), double(s.radius)});
   return out;
