@@ -27,6 +27,35 @@ int lightSectorOf(GpuLinearLight light, vec3 X, OUT(int) region, OUT(float) axis
   return clamp(sector, 0, sectors - 1);
 }
 
+const float LINEA_HUGE = 1e30f;
+
+// X's position along the light's axis: 0 at A, 1 at B.
+float axialPosition(GpuLinearLight light, vec3 X) {
+  vec3 ab = vec3(light.b) - vec3(light.a);
+  return dot(X - vec3(light.a), ab) / dot(ab, ab);
+}
+
+// The lower edge of slab k (0..20; 0 and 20 are -inf and +inf): see types.glsl.
+float slabEdge(int k) {
+  if (k <= 0) return -LINEA_HUGE;
+  if (k >= LINEA_SLABS) return LINEA_HUGE;
+  if (k < LINEA_SLABS_BEFORE) return -0.25f * exp2(float(LINEA_SLABS_BEFORE - 1 - k));
+  if (k <= LINEA_SLABS_BEFORE + LINEA_SLABS_CENTRE)
+    return 0.25f * float(k - LINEA_SLABS_BEFORE);
+  return 1.0f + 0.25f * exp2(float(k - LINEA_SLABS_BEFORE - LINEA_SLABS_CENTRE - 1));
+}
+
+// The slab holding axial position t.
+int slabOf(float t) {
+  if (t >= 0.0f && t <= 1.0f)
+    return LINEA_SLABS_BEFORE + min(int(t * float(LINEA_SLABS_CENTRE)), LINEA_SLABS_CENTRE - 1);
+  // Before A, or after B mirrored onto before A: 1 - t.
+  float u = t < 0.0f ? t : 1.0f - t;
+  int k = LINEA_SLABS_BEFORE - 1;
+  while (k > 0 && u < slabEdge(k)) --k;
+  return t < 0.0f ? k : LINEA_SLABS - 1 - k;
+}
+
 // The light triangle's cone test (the shaded fragment's light triangle is O, A', B' with A', B'
 // at t = lo, hi on the axis): a point of it at axial position t is at most alpha(t) times O's
 // distance from the axis, with alpha the largest weight of O among the triangle's points there
@@ -50,17 +79,21 @@ bool outsideLightTriangle(GpuCellEntry e, float tO, float lo, float hi, float re
          reach * (lightTriangleReach(tO, lo, hi, e.tLo, e.tHi) + LINEA_CONE_SLACK);
 }
 
-// Subtracts what the occluders listed in one cell hide; returns how many were tested. The list
-// is sorted by distance to the axis, and no point of the light triangle is farther from the
-// axis than its apex: the first entry beyond `reach` ends the walk. Entries the light triangle's
-// cone test rules out are skipped; the triangle shrinks to the visible set's span as occluders
-// hide its ends. tO is the apex's axial position.
-int subtractCell(int cell, LightPlane lp, float tO, float reach, INOUT(VisibleSet) vs) {
+// Subtracts what the occluders listed in one cell (slab `slab` of a sector) hide; returns how
+// many were tested. The list is sorted by distance to the axis, and no point of the light
+// triangle within the slab is farther from the axis than lightTriangleReach over the slab times
+// its apex's: the first entry beyond that ends the walk. Entries the cone test rules out are
+// skipped; the triangle shrinks to the visible set's span as occluders hide its ends. tO is the
+// apex's axial position, reach its distance to the axis (with margin).
+int subtractCell(int cell, int slab, LightPlane lp, float tO, float reach, INOUT(VisibleSet) vs) {
   GpuCell c = cellAt(cell);
+  float slabReach = reach * (lightTriangleReach(tO, vs.lo[0], vs.hi[vs.count - 1], slabEdge(slab),
+                                                slabEdge(slab + 1)) +
+                             LINEA_CONE_SLACK);
   int tested = 0;
   for (uint k = 0u; k < c.count; ++k) {
     GpuCellEntry e = cellEntryAt(int(c.first + k));
-    if (e.axisDistance > reach) break;
+    if (e.axisDistance > slabReach) break;
     if (outsideLightTriangle(e, tO, vs.lo[0], vs.hi[vs.count - 1], reach)) continue;
     ++tested;
     vec2 h = hiddenByOccluder(lp, occluderAt(int(e.occluder)));
@@ -74,23 +107,20 @@ int subtractCell(int cell, LightPlane lp, float tO, float reach, INOUT(VisibleSe
 
 // True when a segment from O (axial position tO) to X (on the axis at tX) crosses an occluder
 // listed in the cell; counts the tests. The segment is a light triangle with A' = B' = X.
-bool cellBlocksSegment(int cell, vec3 O, vec3 X, float tO, float tX, float reach,
+bool cellBlocksSegment(int cell, int slab, vec3 O, vec3 X, float tO, float tX, float reach,
                        INOUT(int) tested) {
   GpuCell c = cellAt(cell);
+  float slabReach =
+      reach * (lightTriangleReach(tO, tX, tX, slabEdge(slab), slabEdge(slab + 1)) +
+               LINEA_CONE_SLACK);
   for (uint k = 0u; k < c.count; ++k) {
     GpuCellEntry e = cellEntryAt(int(c.first + k));
-    if (e.axisDistance > reach) break;
+    if (e.axisDistance > slabReach) break;
     if (outsideLightTriangle(e, tO, tX, tX, reach)) continue;
     ++tested;
     if (segmentHitsOccluder(O, X, occluderAt(int(e.occluder)))) return true;
   }
   return false;
-}
-
-// X's position along the light's axis: 0 at A, 1 at B.
-float axialPosition(GpuLinearLight light, vec3 X) {
-  vec3 ab = vec3(light.b) - vec3(light.a);
-  return dot(X - vec3(light.a), ab) / dot(ab, ab);
 }
 
 // One linear light with shadows: x = diffuse, y = specular integral (linear_light.glsl, over
@@ -114,11 +144,14 @@ vec4 linearLightShadowed(vec3 P, vec3 N, vec3 R, GpuLinearLight light, ChebFit f
       float axisDistance;
       int sector = lightSectorOf(light, O, region, axisDistance);
       float reach = axisDistance * (1.0f + LINEA_REACH_MARGIN);
-      int base = light.cells.x + 3 * sector;
+      int base = light.cells.x + LINEA_SLABS * sector;
       float tO = axialPosition(light, O);
-      tested += subtractCell(base + LINEA_REGION_CENTRE, lp, tO, reach, vs);
-      if (region != LINEA_REGION_CENTRE && vs.count > 0)
-        tested += subtractCell(base + region, lp, tO, reach, vs);
+      // The slabs the light triangle spans, from O's towards the light's far end; the span
+      // shrinks with the visible set.
+      for (int k = slabOf(min(tO, t0)); k <= slabOf(max(tO, vs.hi[vs.count - 1])); ++k) {
+        tested += subtractCell(base + k, k, lp, tO, reach, vs);
+        if (vs.count == 0) break;
+      }
     }
   }
   vec2 sum = vec2(0.0f);
@@ -138,10 +171,10 @@ bool pointLightVisible(vec3 O, GpuPointLight light, INOUT(int) tested) {
   float axisDistance;
   int sector = lightSectorOf(source, O, region, axisDistance);
   float reach = axisDistance * (1.0f + LINEA_REACH_MARGIN);
-  int base = source.cells.x + 3 * sector;
+  int base = source.cells.x + LINEA_SLABS * sector;
   float tO = axialPosition(source, O);
   float tX = axialPosition(source, X);
-  if (cellBlocksSegment(base + LINEA_REGION_CENTRE, O, X, tO, tX, reach, tested)) return false;
-  return region == LINEA_REGION_CENTRE ||
-         !cellBlocksSegment(base + region, O, X, tO, tX, reach, tested);
+  for (int k = slabOf(min(tO, tX)); k <= slabOf(max(tO, tX)); ++k)
+    if (cellBlocksSegment(base + k, k, O, X, tO, tX, reach, tested)) return false;
+  return true;
 }

@@ -39,11 +39,18 @@ struct GpuOccluder {
   vec4 p2;  // triangle: vertex 2
 };
 
-// The linear light buffer (DESIGN.md section 3): per light, S sectors x 3 regions of cells
-// (cell = first + 3 * sector + region), each a run of entries sorted by axisDistance.
+// The linear light buffer (DESIGN.md section 3): per light, S sectors x 3 regions (before A,
+// between A and B, after B), each region cut into slabs along the axis, so that a fragment
+// walks only the slabs its light triangle spans, each with its own reach (light_buffer.glsl).
+// In t (0 at A, 1 at B) the slabs' edges are -inf, -16, -8, -4, -2, -1, -0.5, -0.25 | 0, 0.25,
+// 0.5, 0.75 | 1, 1.25, 1.5, 2, 3, 5, 9, 17, +inf (slabEdge); cell = first + 20 sector + slab,
+// each a run of entries sorted by axisDistance.
 const int LINEA_REGION_BEFORE = 0;  // t < 0, before A
 const int LINEA_REGION_CENTRE = 1;  // 0 <= t <= 1
 const int LINEA_REGION_AFTER = 2;   // t > 1, after B
+const int LINEA_SLABS_BEFORE = 8;
+const int LINEA_SLABS_CENTRE = 4;
+const int LINEA_SLABS = 20;  // per sector: 8 before A, 4 between, 8 after B
 struct GpuCell {
   uint first;  // index of the first GpuCellEntry
   uint count;

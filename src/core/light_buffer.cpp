@@ -127,9 +127,28 @@ bool segmentMeetsBox(const dvec3& a, const dvec3& b, const glm::vec3& lo, const 
   return true;
 }
 
-// Region slabs in t, padded so that a fragment near a boundary finds what is just across it.
-constexpr double kSlabLo[3] = {-INFINITY, -kRegionPad, 1.0 - kRegionPad};
-constexpr double kSlabHi[3] = {kRegionPad, 1.0 + kRegionPad, INFINITY};
+// Slab k's extent in t (types.glsl), padded so that a fragment near an edge finds what is just
+// across it; relatively too, since a point light's virtual segment has large t values.
+double padOf(double t) {
+  return kRegionPad + 1e-5 * std::abs(t);
+}
+double slabLo(int k) {
+  if (k <= 0) return -INFINITY;
+  const double e = shared::slabEdge(k);
+  return e - padOf(e);
+}
+double slabHi(int k) {
+  if (k + 1 >= shared::LINEA_SLABS) return INFINITY;
+  const double e = shared::slabEdge(k + 1);
+  return e + padOf(e);
+}
+// The slabs whose padded extents [tLo, tHi] can touch.
+void slabRange(double tLo, double tHi, int& k0, int& k1) {
+  k0 = shared::slabOf(float(tLo - padOf(tLo)));
+  k1 = shared::slabOf(float(tHi + padOf(tHi)));
+  while (k0 > 0 && slabHi(k0 - 1) >= tLo) --k0;
+  while (k1 + 1 < shared::LINEA_SLABS && slabLo(k1 + 1) <= tHi) ++k1;
+}
 
 struct Listing {
   std::uint32_t cell;
@@ -138,17 +157,17 @@ struct Listing {
   float tLo, tHi;
 };
 
-// Lists an occluder whose part in `region` has angular extent e and axial extent [tLo, tHi].
-void listInSectors(std::vector<Listing>& out, const AngularExtent& e, int sectors, int region,
+// Lists an occluder whose part in `slab` has angular extent e and axial extent [tLo, tHi].
+void listInSectors(std::vector<Listing>& out, const AngularExtent& e, int sectors, int slab,
                    std::uint32_t occluder, double tLo, double tHi) {
   // Lower bounds are stored in float: round them down, and the axial extent outwards.
   const float distance = std::max(0.0f, float(e.distance * (1.0 - 1e-6)));
   // Relative too: a point light's virtual segment is short, so its t values are large, and the
   // fragment's t is rounded in float.
-  const float tA = float(tLo - kRegionPad - 1e-5 * std::abs(tLo));
-  const float tB = float(tHi + kRegionPad + 1e-5 * std::abs(tHi));
+  const float tA = float(tLo - padOf(tLo));
+  const float tB = float(tHi + padOf(tHi));
   auto push = [&](int sector) {
-    out.push_back({std::uint32_t(3 * sector + region), distance, occluder, tA, tB});
+    out.push_back({std::uint32_t(shared::LINEA_SLABS * sector + slab), distance, occluder, tA, tB});
   };
   const double lo = e.lo - kSectorAnglePad, hi = e.hi + kSectorAnglePad;
   if (e.all || hi - lo >= 2.0 * kPi) {
@@ -252,10 +271,12 @@ int appendLinearLightCells(LightBuffers& buffers, const glm::vec3& a, const glm:
         e.hi = phi + half;
         e.distance = rho - r;
       }
-      for (int region = 0; region < 3; ++region) {
-        const double lo = std::max(c.t - r / length, kSlabLo[region]);
-        const double hi = std::min(c.t + r / length, kSlabHi[region]);
-        if (lo <= hi) listInSectors(listings, e, sectors, region, index, lo, hi);
+      int k0, k1;
+      slabRange(c.t - r / length, c.t + r / length, k0, k1);
+      for (int k = k0; k <= k1; ++k) {
+        const double lo = std::max(c.t - r / length, slabLo(k));
+        const double hi = std::min(c.t + r / length, slabHi(k));
+        if (lo <= hi) listInSectors(listings, e, sectors, k, index, lo, hi);
       }
       continue;
     }
@@ -264,18 +285,23 @@ int appendLinearLightCells(LightBuffers& buffers, const glm::vec3& a, const glm:
     tri.v[0] = f.of(glm::vec3(o.p0));
     tri.v[1] = f.of(glm::vec3(o.p1));
     tri.v[2] = f.of(glm::vec3(o.p2));
-    for (int region = 0; region < 3; ++region) {
-      const Polygon part = clipToSlab(tri, kSlabLo[region], kSlabHi[region]);
+    const double tMin = std::min({tri.v[0].t, tri.v[1].t, tri.v[2].t});
+    const double tMax = std::max({tri.v[0].t, tri.v[1].t, tri.v[2].t});
+    int k0, k1;
+    slabRange(tMin, tMax, k0, k1);
+    for (int k = k0; k <= k1; ++k) {
+      // A triangle within one slab needs no clipping.
+      const Polygon part = k0 == k1 ? tri : clipToSlab(tri, slabLo(k), slabHi(k));
       if (part.n == 0) continue;
       double lo = part.v[0].t, hi = part.v[0].t;
-      for (int k = 1; k < part.n; ++k) {
-        lo = std::min(lo, part.v[k].t);
-        hi = std::max(hi, part.v[k].t);
+      for (int q = 1; q < part.n; ++q) {
+        lo = std::min(lo, part.v[q].t);
+        hi = std::max(hi, part.v[q].t);
       }
-      listInSectors(listings, extentOfPolygon(part), sectors, region, index, lo, hi);
+      listInSectors(listings, extentOfPolygon(part), sectors, k, index, lo, hi);
     }
   }
-  return appendCells(buffers, listings, 3 * sectors);
+  return appendCells(buffers, listings, shared::LINEA_SLABS * sectors);
 }
 
 GpuLinearLight appendPointLightCells(LightBuffers& buffers, const glm::vec3& x,

@@ -1,9 +1,9 @@
 // The linear light buffer of DESIGN.md section 3, built on the CPU (no GL): for each light, the
 // space around its axis cut into S angular sectors times three regions along it (before A,
-// between A and B, after B); every occluder is listed in each cell its extent touches, and each
-// cell's list is sorted by the occluder's distance to the axis. Point lights get one cell,
-// sorted by distance to the light. Layouts: shaders/lib/types.glsl; traversal:
-// shaders/lib/light_buffer.glsl.
+// between A and B, after B), each region cut into slabs along the axis; every occluder is listed
+// in each cell its extent touches, with its distance to the axis and its axial extent there,
+// and each cell's list is sorted by that distance. Point lights use the cells of a short virtual
+// segment through them. Layouts: shaders/lib/types.glsl; traversal: shaders/lib/light_buffer.glsl.
 #pragma once
 
 #include <cstddef>
@@ -60,7 +60,7 @@ struct LightBuffers {
   }
 };
 
-// Appends the S x 3 cells of the linear light a->b (frame from lightAxisFrame) and their
+// Appends the S x 20 cells (sectors x slabs, types.glsl) of the linear light a->b (frame from lightAxisFrame) and their
 // entries; returns the index of its first cell. sectors >= 1.
 int appendLinearLightCells(LightBuffers& buffers, const glm::vec3& a, const glm::vec3& b,
                            int sectors);

@@ -78,14 +78,19 @@ TEST(LightBuffer, CellsListEveryOccluderThatHidesAndShadingIsIdenticalToBruteFor
         float axisDistance;
         const int sector = shared::lightSectorOf(light, O, region, axisDistance);
         const float reach = axisDistance * (1.0f + shared::LINEA_REACH_MARGIN);
+        // The slabs the light triangle spans (types.glsl), each walked to the fragment's reach.
+        const float tO = shared::axialPosition(light, O);
         std::set<unsigned> reached;
-        for (int r : {shared::LINEA_REGION_CENTRE, region}) {
-          const GpuCell c = buffers.cells[std::size_t(light.cells.x + 3 * sector + r)];
+        for (int slab = shared::slabOf(std::min(tO, t0)); slab <= shared::slabOf(std::max(tO, t1));
+             ++slab) {
+          const GpuCell c =
+              buffers.cells[std::size_t(light.cells.x + shared::LINEA_SLABS * sector + slab)];
           for (unsigned e = c.first; e < c.first + c.count; ++e) {
             if (buffers.entries[e].axisDistance > reach) break;
             reached.insert(buffers.entries[e].occluder);
           }
         }
+        (void)region;
         for (unsigned i : hides)
           ASSERT_TRUE(reached.count(i))
               << "occluder " << i << " missed with S = " << sectorCounts[k] << ", fragment " << f;
@@ -114,7 +119,7 @@ TEST(LightBuffer, SortedByDistanceAndSizedAsListed) {
   buffers.occluders = s.occluders;
   const int first = appendLinearLightCells(buffers, s.a, s.b, 36);
   EXPECT_EQ(first, 0);
-  ASSERT_EQ(buffers.cells.size(), 36u * 3u);
+  ASSERT_EQ(buffers.cells.size(), 36u * 20u);
   std::size_t total = 0;
   for (const GpuCell& c : buffers.cells) {
     EXPECT_EQ(c.first, total);
@@ -127,9 +132,9 @@ TEST(LightBuffer, SortedByDistanceAndSizedAsListed) {
             buffers.occluders.size() * 48 + buffers.cells.size() * 8 + buffers.entries.size() * 16);
   // A point light's virtual segment appends its own S x 3 cells after the linear light's.
   const GpuLinearLight virtualLight = appendPointLightCells(buffers, s.a, vec3(0, 1, 0), 1e-3f, 24);
-  EXPECT_EQ(virtualLight.cells.x, 36 * 3);
+  EXPECT_EQ(virtualLight.cells.x, 36 * 20);
   EXPECT_EQ(virtualLight.cells.y, 24);
-  EXPECT_EQ(buffers.cells.size(), 36u * 3u + 24u * 3u);
+  EXPECT_EQ(buffers.cells.size(), 36u * 20u + 24u * 20u);
 }
 
 // Shadow rays of point lights against their cells agree with testing every occluder.
@@ -167,6 +172,35 @@ TEST(LightBuffer, PointLightShadowRaysMatchBruteForce) {
   EXPECT_GT(blocked, 500);
   // An unblocked ray tests a small part of the occluders: those of one sector, near enough.
   EXPECT_LT(double(testedOwn) / double(unblockedRays), 0.25 * double(s.occluders.size()));
+}
+
+}  // namespace
+}  // namespace linea
+
+namespace linea {
+namespace {
+
+// slabOf and slabEdge agree: every t lies in its slab, and the slabs are ordered along the axis.
+TEST(LightBuffer, SlabsPartitionTheAxis) {
+  for (int k = 0; k < shared::LINEA_SLABS; ++k)
+    EXPECT_LT(shared::slabEdge(k), shared::slabEdge(k + 1)) << k;
+  EXPECT_EQ(shared::slabEdge(shared::LINEA_SLABS_BEFORE), 0.0f);
+  EXPECT_EQ(shared::slabEdge(shared::LINEA_SLABS_BEFORE + shared::LINEA_SLABS_CENTRE), 1.0f);
+  std::mt19937 rng(3);
+  std::uniform_real_distribution<float> U(-40.0f, 40.0f);
+  for (int i = 0; i < 100000; ++i) {
+    const float t = i % 2 ? U(rng) : U(rng) / 20.0f;
+    const int k = shared::slabOf(t);
+    ASSERT_GE(k, 0);
+    ASSERT_LT(k, shared::LINEA_SLABS);
+    ASSERT_LE(shared::slabEdge(k), t) << t;
+    ASSERT_LE(t, shared::slabEdge(k + 1)) << t;
+  }
+  // An edge belongs to both slabs it bounds (they are closed): either answer is right.
+  for (int k = 1; k < shared::LINEA_SLABS; ++k) {
+    const int got = shared::slabOf(shared::slabEdge(k));
+    EXPECT_TRUE(got == k || got == k - 1) << "edge " << k << " in slab " << got;
+  }
 }
 
 }  // namespace
