@@ -1,8 +1,10 @@
 #include "core/light_buffer.h"
 
 #include <algorithm>
+#include <atomic>
 #include <cmath>
 #include <numbers>
+#include <thread>
 
 namespace linea {
 
@@ -132,21 +134,31 @@ bool segmentMeetsBox(const dvec3& a, const dvec3& b, const glm::vec3& lo, const 
 double padOf(double t) {
   return kRegionPad + 1e-5 * std::abs(t);
 }
+// shared::slabEdge, tabulated: the builder asks for it for every occluder.
+struct SlabEdges {
+  double e[shared::LINEA_SLABS + 1];
+  SlabEdges() {
+    for (int k = 0; k <= shared::LINEA_SLABS; ++k) e[k] = shared::slabEdge(k);
+  }
+};
+const SlabEdges kSlabEdges;
+
 double slabLo(int k) {
   if (k <= 0) return -INFINITY;
-  const double e = shared::slabEdge(k);
+  const double e = kSlabEdges.e[k];
   return e - padOf(e);
 }
 double slabHi(int k) {
   if (k + 1 >= shared::LINEA_SLABS) return INFINITY;
-  const double e = shared::slabEdge(k + 1);
+  const double e = kSlabEdges.e[k + 1];
   return e + padOf(e);
 }
 // The slabs whose padded extents [tLo, tHi] can touch.
 void slabRange(double tLo, double tHi, int& k0, int& k1) {
-  k0 = shared::slabOf(float(tLo - padOf(tLo)));
-  k1 = shared::slabOf(float(tHi + padOf(tHi)));
-  while (k0 > 0 && slabHi(k0 - 1) >= tLo) --k0;
+  // The first slab whose padded top reaches tLo, the last whose padded bottom is under tHi.
+  k0 = 0;
+  while (k0 + 1 < shared::LINEA_SLABS && slabHi(k0) < tLo) ++k0;
+  k1 = k0;
   while (k1 + 1 < shared::LINEA_SLABS && slabLo(k1 + 1) <= tHi) ++k1;
 }
 
@@ -181,26 +193,51 @@ void listInSectors(std::vector<Listing>& out, const AngularExtent& e, int sector
     push(int(((k % sectors) + sectors) % sectors));
 }
 
-// Sorts the listings into cells [firstCell, firstCell + cellCount) and appends them.
-int appendCells(LightBuffers& buffers, std::vector<Listing>& listings, int cellCount) {
-  std::sort(listings.begin(), listings.end(), [](const Listing& x, const Listing& y) {
-    if (x.cell != y.cell) return x.cell < y.cell;
-    if (x.distance != y.distance) return x.distance < y.distance;
-    return x.occluder < y.occluder;
-  });
+// Counting sort by cell, then each cell's (short) run by distance: linear in the listings
+// where one sort of them all is not. The cells' `first` count from the start of `entries`.
+void sortIntoCells(const std::vector<Listing>& listings, int cellCount, std::vector<GpuCell>& cells,
+                   std::vector<GpuCellEntry>& entries) {
+  std::vector<std::uint32_t> start(std::size_t(cellCount) + 1, 0u);
+  for (const Listing& l : listings) ++start[l.cell + 1];
+  for (int c = 0; c < cellCount; ++c) start[std::size_t(c) + 1] += start[std::size_t(c)];
+  cells.resize(std::size_t(cellCount));
+  for (int c = 0; c < cellCount; ++c)
+    cells[std::size_t(c)] = {start[std::size_t(c)],
+                             start[std::size_t(c) + 1] - start[std::size_t(c)]};
+  entries.resize(listings.size());
+  std::vector<std::uint32_t> next(start.begin(), start.end() - 1);
+  for (const Listing& l : listings)
+    entries[next[l.cell]++] = {l.occluder, l.distance, l.tLo, l.tHi};
+  for (const GpuCell& c : cells)
+    std::sort(entries.begin() + c.first, entries.begin() + c.first + c.count,
+              [](const GpuCellEntry& x, const GpuCellEntry& y) {
+                if (x.axisDistance != y.axisDistance) return x.axisDistance < y.axisDistance;
+                return x.occluder < y.occluder;
+              });
+}
+
+// One light's cells and entries, alone (first counts from its own entries), and the listings
+// they were sorted from (scratch whose capacity a rebuild reuses).
+struct LightCells {
+  std::vector<GpuCell> cells;
+  std::vector<GpuCellEntry> entries;
+  std::vector<Listing> listings;
+};
+
+// Appends a light's cells and entries to the buffers; returns the index of its first cell.
+int appendLightCells(LightBuffers& buffers, const LightCells& light) {
   const int firstCell = int(buffers.cells.size());
-  buffers.cells.resize(buffers.cells.size() + std::size_t(cellCount), GpuCell{0u, 0u});
-  std::size_t i = 0;
-  for (int c = 0; c < cellCount; ++c) {
-    GpuCell& cell = buffers.cells[std::size_t(firstCell + c)];
-    cell.first = std::uint32_t(buffers.entries.size());
-    for (; i < listings.size() && listings[i].cell == std::uint32_t(c); ++i)
-      buffers.entries.push_back(
-          {listings[i].occluder, listings[i].distance, listings[i].tLo, listings[i].tHi});
-    cell.count = std::uint32_t(buffers.entries.size()) - cell.first;
+  const auto base = std::uint32_t(buffers.entries.size());
+  for (GpuCell c : light.cells) {
+    c.first += base;
+    buffers.cells.push_back(c);
   }
+  buffers.entries.insert(buffers.entries.end(), light.entries.begin(), light.entries.end());
   return firstCell;
 }
+
+void buildLightCells(const LightBuffers& buffers, const glm::vec3& a, const glm::vec3& b,
+                     int sectors, LightCells& out);
 
 }  // namespace
 
@@ -231,6 +268,37 @@ GpuLinearLight gpuLinearLight(const glm::vec3& a, const glm::vec3& b, const glm:
 
 int appendLinearLightCells(LightBuffers& buffers, const glm::vec3& a, const glm::vec3& b,
                            int sectors) {
+  LightCells cells;
+  buildLightCells(buffers, a, b, sectors, cells);
+  return appendLightCells(buffers, cells);
+}
+
+std::vector<int> appendLinearLightCells(LightBuffers& buffers,
+                                        const std::vector<LightSegment>& lights, int sectors) {
+  // Each light's cells on its own thread (they read the occluders only), appended in order.
+  thread_local std::vector<LightCells> scratch;  // kept across rebuilds
+  scratch.resize(lights.size());
+  std::vector<LightCells>& built = scratch;  // the workers must see this thread's copy
+  const unsigned workers =
+      std::max(1u, std::min(unsigned(lights.size()), std::thread::hardware_concurrency()));
+  std::vector<std::thread> threads;
+  std::atomic<std::size_t> next{0};
+  auto work = [&] {
+    for (std::size_t i; (i = next++) < lights.size();)
+      buildLightCells(buffers, lights[i].a, lights[i].b, sectors, built[i]);
+  };
+  for (unsigned w = 1; w < workers; ++w) threads.emplace_back(work);
+  work();
+  for (std::thread& t : threads) t.join();
+  std::vector<int> first;
+  for (const LightCells& l : built) first.push_back(appendLightCells(buffers, l));
+  return first;
+}
+
+namespace {
+
+void buildLightCells(const LightBuffers& buffers, const glm::vec3& a, const glm::vec3& b,
+                     int sectors, LightCells& out) {
   sectors = std::max(1, sectors);
   glm::vec3 e1, e2;
   lightAxisFrame(a, b, e1, e2);
@@ -245,8 +313,10 @@ int appendLinearLightCells(LightBuffers& buffers, const glm::vec3& a, const glm:
     const glm::vec3 pad = 1e-4f * (buffers.solids[k].hi - buffers.solids[k].lo) + 1e-6f;
     clear[k] = !segmentMeetsBox(A, B, buffers.solids[k].lo - pad, buffers.solids[k].hi + pad);
   }
-  std::vector<Listing> listings;
-  listings.reserve(2 * buffers.occluders.size());
+  // Scratch kept across rebuilds: a light that moves every frame allocates nothing (fresh pages
+  // cost more than the work here).
+  std::vector<Listing>& listings = out.listings;
+  listings.clear();
   for (std::size_t i = 0; i < buffers.occluders.size(); ++i) {
     const GpuOccluder& o = buffers.occluders[i];
     const auto index = std::uint32_t(i);
@@ -301,15 +371,21 @@ int appendLinearLightCells(LightBuffers& buffers, const glm::vec3& a, const glm:
       listInSectors(listings, extentOfPolygon(part), sectors, k, index, lo, hi);
     }
   }
-  return appendCells(buffers, listings, shared::LINEA_SLABS * sectors);
+  sortIntoCells(listings, shared::LINEA_SLABS * sectors, out.cells, out.entries);
+}
+
+}  // namespace
+
+LightSegment pointLightSegment(const glm::vec3& x, const glm::vec3& axis, float halfLength) {
+  const glm::vec3 u = glm::normalize(axis);
+  return {x - halfLength * u, x + halfLength * u};
 }
 
 GpuLinearLight appendPointLightCells(LightBuffers& buffers, const glm::vec3& x,
                                      const glm::vec3& axis, float halfLength, int sectors) {
-  const glm::vec3 u = glm::normalize(axis);
-  const glm::vec3 a = x - halfLength * u, b = x + halfLength * u;
-  const int first = appendLinearLightCells(buffers, a, b, sectors);
-  return gpuLinearLight(a, b, glm::vec3(0.0f), first, sectors);
+  const LightSegment s = pointLightSegment(x, axis, halfLength);
+  const int first = appendLinearLightCells(buffers, s.a, s.b, sectors);
+  return gpuLinearLight(s.a, s.b, glm::vec3(0.0f), first, sectors);
 }
 
 }  // namespace linea

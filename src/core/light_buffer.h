@@ -60,16 +60,26 @@ struct LightBuffers {
   }
 };
 
-// Appends the S x 20 cells (sectors x slabs, types.glsl) of the linear light a->b (frame from lightAxisFrame) and their
-// entries; returns the index of its first cell. sectors >= 1.
+// Appends the S x 20 cells (sectors x slabs, types.glsl) of the linear light a->b (frame from
+// lightAxisFrame) and their entries; returns the index of its first cell. sectors >= 1.
 int appendLinearLightCells(LightBuffers& buffers, const glm::vec3& a, const glm::vec3& b,
                            int sectors);
+
+// Several lights' cells at once, built in parallel (one light per thread); the same cells as
+// appending them one by one, in order. Returns each light's first cell.
+struct LightSegment {
+  glm::vec3 a, b;
+};
+std::vector<int> appendLinearLightCells(LightBuffers& buffers,
+                                        const std::vector<LightSegment>& lights, int sectors);
 
 // A point light's shadow cells: those of a short virtual segment through x along `axis`
 // (2 * halfLength long; halfLength > 0). A shadow ray from O ends at x, on the axis, so every
 // point of it lies in O's sector and no farther from the axis than O: the linear light's
 // traversal (pointLightVisible) walks it unchanged, S times fewer occluders than one list of
-// all. Appends the cells and returns the virtual light's record, which is never shaded.
+// all. pointLightSegment is the segment; appendPointLightCells appends its cells and returns
+// the virtual light's record, which is never shaded.
+LightSegment pointLightSegment(const glm::vec3& x, const glm::vec3& axis, float halfLength);
 GpuLinearLight appendPointLightCells(LightBuffers& buffers, const glm::vec3& x,
                                      const glm::vec3& axis, float halfLength, int sectors);
 

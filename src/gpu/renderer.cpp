@@ -301,30 +301,34 @@ struct Renderer::Impl {
     const auto t0 = Clock::now();
     shadowData.cells.clear();
     shadowData.entries.clear();
-    std::vector<GpuLinearLight> lin;
-    for (const LinearLight& l : sceneLinear) {
-      const int first =
-          shadowsActive ? appendLinearLightCells(shadowData, l.a, l.b, settings.sectors) : 0;
-      lin.push_back(gpuLinearLight(l.a, l.b, l.intensity, first, settings.sectors));
-    }
     // Scene point lights walk the cells of a virtual segment through them (never shaded: the
     // records go after the scene's linear lights), along the direction to the scene's centre so
     // that the sectors slice the scene as the light sees it.
-    std::vector<GpuPointLight> pts;
+    std::vector<LightSegment> segments;
+    for (const LinearLight& l : sceneLinear) segments.push_back({l.a, l.b});
     const float halfLength = 1e-4f * std::max(glm::length(bounds.extent()), 1e-6f);
+    std::vector<int> source = lights.pointSource;
     for (std::size_t k = 0; k < lights.points.size(); ++k) {
-      const PointLight& p = lights.points[k];
-      int source = lights.pointSource[k];
-      if (source < 0 && shadowsActive) {
-        glm::vec3 axis = bounds.center() - p.position;
-        if (!(glm::length(axis) > halfLength)) axis = glm::vec3(0.0f, 1.0f, 0.0f);
-        source = int(lin.size());
-        lin.push_back(
-            appendPointLightCells(shadowData, p.position, axis, halfLength, settings.sectors));
-      }
-      pts.push_back({glm::vec4(p.position, 1.0f), glm::vec4(p.intensity, 0.0f),
-                     glm::ivec4(std::max(source, 0), 0, 0, 0)});
+      if (source[k] >= 0 || !shadowsActive) continue;
+      glm::vec3 axis = bounds.center() - lights.points[k].position;
+      if (!(glm::length(axis) > halfLength)) axis = glm::vec3(0.0f, 1.0f, 0.0f);
+      source[k] = int(segments.size());
+      segments.push_back(pointLightSegment(lights.points[k].position, axis, halfLength));
     }
+    const std::vector<int> first =
+        shadowsActive ? appendLinearLightCells(shadowData, segments, settings.sectors)
+                      : std::vector<int>(segments.size(), 0);
+    std::vector<GpuLinearLight> lin;
+    for (std::size_t i = 0; i < segments.size(); ++i)
+      lin.push_back(
+          gpuLinearLight(segments[i].a, segments[i].b,
+                         i < sceneLinear.size() ? sceneLinear[i].intensity : glm::vec3(0.0f),
+                         first[i], settings.sectors));
+    std::vector<GpuPointLight> pts;
+    for (std::size_t k = 0; k < lights.points.size(); ++k)
+      pts.push_back({glm::vec4(lights.points[k].position, 1.0f),
+                     glm::vec4(lights.points[k].intensity, 0.0f),
+                     glm::ivec4(std::max(source[k], 0), 0, 0, 0)});
     bufferInfo.buildMs = msSince(t0);
     bufferInfo.cells = shadowData.cells.size();
     bufferInfo.entries = shadowData.entries.size();

@@ -205,3 +205,37 @@ TEST(LightBuffer, SlabsPartitionTheAxis) {
 
 }  // namespace
 }  // namespace linea
+
+namespace linea {
+namespace {
+
+// Building several lights at once (in parallel) gives the cells of appending them one by one.
+TEST(LightBuffer, ParallelBuildEqualsSequential) {
+  std::mt19937 rng(12);
+  const RandomScene s = randomScene(rng);
+  std::vector<LightSegment> lights;
+  for (int i = 0; i < 7; ++i) {
+    const vec3 mid = randomUnit(rng);
+    const vec3 u = randomUnit(rng);
+    lights.push_back({mid - u, mid + 0.5f * u});
+  }
+  LightBuffers one, all;
+  one.occluders = all.occluders = s.occluders;
+  std::vector<int> firstOne;
+  for (const LightSegment& l : lights)
+    firstOne.push_back(appendLinearLightCells(one, l.a, l.b, 24));
+  EXPECT_EQ(appendLinearLightCells(all, lights, 24), firstOne);
+  ASSERT_EQ(all.cells.size(), one.cells.size());
+  ASSERT_EQ(all.entries.size(), one.entries.size());
+  for (std::size_t i = 0; i < one.cells.size(); ++i) {
+    ASSERT_EQ(all.cells[i].first, one.cells[i].first);
+    ASSERT_EQ(all.cells[i].count, one.cells[i].count);
+  }
+  for (std::size_t i = 0; i < one.entries.size(); ++i) {
+    ASSERT_EQ(all.entries[i].occluder, one.entries[i].occluder);
+    ASSERT_EQ(all.entries[i].axisDistance, one.entries[i].axisDistance);
+  }
+}
+
+}  // namespace
+}  // namespace linea
