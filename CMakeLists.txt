@@ -20,6 +20,7 @@ find_package(glfw3 CONFIG REQUIRED)
 find_package(Threads REQUIRED)
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(OSMESA REQUIRED IMPORTED_TARGET osmesa)
+pkg_check_modules(EGL REQUIRED IMPORTED_TARGET egl)
 # OpenImageIO through pkg-config: Debian 12's CMake config for it fails unless the optional
 # openimageio-tools and python3-imath are installed (it names their files), and it adds a
 # missing /usr/include/opencv4.
@@ -83,10 +84,11 @@ target_link_libraries(linea_io PUBLIC linea_core PRIVATE PkgConfig::OIIO linea_w
 add_library(linea_gpu STATIC
   src/gpu/gl.cpp
   src/gpu/osmesa_context.cpp
+  src/gpu/egl_context.cpp
   src/gpu/shader.cpp
   src/gpu/renderer.cpp
   ${LINEA_EMBEDDED_SHADERS})
-target_link_libraries(linea_gpu PUBLIC linea_scene linea_core PRIVATE PkgConfig::OSMESA
+target_link_libraries(linea_gpu PUBLIC linea_scene linea_core PRIVATE PkgConfig::OSMESA PkgConfig::EGL
                       linea_warnings)
 
 # ---- the program ----

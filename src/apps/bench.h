@@ -22,6 +22,7 @@ struct BenchOptions {
   int height = 240;
   int frames = 5;  // measured frames per configuration, after one warm-up frame
   std::string hotelRoom = "../shared/models-real/hotel-room/hotel-room.gltf";
+  std::string backend = "osmesa";
   bool help = false;
 };
 
@@ -49,6 +50,7 @@ struct BenchResults {
     std::string what;
     std::string measured;
     bool met;
+    std::string limit;  // what limits it (said where it is missed)
   };
   std::vector<Goal> goals;
 

@@ -121,6 +121,7 @@ options:
   --size WxH           image size (default 320x240)
   --frames N           measured frames per configuration after one warm-up (default 5, >= 5
                        recommended; the median is reported)
+  --backend B          osmesa (default) or egl (headless EGL: the GPU where there is one)
   --hotel-room PATH    the hotel room glTF for the build-time curve (default
                        ../shared/models-real/hotel-room/hotel-room.gltf)
   -h, --help           show this help
@@ -163,6 +164,10 @@ BenchOptions parseBenchOptions(const std::vector<std::string>& rawArgs) {
       o.height = parseInt("--size", v.substr(x + 1), 16, 4096);
     } else if (a == "--frames") {
       o.frames = parseInt("--frames", value(), 1, 1000);
+    } else if (a == "--backend") {
+      o.backend = value();
+      if (o.backend != "osmesa" && o.backend != "egl")
+        throw UsageError("--backend: expected osmesa or egl, got '" + o.backend + "'");
     } else if (a == "--hotel-room") {
       o.hotelRoom = value();
     } else {
@@ -244,7 +249,7 @@ int benchCommand(const std::vector<std::string>& args) {
     fs::create_directories(fs::path(o.outDir) / "plots");
     run.sceneDir = (fs::path(o.outDir) / "scenes").string();
     fs::create_directories(run.sceneDir);
-    auto ctx = gpu::createOsmesaContext();
+    auto ctx = gpu::createHeadlessContext(o.backend);
     const nlohmann::json machine = machineJson(*ctx, o);
     std::fprintf(stderr, "linea bench: %s mode, %dx%d, %s\n", o.full ? "full" : "quick", o.width,
                  o.height, ctx->platform().c_str());
@@ -288,7 +293,8 @@ int benchCommand(const std::vector<std::string>& args) {
     results["seconds"] = seconds;
     nlohmann::json goals = nlohmann::json::array();
     for (const auto& g : r.goals)
-      goals.push_back({{"goal", g.what}, {"measured", g.measured}, {"met", g.met}});
+      goals.push_back(
+          {{"goal", g.what}, {"measured", g.measured}, {"met", g.met}, {"limit", g.limit}});
     results["goals"] = goals;
     writeFile(fs::path(o.outDir) / "results.json", results.dump(2) + "\n");
 
@@ -304,7 +310,8 @@ int benchCommand(const std::vector<std::string>& args) {
        << "| | |\n|---|---|\n"
        << "| CPU | " << machine["cpu"].get<std::string>() << ", " << machine["cores"] << " cores, "
        << machine["memory"].get<std::string>() << " |\n"
-       << "| GL | " << machine["gl_platform"].get<std::string>() << ", "
+       << "| GL | " << machine["gl_platform"].get<std::string>() << ": "
+       << machine["gl_renderer"].get<std::string>() << ", "
        << machine["gl_version"].get<std::string>() << " |\n"
        << "| resolution | " << o.width << "x" << o.height << " |\n"
        << "| mode | " << (o.full ? "full" : "quick") << ", " << o.frames
@@ -313,10 +320,10 @@ int benchCommand(const std::vector<std::string>& args) {
        << "| run time | " << seconds << " s |\n\n";
     if (!plotNote.empty()) md << "*" << plotNote << "*\n\n";
     if (!r.goals.empty()) {
-      md << "## Goals\n\n| goal | measured | met |\n|---|---|---|\n";
+      md << "## Goals\n\n| goal | measured | met | what limits it |\n|---|---|---|---|\n";
       for (const auto& g : r.goals)
-        md << "| " << g.what << " | " << g.measured << " | " << (g.met ? "yes" : "**no**")
-           << " |\n";
+        md << "| " << g.what << " | " << g.measured << " | " << (g.met ? "yes" : "**no**") << " | "
+           << (g.met ? "" : g.limit) << " |\n";
       md << "\n";
     }
     for (const std::string& section : r.report) md << section;

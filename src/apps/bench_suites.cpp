@@ -7,6 +7,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <sstream>
+#include <thread>
 
 #include "apps/bench.h"
 #include "core/chebyshev.h"
@@ -197,7 +198,7 @@ void benchTable1(BenchRun& run) {
              "), while 4 point lights show banding",
          "linear under 1/256 on every scene: " + std::string(linearUnder ? "yes" : "no") +
              "; 4 point lights: at least " + fixed(minFourPointErr, 1) + "/256",
-         linearUnder && minFourPointErr > 1.0});
+         linearUnder && minFourPointErr > 1.0, ""});
   }
   md << "\n![cost, shading](plots/table1_cost_shading.png) "
      << "![cost, shadows](plots/table1_cost_shadows.png)\n\n"
@@ -234,6 +235,9 @@ void benchTable3(BenchRun& run) {
     const Scene scene = run.generated(name);
     std::vector<double> norm;
     double base = 0.0, speedup720 = 0.0;
+    gpu::RenderSettings unshadowed = run.settings();
+    unshadowed.shadows = false;
+    const double shadingOnly = measureFrames(scene, unshadowed, run.options.frames).lighting;
     for (int S : sectorCounts) {
       run.progress(std::string("Table III: ") + name + ", S = " + std::to_string(S));
       gpu::RenderSettings rs = run.settings();
@@ -258,10 +262,14 @@ void benchTable3(BenchRun& run) {
     }
     cols.push_back(norm);
     const double goal = std::string(name) == "tetrahedron" ? 100.0 : 5.0;
-    run.results.goals.push_back({std::string("S = 720 makes the ") + name +
-                                     "'s lighting pass at least " + fixed(goal, 0) +
-                                     " times faster than S = 1",
-                                 fixed(speedup720, 1) + " times", speedup720 >= goal});
+    run.results.goals.push_back(
+        {std::string("S = 720 makes the ") + name + "'s lighting pass at least " + fixed(goal, 0) +
+             " times faster than S = 1",
+         fixed(speedup720, 1) + " times", speedup720 >= goal,
+         "the shading without shadows (" + fixed(shadingOnly) + " ms) stays whatever S is, so " +
+             "no S can do better than t(S=1) / t(no shadows) = " + fixed(base / shadingOnly, 1) +
+             "; at S = 720 the shadows add " + fixed(base / speedup720 - shadingOnly) + " ms"});
+    md << "| " << name << " | no shadows | " << fixed(shadingOnly) << " | | | 0 | | |\n";
   }
   for (std::size_t i = 0; i < std::size(sectorCounts); ++i)
     plot.rows.push_back({double(sectorCounts[i]), cols[0][i], cols[1][i]});
@@ -660,8 +668,14 @@ void benchCafeteria(BenchRun& run) {
      << fixed(median(g)) << " | " << fixed(median(l)) << " | " << fixed(median(t)) << " | "
      << fixed(median(w)) << " | " << fixed(rebuildMs, 3) << " | "
      << fixed(double(info.bytes) / (1024.0 * 1024.0), 2) << " |\n\n";
-  run.results.goals.push_back({"rebuilding the 12 cafeteria light buffers takes under 2 ms",
-                               fixed(rebuildMs, 3) + " ms", rebuildMs < 2.0});
+  run.results.goals.push_back(
+      {"rebuilding the 12 cafeteria light buffers takes under 2 ms", fixed(rebuildMs, 3) + " ms",
+       rebuildMs < 2.0,
+       "CPU work per occluder and light (double-precision axial frame, angular extent with "
+       "atan2, clipping into slabs, counting sort), " +
+           fixed(1e6 * rebuildMs / double(std::max<std::size_t>(1, info.occluders * 12)), 0) +
+           " ns per occluder per light on " + std::to_string(std::thread::hardware_concurrency()) +
+           " threads"});
   run.results.report.push_back(md.str());
 }
 

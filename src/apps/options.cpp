@@ -89,6 +89,8 @@ options:
                            unit length (repeatable)
   --reference              shade on the CPU in double precision by adaptive quadrature, with
                            visibility from shadow rays (slow: minutes for large images)
+  --backend B              osmesa (default: Mesa's llvmpipe, no GPU needed) or egl (headless
+                           EGL: the GPU where there is one, else Mesa's surfaceless llvmpipe)
   --json                   print timings and counts as one JSON object on stdout
   -h, --help               show this help
 
@@ -162,6 +164,10 @@ RenderOptions parseRenderOptions(const std::vector<std::string>& rawArgs) {
     } else if (a == "--cheb-eps") {
       o.chebEps = parseNumber("--cheb-eps", value(i));
       if (!(o.chebEps > 0.0 && o.chebEps < 1.0)) throw UsageError("--cheb-eps: must be in (0, 1)");
+    } else if (a == "--backend") {
+      o.backend = value(i);
+      if (o.backend != "osmesa" && o.backend != "egl")
+        throw UsageError("--backend: expected osmesa or egl, got '" + o.backend + "'");
     } else if (a == "--sectors") {
       o.sectors = parseInt("--sectors", value(i), 1, 4096);
     } else if (a == "--no-shadows") {

@@ -38,6 +38,7 @@ struct RenderOptions {
   bool shadows = true;
   std::vector<AddedLight> addedLights;
   bool reference = false;
+  std::string backend = "osmesa";  // --backend: osmesa or egl
   bool json = false;
   bool help = false;
 };

@@ -157,7 +157,7 @@ int renderCommand(const std::vector<std::string>& args) {
   rs.exposure = o.exposure;
 
   try {
-    auto ctx = gpu::createOsmesaContext();
+    auto ctx = gpu::createHeadlessContext(o.backend);
     gpu::Renderer renderer(scene, rs);
     if (o.reference)
       std::fprintf(stderr, "linea: shading %dx%d pixels on the CPU by adaptive quadrature...\n",

@@ -23,4 +23,12 @@ class Context {
 // Throws GpuError when OSMesa cannot give a 4.5 core context.
 std::unique_ptr<Context> createOsmesaContext();
 
+// Headless OpenGL 4.5 core through EGL with no surface: the GPU's EGL device where there is one
+// (EGL_EXT_platform_device), else Mesa's surfaceless platform. Throws GpuError when neither
+// gives a 4.5 core context.
+std::unique_ptr<Context> createEglContext();
+
+// "osmesa" or "egl" (--backend); throws GpuError for anything else.
+std::unique_ptr<Context> createHeadlessContext(const std::string& backend);
+
 }  // namespace linea::gpu
