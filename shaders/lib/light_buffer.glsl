@@ -39,10 +39,10 @@ float axialPosition(GpuLinearLight light, vec3 X) {
 float slabEdge(int k) {
   if (k <= 0) return -LINEA_HUGE;
   if (k >= LINEA_SLABS) return LINEA_HUGE;
-  if (k < LINEA_SLABS_BEFORE) return -0.25f * exp2(float(LINEA_SLABS_BEFORE - 1 - k));
+  if (k < LINEA_SLABS_BEFORE) return -0.25f * float(1 << (LINEA_SLABS_BEFORE - 1 - k));
   if (k <= LINEA_SLABS_BEFORE + LINEA_SLABS_CENTRE)
     return 0.25f * float(k - LINEA_SLABS_BEFORE);
-  return 1.0f + 0.25f * exp2(float(k - LINEA_SLABS_BEFORE - LINEA_SLABS_CENTRE - 1));
+  return 1.0f + 0.25f * float(1 << (k - LINEA_SLABS_BEFORE - LINEA_SLABS_CENTRE - 1));
 }
 
 // The slab holding axial position t.

@@ -192,7 +192,13 @@ void benchTable1(BenchRun& run) {
              (shadows ? "with shadows costs at most 4" : "without shadows costs at most 3") +
              " point lights on every Table I scene",
          "worst scene: " + fixed(worstEquivalent, 1) + " point lights",
-         worstEquivalent <= (shadows ? 4.0 : 3.0)});
+         worstEquivalent <= (shadows ? 4.0 : 3.0),
+         shadows ? "per fragment, a point light's shadow ray is one segment test per occluder, "
+                   "while the tube's light triangle is clipped against each occluder and its "
+                   "hidden interval subtracted from the visible set; both walk the same cells"
+                 : "arithmetic: the tube's closed-form diffuse term and the two ends of the "
+                   "Chebyshev antiderivative against one pow for a point light (llvmpipe is ALU "
+                   "bound here)"});
     run.results.goals.push_back(
         {std::string("the linear light's maximum error stays under 1/256 (") + tag +
              "), while 4 point lights show banding",
