@@ -253,6 +253,12 @@ int benchCommand(const std::vector<std::string>& args) {
     const nlohmann::json machine = machineJson(*ctx, o);
     std::fprintf(stderr, "linea bench: %s mode, %dx%d, %s\n", o.full ? "full" : "quick", o.width,
                  o.height, ctx->platform().c_str());
+    // Settle the machine first (driver caches, clocks), so the first configuration measured is
+    // not the odd one out.
+    {
+      gpu::RenderSettings rs = run.settings();
+      measureFrames(run.generated("table1-cube"), rs, 10);
+    }
     for (const std::string& s : o.suites) {
       if (s == "table1") benchTable1(run);
       if (s == "table2") benchTable2(run);
