@@ -11,6 +11,22 @@ endif()
 
 option(LINEA_WERROR "Treat warnings in project code as errors" ON)
 option(LINEA_BUILD_TESTS "Build the test suite" ON)
+option(LINEA_FUZZ "Build the libFuzzer targets (clang; ASan and UBSan everywhere): tools/fuzz.sh" OFF)
+option(LINEA_SANITIZE "Build everything with ASan and UBSan (tools/sanitize.sh)" OFF)
+
+if(LINEA_FUZZ)
+  if(NOT CMAKE_CXX_COMPILER_ID MATCHES "Clang")
+    message(FATAL_ERROR "LINEA_FUZZ needs clang (CXX=clang++); see tools/fuzz.sh")
+  endif()
+  add_compile_options(-fsanitize=address,undefined,fuzzer-no-link -fno-omit-frame-pointer
+                      -fno-sanitize-recover=undefined)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+if(LINEA_SANITIZE)
+  add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer
+                      -fno-sanitize-recover=undefined)
+  add_link_options(-fsanitize=address,undefined)
+endif()
 
 # ---- dependencies (all from Debian's packages; see README) ----
 find_package(glm CONFIG REQUIRED)
@@ -104,6 +120,16 @@ target_link_libraries(linea PRIVATE linea_gpu linea_scene linea_io linea_core
 # linea bench draws its plots with tools/plot-bench.sh of this source tree.
 target_compile_definitions(linea PRIVATE LINEA_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
 set_target_properties(linea PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
+
+if(LINEA_FUZZ)
+  foreach(target gltf nff)
+    add_executable(${target}_fuzz tests/fuzz/${target}_fuzz.cpp)
+    target_link_libraries(${target}_fuzz PRIVATE linea_scene)
+    target_include_directories(${target}_fuzz PRIVATE ${CMAKE_SOURCE_DIR}/tests)
+    target_link_options(${target}_fuzz PRIVATE -fsanitize=fuzzer)
+    set_target_properties(${target}_fuzz PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
+  endforeach()
+endif()
 
 if(LINEA_BUILD_TESTS)
   enable_testing()

@@ -20,11 +20,13 @@ endfunction()
 linea_test(core_tests
   SOURCES core/chebyshev_test.cpp core/linear_light_test.cpp core/reference_test.cpp
            core/visibility_test.cpp core/light_buffer_test.cpp core/occluder_grid_test.cpp
+           core/extremes_test.cpp
   LIBS linea_core LABELS core)
 
 linea_test(scene_tests
   SOURCES scene/gltf_loader_test.cpp scene/scene_defaults_test.cpp scene/nff_loader_test.cpp
            scene/shapes_test.cpp scene/scene_generators_test.cpp scene/occluders_test.cpp
+           scene/fuzz_regressions_test.cpp
   LIBS linea_scene LABELS scene)
 
 linea_test(io_tests
@@ -37,7 +39,7 @@ linea_test(gpu_tests
 
 linea_test(apps_tests
   SOURCES apps/render_cli_test.cpp apps/shadow_cli_test.cpp apps/scene_cli_test.cpp
-           apps/backend_cli_test.cpp apps/bench_cli_test.cpp
+           apps/backend_cli_test.cpp apps/bench_cli_test.cpp apps/bad_content_cli_test.cpp
   LIBS linea_io linea_scene PkgConfig::OIIO LABELS apps)
 add_dependencies(apps_tests linea)
 
@@ -47,3 +49,9 @@ linea_test(golden_tests
   SOURCES apps/golden_test.cpp
   LIBS linea_io PkgConfig::OIIO LABELS golden)
 add_dependencies(golden_tests linea)
+
+# A bounded run of the loaders' fuzzers (libFuzzer with ASan and UBSan, built with clang into
+# build-fuzz/ by tools/fuzz.sh): 30 s each. The long run: tools/fuzz.sh 3600 4.
+add_test(NAME fuzz_bounded COMMAND bash ${CMAKE_SOURCE_DIR}/tools/fuzz.sh 30
+         WORKING_DIRECTORY ${CMAKE_SOURCE_DIR})
+set_tests_properties(fuzz_bounded PROPERTIES LABELS fuzz TIMEOUT 900)
