@@ -48,7 +48,8 @@ uniform bool shadows;
 layout(location = 0) out vec4 outDiffuse;
 layout(location = 1) out vec4 outSpecular;
 layout(location = 2) out vec4 outBeauty;
-layout(location = 3) out vec4 outStats;  // x: occluders tested, y: 1 if a visible set overflowed
+layout(location = 3) out vec4 outStats;  // x: occluders tested, y: 1 if a visible set overflowed,
+                                         // z: 1 if a cell walk was cut at LINEA_MAX_CELL_WALK
 
 
 vec3 finiteOrZero(vec3 v) { return any(isnan(v)) || any(isinf(v)) ? vec3(0.0) : v; }
@@ -76,13 +77,15 @@ void main() {
   vec3 specular = vec3(0.0);
   int tested = 0;
   bool overflowed = false;
+  bool truncated = false;
   for (int i = 0; i < linearLightCount; ++i) {
     GpuLinearLight light = linearLights[i];
     vec4 terms = linearLightShadowed(P, N, R, light, fit, shadows);
     diffuse += terms.x * light.intensity.rgb;
     specular += terms.y * light.intensity.rgb;
     tested += int(terms.z);
-    overflowed = overflowed || terms.w > 0.0;
+    overflowed = overflowed || mod(terms.w, 2.0) > 0.5;
+    truncated = truncated || terms.w > 1.5;
   }
   for (int i = 0; i < pointLightCount; ++i) {
     GpuPointLight light = pointLights[i];
@@ -101,5 +104,5 @@ void main() {
   outDiffuse = vec4(diffuse, 1.0);
   outSpecular = vec4(specular, 1.0);
   outBeauty = vec4(diffuse + specular + emission, 1.0);
-  outStats = vec4(float(tested), overflowed ? 1.0 : 0.0, 0.0, 1.0);
+  outStats = vec4(float(tested), overflowed ? 1.0 : 0.0, truncated ? 1.0 : 0.0, 1.0);
 }

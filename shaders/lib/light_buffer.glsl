@@ -29,6 +29,12 @@ int lightSectorOf(GpuLinearLight light, vec3 X, OUT(int) region, OUT(float) axis
 
 const float LINEA_HUGE = 1e30f;
 
+// The most entries a fragment walks in one cell: the lighting pass's loops are bounded, so no
+// scene can make a frame run unboundedly long (a GPU watchdog would kill it). Occluders past the
+// bound are not tested; the light may leak through them. The renderer counts such pixels and
+// says so (truncated_pixels in --json).
+const int LINEA_MAX_CELL_WALK = 65536;
+
 // X's position along the light's axis: 0 at A, 1 at B.
 float axialPosition(GpuLinearLight light, vec3 X) {
   vec3 ab = vec3(light.b) - vec3(light.a);
@@ -85,13 +91,16 @@ bool outsideLightTriangle(GpuCellEntry e, float tO, float lo, float hi, float re
 // its apex's: the first entry beyond that ends the walk. Entries the cone test rules out are
 // skipped; the triangle shrinks to the visible set's span as occluders hide its ends. tO is the
 // apex's axial position, reach its distance to the axis (with margin).
-int subtractCell(int cell, int slab, LightPlane lp, float tO, float reach, INOUT(VisibleSet) vs) {
+int subtractCell(int cell, int slab, LightPlane lp, float tO, float reach, INOUT(VisibleSet) vs,
+                 INOUT(bool) truncated) {
   GpuCell c = cellAt(cell);
+  uint count = min(c.count, uint(LINEA_MAX_CELL_WALK));
   float slabReach = reach * (lightTriangleReach(tO, vs.lo[0], vs.hi[vs.count - 1], slabEdge(slab),
                                                 slabEdge(slab + 1)) +
                              LINEA_CONE_SLACK);
   int tested = 0;
-  for (uint k = 0u; k < c.count; ++k) {
+  uint k = 0u;
+  for (; k < count; ++k) {
     GpuCellEntry e = cellEntryAt(int(c.first + k));
     if (e.axisDistance > slabReach) break;
     if (outsideLightTriangle(e, tO, vs.lo[0], vs.hi[vs.count - 1], reach)) continue;
@@ -102,6 +111,8 @@ int subtractCell(int cell, int slab, LightPlane lp, float tO, float reach, INOUT
       if (vs.count == 0) break;
     }
   }
+  // Cut by the bound, not ended by the reach or an empty set.
+  if (k == count && c.count > count) truncated = true;
   return tested;
 }
 
@@ -113,7 +124,8 @@ bool cellBlocksSegment(int cell, int slab, vec3 O, vec3 X, float tO, float tX, f
   float slabReach =
       reach * (lightTriangleReach(tO, tX, tX, slabEdge(slab), slabEdge(slab + 1)) +
                LINEA_CONE_SLACK);
-  for (uint k = 0u; k < c.count; ++k) {
+  // Bounded as subtractCell is: what lies beyond the bound is not tested (the ray passes).
+  for (uint k = 0u; k < min(c.count, uint(LINEA_MAX_CELL_WALK)); ++k) {
     GpuCellEntry e = cellEntryAt(int(c.first + k));
     if (e.axisDistance > slabReach) break;
     if (outsideLightTriangle(e, tO, tX, tX, reach)) continue;
@@ -124,7 +136,8 @@ bool cellBlocksSegment(int cell, int slab, vec3 O, vec3 X, float tO, float tX, f
 }
 
 // One linear light with shadows: x = diffuse, y = specular integral (linear_light.glsl, over
-// the visible sub-intervals), z = occluders tested, w = 1 when the visible set overflowed.
+// the visible sub-intervals), z = occluders tested, w = 1 when the visible set overflowed, + 2
+// when a cell held more than LINEA_MAX_CELL_WALK entries and the walk stopped there.
 vec4 linearLightShadowed(vec3 P, vec3 N, vec3 R, GpuLinearLight light, ChebFit fit,
                          bool shadows) {
   vec3 A = vec3(light.a);
@@ -136,6 +149,7 @@ vec4 linearLightShadowed(vec3 P, vec3 N, vec3 R, GpuLinearLight light, ChebFit f
   if (!tangentPlaneCut(Q, N, A, B, t0, t1)) return vec4(0.0f);
   VisibleSet vs = visibleSetOf(t0, t1);
   int tested = 0;
+  bool truncated = false;
   if (shadows) {
     vec3 O = shadowOrigin(Q, N, A, B);
     LightPlane lp;
@@ -149,7 +163,7 @@ vec4 linearLightShadowed(vec3 P, vec3 N, vec3 R, GpuLinearLight light, ChebFit f
       // The slabs the light triangle spans, from O's towards the light's far end; the span
       // shrinks with the visible set.
       for (int k = slabOf(min(tO, t0)); k <= slabOf(max(tO, vs.hi[vs.count - 1])); ++k) {
-        tested += subtractCell(base + k, k, lp, tO, reach, vs);
+        tested += subtractCell(base + k, k, lp, tO, reach, vs, truncated);
         if (vs.count == 0) break;
       }
     }
@@ -157,7 +171,7 @@ vec4 linearLightShadowed(vec3 P, vec3 N, vec3 R, GpuLinearLight light, ChebFit f
   vec2 sum = vec2(0.0f);
   for (int i = 0; i < vs.count; ++i)
     sum += linearLightSegment(Q, N, R, A, B, vs.lo[i], vs.hi[i], fit);
-  return vec4(sum, float(tested), vs.overflowed ? 1.0f : 0.0f);
+  return vec4(sum, float(tested), (vs.overflowed ? 1.0f : 0.0f) + (truncated ? 2.0f : 0.0f));
 }
 
 // Whether the point light is visible from O, and the occluders tested on the way. The light's

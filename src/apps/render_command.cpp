@@ -79,7 +79,8 @@ nlohmann::json frameJson(const Scene& scene, const gpu::Frame& f, const RenderOp
                   {"cell_entries", lb.entries},
                   {"light_buffer_bytes", lb.bytes},
                   {"mean_occluders_tested", f.meanOccludersTested},
-                  {"overflowed_pixels", f.overflowedPixels}};
+                  {"overflowed_pixels", f.overflowedPixels},
+                  {"truncated_pixels", f.truncatedPixels}};
   j["renderer"] = ctx.renderer();
   j["gl_version"] = ctx.glVersion();
   j["platform"] = ctx.platform();
@@ -169,6 +170,12 @@ int renderCommand(const std::vector<std::string>& args) {
                    "the shortest extra pieces were treated as hidden\n",
                    o.scene.c_str(), f.overflowedPixels, shared::LINEA_MAX_VISIBLE);
 
+    if (f.truncatedPixels > 0)
+      std::fprintf(stderr,
+                   "linea: note: %s: %zu pixel(s) met a light buffer cell of more than %d "
+                   "occluders; the walk stopped there, so light may pass what was not tested "
+                   "(try more --sectors)\n",
+                   o.scene.c_str(), f.truncatedPixels, shared::LINEA_MAX_CELL_WALK);
     OutputBatch batch;
     Image8 ldr;
     ldr.width = f.width;

@@ -542,6 +542,7 @@ struct Renderer::Impl {
         sum += stats[i].x;
         ++covered;
         f.overflowedPixels += stats[i].y > 0.0f;
+        f.truncatedPixels += stats[i].z > 0.0f;
       }
       f.meanOccludersTested = covered ? sum / double(covered) : 0.0;
     }

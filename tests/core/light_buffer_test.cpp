@@ -239,3 +239,44 @@ TEST(LightBuffer, ParallelBuildEqualsSequential) {
 
 }  // namespace
 }  // namespace linea
+
+namespace linea {
+namespace {
+
+// A cell longer than LINEA_MAX_CELL_WALK: the walk stops at the bound (the loop is bounded
+// whatever the scene), says so in w (bit 2), and the result stays finite; a fragment whose
+// cells are short is unaffected.
+TEST(LightBuffer, WalkOfAnOverlongCellIsBoundedAndFlagged) {
+  LightBuffers buffers;
+  const int n = shared::LINEA_MAX_CELL_WALK + 5000;
+  // Tiny triangles on the far side of the tube from the fragment (they hide nothing), all in
+  // one cell: S = 1, every one beside the tube's middle.
+  for (int i = 0; i < n; ++i) {
+    const float x = 0.3f + 0.15f * float(i) / float(n), z = -0.5f;  // one slab: t in [0.25, 0.5]
+    buffers.occluders.push_back(
+        triangleOccluder({x, 0.5f, z}, {x + 1e-4f, 0.5f, z}, {x, 0.5f + 1e-4f, z}));
+  }
+  const vec3 A(0.0f, 1.0f, 0.0f), B(1.0f, 1.0f, 0.0f);
+  const GpuLinearLight light =
+      gpuLinearLight(A, B, vec3(1), appendLinearLightCells(buffers, A, B, 1), 1);
+  const shared::ShadowBufferBinding bind(
+      {&light, buffers.occluders.data(), buffers.cells.data(), buffers.entries.data()});
+  const ChebFit fit = fitSpecularLobe(8.0f, {});
+  // Below the tube and beside the occluders: its cell holds them all.
+  const glm::vec4 far =
+      shared::linearLightShadowed({0.5f, 0.0f, 1.0f}, {0, 1, 0}, {0, 1, 0}, light, fit, true);
+  EXPECT_TRUE(std::isfinite(far.x) && std::isfinite(far.y));
+  EXPECT_GT(far.w, 1.5f) << "the cut walk must be flagged";
+  EXPECT_LE(far.z, float(shared::LINEA_SLABS * shared::LINEA_MAX_CELL_WALK));
+  // Nothing was hiding: the value is the unshadowed one.
+  const glm::vec4 open =
+      shared::linearLightShadowed({0.5f, 0.0f, 1.0f}, {0, 1, 0}, {0, 1, 0}, light, fit, false);
+  EXPECT_NEAR(far.x, open.x, 1e-6f * open.x);
+  // A fragment close under the tube: its reach (its distance to the axis) excludes them all.
+  const glm::vec4 near =
+      shared::linearLightShadowed({0.5f, 0.9f, -0.05f}, {0, 1, 0}, {0, 1, 0}, light, fit, true);
+  EXPECT_LT(near.w, 1.5f);
+}
+
+}  // namespace
+}  // namespace linea
