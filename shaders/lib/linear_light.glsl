@@ -18,16 +18,19 @@ const float LINEA_LINE_CLEARANCE = 1e-4f;
 // which would cancel catastrophically when the light subtends a tiny angle.
 const float LINEA_SIMPSON_MAX_WIDTH = 0.1f;
 
-// P moved away from the line through A and B if it lies closer than the clearance.
+// P moved away from the segment A-B if it lies closer to it than the clearance. Only beside the
+// segment do the integrals diverge; beyond its ends (even on the line's extension) they are
+// finite and P stays where it is.
 vec3 liftOffLightLine(vec3 P, vec3 N, vec3 A, vec3 B) {
   vec3 ab = B - A;
   float L = length(ab);
   vec3 u = ab / L;
   vec3 ap = P - A;
-  vec3 w = ap - dot(ap, u) * u;  // from the line to P, perpendicular to it
+  float s = dot(ap, u);
+  vec3 w = ap - s * u;  // from the line to P, perpendicular to it
   float d = length(w);
   float clearance = LINEA_LINE_CLEARANCE * L;
-  if (d >= clearance) return P;
+  if (d >= clearance || s < 0.0f || s > L) return P;
   vec3 away = w / max(d, 1e-30f);
   // So close that w's direction is rounding noise: lift deterministically instead.
   if (d <= 0.01f * clearance) {
@@ -94,7 +97,11 @@ vec2 linearLightSegment(vec3 P, vec3 N, vec3 R, vec3 A, vec3 B, float ta, float 
     float f0 = cosPower(R, w0, n);
     float f1 = cosPower(R, w1, n);
     float fm = cosPower(R, wm, n);
-    specular = (dTheta / d) * (f0 + 4.0f * fm + f1) / 6.0f;
+    // dTheta / d, also where d -> 0 (P on the line's extension, beyond an end): there
+    // atan(c, x) / d -> subLength / x, x = d^2 + s0 s1 > 0.
+    float x = d * d + s0 * s1;
+    float perD = dTheta > 1e-3f || !(x > 0.0f) ? dTheta / d : subLength / x;
+    specular = perD * (f0 + 4.0f * fm + f1) / 6.0f;
   } else {
     float ru = dot(R, u);
     float rw = dot(R, e2);

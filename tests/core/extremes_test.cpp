@@ -47,11 +47,11 @@ const char* const kFamilyNames[kFamilies] = {"random, any scale",
                                              "occluder touching P"};
 
 // Families where the sweep finds configurations beyond 1/256 today (0.01% to 2% of them): P
-// within ~1e-3 L of the line's extension beyond an end, P beside the segment with n >= 1000,
+// beside the segment with n >= 1000,
 // P at the clearance distance with n = 10^4, huge lights seen from near their line, and contact
 // shadows of triangles touching P (the near clip of visibility.glsl loses the part of the
 // occluder next to the shadow origin). Open work: see KnownAccuracyGaps.
-const bool kKnownGap[kFamilies] = {false, true, true, false, true, false, false, false, true, true};
+const bool kKnownGap[kFamilies] = {false, false, true, false, true, false, false, false, true, true};
 
 struct Shininess {
   std::vector<double> n;
@@ -321,8 +321,8 @@ TEST(Extremes, MillionConfigurationsAgainstQuadrature) {
 
 TEST(Extremes, KnownAccuracyGaps) {
   GTEST_SKIP() << "open: the sweep (MillionConfigurationsAgainstQuadrature prints each family's "
-                  "count) finds rare configurations beyond 1/256 near the line's extension, "
-                  "beside the segment at n >= 1000, at the clearance edge at n = 10^4, for huge "
+                  "count) finds rare configurations beyond 1/256 beside the segment at "
+                  "n >= 1000, at the clearance edge at n = 10^4, for huge "
                   "lights and for contact shadows; brute-force integration confirms the "
                   "reference, so the shaders' math is what must improve there";
 }
