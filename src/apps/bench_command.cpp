@@ -157,17 +157,11 @@ BenchOptions parseBenchOptions(const std::vector<std::string>& rawArgs) {
     } else if (a == "-o" || a == "--output") {
       o.outDir = value();
     } else if (a == "--size") {
-      const std::string& v = value();
-      const auto x = v.find('x');
-      if (x == std::string::npos) throw UsageError("--size: expected WxH, got '" + v + "'");
-      o.width = parseInt("--size", v.substr(0, x), 16, 4096);
-      o.height = parseInt("--size", v.substr(x + 1), 16, 4096);
+      parseSize(value(), o.width, o.height);
     } else if (a == "--frames") {
       o.frames = parseInt("--frames", value(), 1, 1000);
     } else if (a == "--backend") {
-      o.backend = value();
-      if (o.backend != "osmesa" && o.backend != "egl")
-        throw UsageError("--backend: expected osmesa or egl, got '" + o.backend + "'");
+      o.backend = parseBackend(value());
     } else if (a == "--hotel-room") {
       o.hotelRoom = value();
     } else {

@@ -98,6 +98,22 @@ exit status: 0 success, 2 bad input (usage or scene), 1 other failure (GL, I/O).
 )";
 }
 
+void parseSize(const std::string& v, int& width, int& height) {
+  const auto x = v.find('x');
+  if (x == std::string::npos) throw UsageError("--size: expected WxH, got '" + v + "'");
+  width = parseInt("--size", v.substr(0, x), 1, 16384);
+  height = parseInt("--size", v.substr(x + 1), 1, 16384);
+  // Thirteen float images live at once: keep a frame within a few GiB.
+  if (static_cast<long long>(width) * height > 4096LL * 4096LL)
+    throw UsageError("--size: " + v + " is too large (at most 16.7 megapixels)");
+}
+
+std::string parseBackend(const std::string& v) {
+  if (v != "osmesa" && v != "egl")
+    throw UsageError("--backend: expected osmesa or egl, got '" + v + "'");
+  return v;
+}
+
 std::vector<std::string> splitLongOptions(const std::vector<std::string>& args) {
   std::vector<std::string> out;
   for (const std::string& a : args) {
@@ -126,14 +142,7 @@ RenderOptions parseRenderOptions(const std::vector<std::string>& rawArgs) {
     } else if (a == "-o" || a == "--output") {
       o.output = value(i);
     } else if (a == "--size") {
-      const std::string& v = value(i);
-      const auto x = v.find('x');
-      if (x == std::string::npos) throw UsageError("--size: expected WxH, got '" + v + "'");
-      o.width = parseInt("--size", v.substr(0, x), 1, 16384);
-      o.height = parseInt("--size", v.substr(x + 1), 1, 16384);
-      // Thirteen float images live at once: keep a frame within a few GiB.
-      if (static_cast<long long>(o.width) * o.height > 4096LL * 4096LL)
-        throw UsageError("--size: " + v + " is too large (at most 16.7 megapixels)");
+      parseSize(value(i), o.width, o.height);
     } else if (a == "--camera") {
       o.camera = parseInt("--camera", value(i), 0, 1 << 20);
     } else if (a == "--look-from") {
@@ -165,9 +174,7 @@ RenderOptions parseRenderOptions(const std::vector<std::string>& rawArgs) {
       o.chebEps = parseNumber("--cheb-eps", value(i));
       if (!(o.chebEps > 0.0 && o.chebEps < 1.0)) throw UsageError("--cheb-eps: must be in (0, 1)");
     } else if (a == "--backend") {
-      o.backend = value(i);
-      if (o.backend != "osmesa" && o.backend != "egl")
-        throw UsageError("--backend: expected osmesa or egl, got '" + o.backend + "'");
+      o.backend = parseBackend(value(i));
     } else if (a == "--sectors") {
       o.sectors = parseInt("--sectors", value(i), 1, 4096);
     } else if (a == "--no-shadows") {

@@ -43,6 +43,11 @@ struct RenderOptions {
   bool help = false;
 };
 
+// --size WxH (each 1..16384, at most 16.7 megapixels) and --backend (osmesa or egl), shared by
+// the commands; UsageError otherwise.
+void parseSize(const std::string& text, int& width, int& height);
+std::string parseBackend(const std::string& text);
+
 // "--option=value" as the two arguments "--option" "value"; everything else unchanged.
 std::vector<std::string> splitLongOptions(const std::vector<std::string>& args);
 
