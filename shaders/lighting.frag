@@ -49,7 +49,9 @@ layout(location = 0) out vec4 outDiffuse;
 layout(location = 1) out vec4 outSpecular;
 layout(location = 2) out vec4 outBeauty;
 layout(location = 3) out vec4 outStats;  // x: occluders tested, y: 1 if a visible set overflowed,
-                                         // z: 1 if a cell walk was cut at LINEA_MAX_CELL_WALK
+                                         // z: 1 if a cell walk was cut at LINEA_MAX_CELL_WALK,
+                                         // w: visible fraction of the first light's diffuse
+                                         //    (linea view's debug view; 1 where it is unlit)
 
 
 vec3 finiteOrZero(vec3 v) { return any(isnan(v)) || any(isinf(v)) ? vec3(0.0) : v; }
@@ -78,9 +80,17 @@ void main() {
   int tested = 0;
   bool overflowed = false;
   bool truncated = false;
+  // The first light's diffuse term with and without shadows (for points:N, over the points that
+  // stand for it: those walking cell record 0).
+  float firstVisible = 0.0;
+  float firstUnshadowed = 0.0;
   for (int i = 0; i < linearLightCount; ++i) {
     GpuLinearLight light = linearLights[i];
     vec4 terms = linearLightShadowed(P, N, R, light, fit, shadows);
+    if (i == 0) {
+      firstVisible = terms.x;
+      firstUnshadowed = shadows ? linearLightShadowed(P, N, R, light, fit, false).x : terms.x;
+    }
     diffuse += terms.x * light.intensity.rgb;
     specular += terms.y * light.intensity.rgb;
     tested += int(terms.z);
@@ -90,11 +100,14 @@ void main() {
   for (int i = 0; i < pointLightCount; ++i) {
     GpuPointLight light = pointLights[i];
     vec2 terms = pointLightTerms(P, N, R, light.position.xyz, fit.shininess);
+    bool first = linearLightCount == 0 && light.shadow.x == 0;
+    if (first) firstUnshadowed += terms.x;
     // A shadow ray only where the light is above the horizon.
     if (shadows && terms.x > 0.0) {
       vec3 X = light.position.xyz;
       if (!pointLightVisible(shadowOrigin(P, N, X, X), light, tested)) terms = vec2(0.0);
     }
+    if (first) firstVisible += terms.x;
     diffuse += terms.x * light.intensity.rgb;
     specular += terms.y * light.intensity.rgb;
   }
@@ -104,5 +117,8 @@ void main() {
   outDiffuse = vec4(diffuse, 1.0);
   outSpecular = vec4(specular, 1.0);
   outBeauty = vec4(diffuse + specular + emission, 1.0);
-  outStats = vec4(float(tested), overflowed ? 1.0 : 0.0, truncated ? 1.0 : 0.0, 1.0);
+  float visibleFraction = firstUnshadowed > 0.0 ? clamp(firstVisible / firstUnshadowed, 0.0, 1.0)
+                                                : 1.0;
+  outStats = vec4(float(tested), overflowed ? 1.0 : 0.0, truncated ? 1.0 : 0.0,
+                  finiteOrZero(vec3(visibleFraction)).x);
 }

@@ -142,7 +142,8 @@ struct Renderer::Impl {
   Bounds bounds;                         // of the static geometry, for the far plane
   std::vector<LinearLight> sceneLinear;  // the scene's linear lights where they are now
   LightSet lights;
-  LightBuffers shadowData;  // occluders (static) and every light's cells (rebuilt)
+  std::optional<Camera> cameraOverride;  // setCamera
+  LightBuffers shadowData;               // occluders (static) and every light's cells (rebuilt)
   bool shadowsActive = false;
   LightBufferInfo bufferInfo;
   double warmUpMs = 0.0;
@@ -162,15 +163,17 @@ struct Renderer::Impl {
   Framebuffer gbufferFb, lightingFb, tonemapFb;
   Query stamps[6];  // GL_TIMESTAMP before/after each pass
 
+  static void validate(const RenderSettings& rs) {
+    if (rs.width <= 0 || rs.height <= 0) throw GpuError("image size must be positive");
+    if (rs.sectors < 1) throw GpuError("the sector count must be at least 1");
+  }
+
   Impl(const Scene& s, const RenderSettings& rs) : scene(s), settings(rs) {
-    if (settings.width <= 0 || settings.height <= 0) throw GpuError("image size must be positive");
-    if (settings.sectors < 1) throw GpuError("the sector count must be at least 1");
+    validate(settings);
     sceneLinear = scene.linearLights;
     lights = lightsForMethod(sceneLinear, scene.pointLights, settings.pointsPerLight);
     bounds = scene.bounds();
-    if (settings.shadows) shadowData.occluders = gatherOccluders(scene, &shadowData.solids);
-    shadowsActive = !shadowData.occluders.empty();
-    uploadOccluders();
+    gatherShadowOccluders();
     buildChebTable();
     uploadGeometry();
     uploadTextures();
@@ -206,8 +209,62 @@ struct Renderer::Impl {
     warmUpMs = msSince(t0);
   }
 
+  void gatherShadowOccluders() {
+    shadowData = LightBuffers{};
+    if (settings.shadows) shadowData.occluders = gatherOccluders(scene, &shadowData.solids);
+    shadowsActive = !shadowData.occluders.empty();
+    uploadOccluders();
+  }
+
+  void applySettings(const RenderSettings& next) {
+    validate(next);
+    if (next.reference != settings.reference)
+      throw GpuError("the reference mode cannot change after the renderer was made");
+    const RenderSettings prev = settings;
+    settings = next;
+    if (next.width != prev.width || next.height != prev.height) createTargets();
+    if (next.cheb.degree != prev.cheb.degree || next.cheb.eps != prev.cheb.eps) buildChebTable();
+    const bool shadowsChanged = next.shadows != prev.shadows;
+    if (shadowsChanged) gatherShadowOccluders();
+    if (shadowsChanged || next.pointsPerLight != prev.pointsPerLight ||
+        next.sectors != prev.sectors) {
+      lights = lightsForMethod(sceneLinear, scene.pointLights, settings.pointsPerLight);
+      uploadLights();
+    }
+    checkGlError("changing the settings");
+  }
+
+  FrameTimes draw(float exposure) {
+    const auto t0 = Clock::now();
+    gl::QueryCounter(stamps[0].get(), GL_TIMESTAMP);
+    gbufferPass();
+    gl::QueryCounter(stamps[1].get(), GL_TIMESTAMP);
+    lightingPass();
+    gl::QueryCounter(stamps[2].get(), GL_TIMESTAMP);
+    tonemapPass(lBeauty.get(), exposure);
+    gl::QueryCounter(stamps[3].get(), GL_TIMESTAMP);
+    checkGlError("drawing");
+    GLuint64 ns[4] = {};
+    for (int i = 0; i < 4; ++i) gl::GetQueryObjectui64v(stamps[i].get(), GL_QUERY_RESULT, &ns[i]);
+    auto ms = [&](int a, int b) { return ns[b] > ns[a] ? double(ns[b] - ns[a]) * 1e-6 : 0.0; };
+    FrameTimes t;
+    t.gbuffer = ms(0, 1);
+    t.lighting = ms(1, 2);
+    t.tonemap = ms(2, 3);
+    t.total = msSince(t0);
+    t.warmUp = warmUpMs;
+    return t;
+  }
+
+  FrameTextures textures() const {
+    return {gPosition.get(), gNormal.get(), gDiffuse.get(), gSpecular.get(), lDiffuse.get(),
+            lSpecular.get(), lBeauty.get(), lStats.get(),   ldr.get()};
+  }
+
   // One Chebyshev fit per shininess value present in the scene's materials.
   void buildChebTable() {
+    shininessOfSlot.clear();
+    slotOfMaterial.clear();
     std::vector<float> values;  // of the materials some mesh uses
     for (const Mesh& m : scene.meshes)
       values.push_back(scene.materials.at(static_cast<std::size_t>(m.material)).shininess);
@@ -289,6 +346,7 @@ struct Renderer::Impl {
   }
 
   void uploadOccluders() {
+    bufferInfo = LightBufferInfo{};
     for (const GpuOccluder& o : shadowData.occluders)
       ++(int(o.p0.w) == shared::LINEA_OCCLUDER_SPHERE ? bufferInfo.spheres : bufferInfo.triangles);
     bufferInfo.occluders = shadowData.occluders.size();
@@ -391,6 +449,7 @@ struct Renderer::Impl {
   }
 
   const Camera& camera() const {
+    if (cameraOverride) return *cameraOverride;
     return scene.cameras.at(static_cast<std::size_t>(settings.camera));
   }
 
@@ -593,6 +652,21 @@ const std::vector<float>& Renderer::shininessSlots() const {
 }
 const LightBufferInfo& Renderer::lightBufferInfo() const {
   return impl_->bufferInfo;
+}
+void Renderer::setCamera(const Camera& camera) {
+  impl_->cameraOverride = camera;
+}
+void Renderer::setSettings(const RenderSettings& settings) {
+  impl_->applySettings(settings);
+}
+const RenderSettings& Renderer::settings() const {
+  return impl_->settings;
+}
+FrameTimes Renderer::draw(float exposure) {
+  return impl_->draw(exposure);
+}
+FrameTextures Renderer::textures() const {
+  return impl_->textures();
 }
 void Renderer::setLinearLights(const std::vector<LinearLight>& lights) {
   impl_->setLinearLights(lights);

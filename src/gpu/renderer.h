@@ -50,6 +50,15 @@ struct LightBufferInfo {
   double buildMs = 0.0;   // CPU time of the last build (all lights)
 };
 
+// The renderer's targets after draw(), for a display pass of its own (linea view's debug
+// views). Owned by the renderer; valid until the next setSettings that resizes.
+struct FrameTextures {
+  GLuint position = 0, normal = 0, kd = 0, ks = 0;  // G-buffer (normal.w: shininess slot)
+  GLuint diffuse = 0, specular = 0, beauty = 0;     // lighting pass, linear, before exposure
+  GLuint stats = 0;  // x: occluders tested, y: overflowed, z: truncated, w: first light visible
+  GLuint ldr = 0;    // tonemapped RGBA8
+};
+
 // One rendered frame, every image with its first row at the top.
 struct Frame {
   int width = 0;
@@ -98,6 +107,17 @@ class Renderer {
   Frame render();
   const std::vector<float>& shininessSlots() const;
   const LightBufferInfo& lightBufferInfo() const;
+
+  // A walkthrough (linea view) changes the camera and the settings between frames and draws
+  // without reading back. setSettings rebuilds only what changed (targets for the size, the
+  // Chebyshev table, occluders, light buffers); the camera index is ignored once setCamera
+  // was called, and `reference` cannot change.
+  void setCamera(const Camera& camera);
+  void setSettings(const RenderSettings& settings);
+  const RenderSettings& settings() const;
+  // The G-buffer, lighting and tonemap passes at `exposure`; waits for their GPU times.
+  FrameTimes draw(float exposure);
+  FrameTextures textures() const;
 
   // Moves the scene's linear lights (same count, as a walkthrough's animation does) and
   // rebuilds their light buffers.

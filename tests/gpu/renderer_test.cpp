@@ -88,5 +88,83 @@ TEST(Renderer, FrameAgainstReferenceAndFinite) {
   EXPECT_GE(gpu.times.total, 0.0);
 }
 
+// linea view changes the settings of one renderer while it runs; each change must give the
+// frame a renderer made with those settings gives (same GL, so the same pixels).
+TEST(Renderer, SettingsChangedInPlaceMatchAFreshRenderer) {
+  auto ctx = createOsmesaContext();
+  Scene s = floorUnderTube();
+  Mesh card;  // a card between the tube and the floor: a penumbra to get right
+  card.positions = {{-0.4f, 0.5f, -0.4f}, {0.4f, 0.5f, -0.4f}, {0.4f, 0.5f, 0.4f}};
+  card.normals.assign(3, glm::vec3(0, 1, 0));
+  card.indices = {0, 2, 1};
+  s.meshes.push_back(card);
+  Material shiny = s.materials[0];
+  shiny.shininess = 300.0f;  // two shininess values: two Chebyshev slots to rebuild
+  s.materials.push_back(shiny);
+  s.meshes.back().material = 1;
+  RenderSettings base;
+  base.width = 64;
+  base.height = 48;
+  base.exposure = 1.0f;
+  Renderer changed(s, base);
+  std::vector<std::pair<const char*, RenderSettings>> steps;
+  RenderSettings r = base;
+  r.sectors = 5;
+  steps.emplace_back("sectors 5", r);
+  r.pointsPerLight = 6;
+  steps.emplace_back("points:6", r);
+  r.shadows = false;
+  steps.emplace_back("no shadows", r);
+  r.shadows = true;
+  r.pointsPerLight = 0;
+  r.cheb.degree = 3;
+  r.cheb.eps = 0.01;
+  steps.emplace_back("degree 3", r);
+  r.width = 40;
+  r.height = 30;
+  steps.emplace_back("40x30", r);
+  steps.emplace_back("back to the start", base);
+  for (const auto& [what, settings] : steps) {
+    changed.setSettings(settings);
+    const Frame a = changed.render();
+    const Frame b = Renderer(s, settings).render();
+    ASSERT_EQ(a.width, settings.width) << what;
+    ASSERT_EQ(a.beauty.size(), b.beauty.size()) << what;
+    float worst = 0.0f;
+    for (std::size_t i = 0; i < a.beauty.size(); ++i)
+      worst = std::max(worst, glm::length(a.beauty[i] - b.beauty[i]));
+    EXPECT_EQ(worst, 0.0f) << what;
+    EXPECT_EQ(a.rgba8, b.rgba8) << what;
+    EXPECT_EQ(changed.lightBufferInfo().entries, Renderer(s, settings).lightBufferInfo().entries)
+        << what;
+  }
+  EXPECT_THROW(changed.setSettings([&] {
+    RenderSettings bad = base;
+    bad.sectors = 0;
+    return bad;
+  }()),
+               GpuError);
+}
+
+// A camera set on the renderer renders as the same camera given in the scene.
+TEST(Renderer, SetCameraMatchesASceneCamera) {
+  auto ctx = createOsmesaContext();
+  Scene s = floorUnderTube();
+  const Camera other =
+      lookAtCamera(glm::dvec3(1.5, 2.0, 2.5), glm::dvec3(0.0), glm::dvec3(0, 1, 0), 0.9f);
+  RenderSettings rs;
+  rs.width = 48;
+  rs.height = 36;
+  rs.exposure = 1.0f;
+  Renderer moved(s, rs);
+  const Frame before = moved.render();
+  moved.setCamera(other);
+  const Frame a = moved.render();
+  s.cameras.insert(s.cameras.begin(), other);
+  const Frame b = Renderer(s, rs).render();
+  EXPECT_EQ(a.rgba8, b.rgba8);
+  EXPECT_NE(a.rgba8, before.rgba8);
+}
+
 }  // namespace
 }  // namespace linea::gpu
