@@ -87,7 +87,8 @@ add_library(linea_scene STATIC
   src/scene/occluders.cpp
   src/scene/scene_defaults.cpp
   src/scene/scene_generators.cpp
-  src/scene/shapes.cpp)
+  src/scene/shapes.cpp
+  src/scene/walkthrough.cpp)
 target_include_directories(linea_scene SYSTEM PRIVATE ${STB_INCLUDE_DIR})
 target_link_libraries(linea_scene PUBLIC linea_core PRIVATE TinyGLTF::TinyGLTF
                       nlohmann_json::nlohmann_json linea_warnings)
@@ -103,20 +104,25 @@ add_library(linea_gpu STATIC
   src/gpu/egl_context.cpp
   src/gpu/shader.cpp
   src/gpu/renderer.cpp
+  src/gpu/window_context.cpp
+  src/gpu/display.cpp
   ${LINEA_EMBEDDED_SHADERS})
+target_include_directories(linea_gpu SYSTEM PRIVATE ${STB_INCLUDE_DIR})
 target_link_libraries(linea_gpu PUBLIC linea_scene linea_core PRIVATE PkgConfig::OSMESA PkgConfig::EGL
-                      linea_warnings)
+                      glfw linea_warnings)
 
 # ---- the program ----
 add_executable(linea
   src/apps/main.cpp
   src/apps/render_command.cpp
+  src/apps/view_command.cpp
+  src/apps/scene_setup.cpp
   src/apps/scene_command.cpp
   src/apps/bench_command.cpp
   src/apps/bench_suites.cpp
   src/apps/options.cpp)
 target_link_libraries(linea PRIVATE linea_gpu linea_scene linea_io linea_core
-                      nlohmann_json::nlohmann_json linea_warnings)
+                      nlohmann_json::nlohmann_json glfw linea_warnings)
 # linea bench draws its plots with tools/plot-bench.sh of this source tree.
 target_compile_definitions(linea PRIVATE LINEA_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
 set_target_properties(linea PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)

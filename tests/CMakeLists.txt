@@ -9,12 +9,17 @@ set(LINEA_TEST_DEFS LINEA_SHARED_DIR="${LINEA_SHARED_DIR}"
 include(GoogleTest)
 
 function(linea_test name)
-  cmake_parse_arguments(T "" "" "SOURCES;LIBS;LABELS" ${ARGN})
+  cmake_parse_arguments(T "" "LOCK" "SOURCES;LIBS;LABELS" ${ARGN})
   add_executable(${name} ${T_SOURCES})
   target_link_libraries(${name} PRIVATE ${T_LIBS} GTest::gtest GTest::gtest_main linea_warnings)
   target_compile_definitions(${name} PRIVATE ${LINEA_TEST_DEFS})
   target_include_directories(${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
-  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES LABELS "${T_LABELS}")
+  if(T_LOCK)
+    gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES LABELS "${T_LABELS}"
+                         RESOURCE_LOCK ${T_LOCK})
+  else()
+    gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES LABELS "${T_LABELS}")
+  endif()
 endfunction()
 
 linea_test(core_tests
@@ -26,7 +31,7 @@ linea_test(core_tests
 linea_test(scene_tests
   SOURCES scene/gltf_loader_test.cpp scene/scene_defaults_test.cpp scene/nff_loader_test.cpp
            scene/shapes_test.cpp scene/scene_generators_test.cpp scene/occluders_test.cpp
-           scene/fuzz_regressions_test.cpp
+           scene/fuzz_regressions_test.cpp scene/walkthrough_test.cpp
   LIBS linea_scene LABELS scene)
 
 linea_test(io_tests
@@ -34,7 +39,7 @@ linea_test(io_tests
   LIBS linea_io PkgConfig::OIIO LABELS io)
 
 linea_test(gpu_tests
-  SOURCES gpu/shared_math_gpu_test.cpp gpu/renderer_test.cpp
+  SOURCES gpu/shared_math_gpu_test.cpp gpu/renderer_test.cpp gpu/display_test.cpp
   LIBS linea_gpu linea_io LABELS gpu)
 
 linea_test(apps_tests
@@ -42,6 +47,13 @@ linea_test(apps_tests
            apps/backend_cli_test.cpp apps/bench_cli_test.cpp apps/bad_content_cli_test.cpp
   LIBS linea_io linea_scene PkgConfig::OIIO LABELS apps)
 add_dependencies(apps_tests linea)
+
+# linea view in a virtual display (xvfb-run): one at a time, as xvfb-run -a can pick the same
+# display number for two runs started together.
+linea_test(view_tests
+  SOURCES apps/view_cli_test.cpp
+  LIBS linea_io PkgConfig::OIIO LABELS apps LOCK xvfb)
+add_dependencies(view_tests linea)
 
 # Golden regression renders of every shipped scene (tests/golden/cases.txt); re-bless with
 # tools/bless-goldens.sh.

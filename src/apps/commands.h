@@ -7,6 +7,7 @@
 namespace linea::app {
 
 int renderCommand(const std::vector<std::string>& args);
+int viewCommand(const std::vector<std::string>& args);
 int sceneCommand(const std::vector<std::string>& args);
 int benchCommand(const std::vector<std::string>& args);
 

@@ -15,6 +15,7 @@ linea renders scenes lit by linear light sources (tubes), shaded analytically pe
 
 commands:
   render SCENE   render a glTF or NFF scene headless to PNG / EXR (linea render --help)
+  view SCENE     fly through a scene in a window, changing the quality (linea view --help)
   scene NAME     write one of linea's scenes as glTF (linea scene --help)
   bench          measure speed and accuracy: the paper's tables, curves (linea bench --help)
 
@@ -33,6 +34,7 @@ int main(int argc, char** argv) {
   args.erase(args.begin());
   try {
     if (command == "render") return linea::app::renderCommand(args);
+    if (command == "view") return linea::app::viewCommand(args);
     if (command == "scene") return linea::app::sceneCommand(args);
     if (command == "bench") return linea::app::benchCommand(args);
   } catch (const std::exception& e) {

@@ -1,5 +1,6 @@
 #include "apps/options.h"
 
+#include <cctype>
 #include <cerrno>
 #include <cmath>
 #include <cstdlib>
@@ -128,7 +129,8 @@ std::vector<std::string> splitLongOptions(const std::vector<std::string>& args) 
   return out;
 }
 
-RenderOptions parseRenderOptions(const std::vector<std::string>& rawArgs) {
+RenderOptions parseRenderOptions(const std::vector<std::string>& rawArgs,
+                                 const std::string& command) {
   const std::vector<std::string> args = splitLongOptions(rawArgs);
   RenderOptions o;
   auto value = [&](std::size_t& i) -> const std::string& {
@@ -186,14 +188,15 @@ RenderOptions parseRenderOptions(const std::vector<std::string>& rawArgs) {
     } else if (a == "--json") {
       o.json = true;
     } else if (!a.empty() && a[0] == '-') {
-      throw UsageError("unknown option '" + a + "' (see linea render --help)");
+      throw UsageError("unknown option '" + a + "' (see linea " + command + " --help)");
     } else if (o.scene.empty()) {
       o.scene = a;
     } else {
       throw UsageError("unexpected argument '" + a + "' (one scene per run)");
     }
   }
-  if (!o.help && o.scene.empty()) throw UsageError("no scene given (see linea render --help)");
+  if (!o.help && o.scene.empty())
+    throw UsageError("no scene given (see linea " + command + " --help)");
   if (o.lookFrom.has_value() != o.lookAt.has_value())
     throw UsageError("--look-from and --look-at go together");
   if (o.fovDegrees > 0.0f && !o.lookFrom)
@@ -207,6 +210,130 @@ RenderOptions parseRenderOptions(const std::vector<std::string>& rawArgs) {
     if (o.camera != 0) throw UsageError("--camera: not with --look-from");
   }
   return o;
+}
+
+std::string viewUsage() {
+  return R"(usage: linea view SCENE [options]
+
+Opens a window on a glTF (.gltf/.glb) or NFF (.nff) scene, lit and shadowed per fragment as
+linea render does it, to fly through and change the quality while watching.
+
+options (as linea render's): --size WxH (window, default 960x600), --camera N, --look-from X,Y,Z
+  --look-at X,Y,Z, --fov DEGREES, --exposure E (default: measured once at the start),
+  --method analytic|points:N, --cheb-degree D, --cheb-eps E, --sectors S, --no-shadows,
+  --add-light A:B:I
+walkthrough options:
+  --animate A              off (default), slide or swing: move the tubes, rebuilding their
+                           light buffers every frame
+  --no-vsync               do not wait for the display's refresh
+  -h, --help               show this help
+scripted runs (tests, timing; the window closes by itself):
+  --path FILE              camera keyframes, one per line: TIME FROM_X FROM_Y FROM_Z AT_X AT_Y
+                           AT_Z [FOV_DEGREES] (seconds, increasing; '#' comments); the frames
+                           spread evenly over the path
+  --frames N               frames to draw (default with --path: 60 per second of path)
+  --screenshot FILE        write the last frame (without the overlay) as PNG; a FILE with
+                           %d or %0Nd in its name gets every frame, numbered from 0
+  --screenshot-overlay     screenshots show the overlay too
+  --keys "K K ..."         press these keys, one per frame from the second frame on (toggles
+                           only: O M + - [ ] , . V shift+V L X C R H F1)
+  --json                   print per-frame times as one JSON object on stdout
+
+keys:
+  W A S D                  fly forward, left, back, right;  Q / E  down / up
+  mouse drag               look around (any button held);  wheel  flying speed
+  Shift                    fly four times faster
+  C / R                    next scene camera / back to the current one
+  O                        shadows on / off
+  M                        method: analytic / points:N;  + / -  N
+  [ / ]                    Chebyshev degree down / up
+  , / .                    sectors halved / doubled
+  V / Shift+V              next / previous debug view: picture, position, normal, kd, visible
+                           fraction of the first light, diffuse, specular, occluders tested
+                           (heat map), difference analytic - points:N (heat map)
+  L                        animate the lights: off, slide, swing
+  X                        measure the exposure again from this view
+  P                        screenshot to linea-view-NNN.png (current folder)
+  H                        keys on screen;  F1  overlay on / off;  Esc  quit
+
+exit status: 0 success, 2 bad input (usage, scene or path file), 1 other failure (no display,
+no OpenGL 4.5, GL error).
+)";
+}
+
+bool isViewKeyName(const std::string& k) {
+  static const char* const names[] = {"O",       "M", "+", "-", "[", "]", ",",  ".", "V",
+                                      "shift+V", "L", "X", "C", "R", "H", "F1", "P"};
+  for (const char* n : names)
+    if (k == n) return true;
+  return false;
+}
+
+ViewOptions parseViewOptions(const std::vector<std::string>& rawArgs) {
+  const std::vector<std::string> args = splitLongOptions(rawArgs);
+  ViewOptions v;
+  std::vector<std::string> rest;
+  bool sized = false;
+  auto value = [&](std::size_t& i) -> const std::string& {
+    if (i + 1 >= args.size()) throw UsageError(args[i] + ": missing value");
+    return args[++i];
+  };
+  for (std::size_t i = 0; i < args.size(); ++i) {
+    const std::string& a = args[i];
+    if (a == "--path") {
+      v.path = value(i);
+    } else if (a == "--frames") {
+      v.frames = parseInt(a, value(i), 1, 1000000);
+    } else if (a == "--screenshot") {
+      v.screenshot = value(i);
+      const std::string ext =
+          v.screenshot.size() >= 4 ? v.screenshot.substr(v.screenshot.size() - 4) : std::string();
+      if (ext != ".png" && ext != ".PNG")
+        throw UsageError("--screenshot: " + v.screenshot + ": must be a .png");
+      const auto pct = v.screenshot.find('%');
+      if (pct != std::string::npos) {
+        std::size_t k = pct + 1;
+        while (k < v.screenshot.size() && std::isdigit(static_cast<unsigned char>(v.screenshot[k])))
+          ++k;
+        if (k >= v.screenshot.size() || v.screenshot[k] != 'd' || k - pct > 4 ||
+            v.screenshot.find('%', k) != std::string::npos)
+          throw UsageError("--screenshot: " + v.screenshot +
+                           ": the only % allowed is one frame number, %d or %0Nd");
+      }
+    } else if (a == "--screenshot-overlay") {
+      v.screenshotOverlay = true;
+    } else if (a == "--keys") {
+      std::istringstream words(value(i));
+      for (std::string k; words >> k;) {
+        if (!isViewKeyName(k))
+          throw UsageError("--keys: unknown key '" + k + "' (see the keys in linea view --help)");
+        v.keys.push_back(k);
+      }
+    } else if (a == "--no-vsync") {
+      v.vsync = false;
+    } else if (a == "--animate") {
+      v.animate = value(i);
+      if (v.animate != "off" && v.animate != "slide" && v.animate != "swing")
+        throw UsageError("--animate: expected off, slide or swing, got '" + v.animate + "'");
+    } else if (a == "-o" || a == "--output" || a == "--aov" || a == "--reference" ||
+               a == "--backend") {
+      throw UsageError(a +
+                       " is an option of linea render, not of linea view (see linea view "
+                       "--help)");
+    } else {
+      if (a == "--size") sized = true;
+      rest.push_back(a);
+    }
+  }
+  v.scene = parseRenderOptions(rest, "view");
+  if (!sized) {
+    v.scene.width = 960;
+    v.scene.height = 600;
+  }
+  if (v.scene.pointsPerLight > 0) v.points = v.scene.pointsPerLight;
+  if (!v.screenshot.empty() && !v.scripted())
+    throw UsageError("--screenshot: needs --frames or --path (interactive screenshots: key P)");
+  return v;
 }
 
 }  // namespace linea::app

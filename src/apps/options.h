@@ -51,9 +51,31 @@ std::string parseBackend(const std::string& text);
 // "--option=value" as the two arguments "--option" "value"; everything else unchanged.
 std::vector<std::string> splitLongOptions(const std::vector<std::string>& args);
 
-// `linea render`'s arguments (after the command name).
-RenderOptions parseRenderOptions(const std::vector<std::string>& args);
+// `linea render`'s arguments (after the command name). `command` names the subcommand in
+// messages.
+RenderOptions parseRenderOptions(const std::vector<std::string>& args,
+                                 const std::string& command = "render");
 std::string renderUsage();
+
+// `linea view`: the scene and quality options of linea render (their defaults, but a 960x600
+// window), and the walkthrough's own.
+struct ViewOptions {
+  RenderOptions scene;
+  int points = 8;          // N of points:N when the method is switched to points
+  std::string path;        // --path: camera keyframes (scene/walkthrough.h); scripted
+  int frames = 0;          // --frames N: scripted, exits after N frames (0: not given)
+  std::string screenshot;  // --screenshot FILE: the last frame as PNG (scripted runs); a FILE
+                           // with one %d (printf: %d, %03d) gets every frame, numbered from 0
+  bool screenshotOverlay = false;  // --screenshot-overlay: screenshots show the overlay too
+  std::vector<std::string> keys;   // --keys "O M +": pressed one per frame from frame 1 on
+  bool vsync = true;               // --no-vsync: draw as fast as it can
+  std::string animate = "off";     // --animate off|slide|swing
+  bool scripted() const { return frames > 0 || !path.empty(); }
+};
+// The key names --keys takes: O M + - [ ] , . V shift+V L X C R H F1 P.
+bool isViewKeyName(const std::string& name);
+ViewOptions parseViewOptions(const std::vector<std::string>& args);
+std::string viewUsage();
 
 // Strict number parsing: the whole string must be a finite number.
 double parseNumber(const std::string& option, const std::string& text);

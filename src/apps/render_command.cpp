@@ -1,4 +1,5 @@
 // `linea render`: load, complete, render headless, write PNG (+ AOVs) atomically.
+#include <chrono>
 #include <cstdio>
 #include <filesystem>
 #include <string>
@@ -8,12 +9,11 @@
 
 #include "apps/commands.h"
 #include "apps/options.h"
+#include "apps/scene_setup.h"
 #include "core/shared_math.h"
 #include "gpu/context.h"
 #include "gpu/renderer.h"
 #include "io/image_io.h"
-#include "scene/nff_loader.h"
-#include "scene/scene_defaults.h"
 
 namespace linea::app {
 
@@ -112,52 +112,17 @@ int renderCommand(const std::vector<std::string>& args) {
   const auto t0 = std::chrono::steady_clock::now();
   Scene scene;
   try {
-    scene = loadScene(o.scene);
+    scene = prepareScene(o);
   } catch (const SceneError& e) {
     std::fprintf(stderr, "linea: error: %s\n", e.what());
     return 2;
   }
-  for (const AddedLight& a : o.addedLights) {
-    LinearLight l;
-    l.name = "added";
-    l.a = a.a;
-    l.b = a.b;
-    l.intensity = glm::vec3(a.intensity);
-    scene.linearLights.push_back(l);
-  }
-  if (o.lookFrom) {
-    Camera cam = lookAtCamera(*o.lookFrom, *o.lookAt, glm::dvec3(0.0, 1.0, 0.0),
-                              glm::radians(o.fovDegrees > 0.0f ? o.fovDegrees : 60.0f));
-    // Near plane: a ten-thousandth of the scene's size, whatever its units.
-    const Bounds b = scene.bounds();
-    if (!b.empty()) cam.znear = std::max(1e-4f * glm::length(b.extent()), 1e-6f);
-    cam.name = "--look-from";
-    scene.cameras.insert(scene.cameras.begin(), cam);
-  }
-  completeScene(scene);
   const double loadMs =
       std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
-  if (o.camera >= static_cast<int>(scene.cameras.size())) {
-    std::fprintf(stderr, "linea: error: %s: --camera %d: the scene has %zu camera(s)\n",
-                 o.scene.c_str(), o.camera, scene.cameras.size());
-    return 2;
-  }
-  for (const std::string& note : scene.notes)
-    std::fprintf(stderr, "linea: note: %s: %s\n", o.scene.c_str(), note.c_str());
+  printNotes(scene, o.scene);
+  const gpu::RenderSettings rs = renderSettingsOf(o);
 
-  gpu::RenderSettings rs;
-  rs.width = o.width;
-  rs.height = o.height;
-  rs.camera = o.camera;
-  rs.cheb.degree = o.chebDegree;
-  rs.cheb.eps = o.chebEps > 0.0 ? o.chebEps : chebEpsForDegree(o.chebDegree);
-  rs.pointsPerLight = o.pointsPerLight;
-  rs.shadows = o.shadows;
-  rs.sectors = o.sectors;
-  rs.reference = o.reference;
-  rs.exposure = o.exposure;
-
-  try {
+  return runOnGpu([&] {
     auto ctx = gpu::createHeadlessContext(o.backend);
     gpu::Renderer renderer(scene, rs);
     if (o.reference)
@@ -199,14 +164,8 @@ int renderCommand(const std::vector<std::string>& args) {
                  f.height, o.reference ? "reference" : "analytic", f.times.total,
                  o.aovDir.empty() ? "" : " and AOVs in ", o.aovDir.c_str());
     if (o.json) std::printf("%s\n", frameJson(scene, f, o, *ctx, loadMs, renderer).dump(2).c_str());
-  } catch (const gpu::GpuError& e) {
-    std::fprintf(stderr, "linea: error: %s\n", e.what());
-    return 1;
-  } catch (const ImageError& e) {
-    std::fprintf(stderr, "linea: error: %s\n", e.what());
-    return 1;
-  }
-  return 0;
+    return 0;
+  });
 }
 
 }  // namespace linea::app

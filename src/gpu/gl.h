@@ -14,6 +14,7 @@
   X(PFNGLGETINTEGERVPROC, GetIntegerv)                                 \
   X(PFNGLGETERRORPROC, GetError)                                       \
   X(PFNGLENABLEPROC, Enable)                                           \
+  X(PFNGLBLENDFUNCPROC, BlendFunc)                                     \
   X(PFNGLDISABLEPROC, Disable)                                         \
   X(PFNGLVIEWPORTPROC, Viewport)                                       \
   X(PFNGLSCISSORPROC, Scissor)                                         \
@@ -42,6 +43,7 @@
   X(PFNGLGETUNIFORMLOCATIONPROC, GetUniformLocation)                   \
   X(PFNGLPROGRAMUNIFORM1IPROC, ProgramUniform1i)                       \
   X(PFNGLPROGRAMUNIFORM1FPROC, ProgramUniform1f)                       \
+  X(PFNGLPROGRAMUNIFORM2FPROC, ProgramUniform2f)                       \
   X(PFNGLPROGRAMUNIFORM3FVPROC, ProgramUniform3fv)                     \
   X(PFNGLPROGRAMUNIFORM4FVPROC, ProgramUniform4fv)                     \
   X(PFNGLPROGRAMUNIFORMMATRIX4FVPROC, ProgramUniformMatrix4fv)         \

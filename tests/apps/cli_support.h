@@ -104,14 +104,15 @@ struct RunResult {
 };
 
 // Runs `linea ARGS...` with the working directory `cwd`; stdout and stderr go to files in
-// `captureDir`. The status is the program's exit status.
+// `captureDir`. The status is the program's exit status. `prefix` (shell words, e.g. xvfb-run
+// and its options, or env -u DISPLAY) goes before the program.
 inline RunResult runLinea(const std::vector<std::string>& args, const fs::path& captureDir,
-                          const fs::path& cwd = {}) {
+                          const fs::path& cwd = {}, const std::string& prefix = {}) {
   static std::atomic<int> counter{0};
   const int k = counter++;
   const fs::path outFile = captureDir / ("stdout_" + std::to_string(k) + ".txt");
   const fs::path errFile = captureDir / ("stderr_" + std::to_string(k) + ".txt");
-  std::string cmd = shellQuote(LINEA_BINARY);
+  std::string cmd = (prefix.empty() ? "" : prefix + " ") + shellQuote(LINEA_BINARY);
   for (const std::string& a : args) cmd += " " + shellQuote(a);
   RunResult r;
   r.command = cmd;
