@@ -19,6 +19,7 @@ uniform vec3 boundsLo;
 uniform vec3 boundsInvExtent;
 uniform float heatMax;         // occluders tested that map to the top of the heat scale
 uniform float differenceGain;  // the difference view's scale on exposed radiance
+uniform vec2 sourceScale;      // renderer pixels per window pixel (--render-scale)
 
 layout(location = 0) out vec4 outColor;
 
@@ -38,7 +39,8 @@ vec3 heat(float t) {
 vec3 exposed(vec3 radiance) { return srgbEncode(acesFilm(max(radiance * exposure, vec3(0.0)))); }
 
 void main() {
-  ivec2 px = ivec2(gl_FragCoord.xy);
+  // Nearest-pixel upscaling of the renderer's smaller images.
+  ivec2 px = min(ivec2(floor(gl_FragCoord.xy * sourceScale)), textureSize(ldr, 0) - 1);
   bool covered = texelFetch(gPosition, px, 0).w != 0.0;
   vec3 c = vec3(0.0);
   if (view == 0) {

@@ -226,6 +226,9 @@ walkthrough options:
   --animate A              off (default), slide or swing: move the tubes, rebuilding their
                            light buffers every frame
   --no-vsync               do not wait for the display's refresh
+  --render-scale S         render S times the window's size in each direction, shown with
+                           nearest-pixel upscaling (default 1; 0.25 keeps llvmpipe, Mesa's
+                           CPU rasteriser, interactive)
   -h, --help               show this help
 scripted runs (tests, timing; the window closes by itself):
   --path FILE              camera keyframes, one per line: TIME FROM_X FROM_Y FROM_Z AT_X AT_Y
@@ -236,7 +239,7 @@ scripted runs (tests, timing; the window closes by itself):
                            %d or %0Nd in its name gets every frame, numbered from 0
   --screenshot-overlay     screenshots show the overlay too
   --keys "K K ..."         press these keys, one per frame from the second frame on (toggles
-                           only: O M + - [ ] , . V shift+V L X C R H F1)
+                           only: O M + - [ ] , . V shift+V L X Z C R H F1 P)
   --json                   print per-frame times as one JSON object on stdout
 
 keys:
@@ -253,6 +256,7 @@ keys:
                            (heat map), difference analytic - points:N (heat map)
   L                        animate the lights: off, slide, swing
   X                        measure the exposure again from this view
+  Z                        render scale: 1, 1/2, 1/4
   P                        screenshot to linea-view-NNN.png (current folder)
   H                        keys on screen;  F1  overlay on / off;  Esc  quit
 
@@ -262,8 +266,8 @@ no OpenGL 4.5, GL error).
 }
 
 bool isViewKeyName(const std::string& k) {
-  static const char* const names[] = {"O",       "M", "+", "-", "[", "]", ",",  ".", "V",
-                                      "shift+V", "L", "X", "C", "R", "H", "F1", "P"};
+  static const char* const names[] = {"O",       "M", "+", "-", "[", "]", ",", ".",  "V",
+                                      "shift+V", "L", "X", "Z", "C", "R", "H", "F1", "P"};
   for (const char* n : names)
     if (k == n) return true;
   return false;
@@ -311,6 +315,10 @@ ViewOptions parseViewOptions(const std::vector<std::string>& rawArgs) {
       }
     } else if (a == "--no-vsync") {
       v.vsync = false;
+    } else if (a == "--render-scale") {
+      const double r = parseNumber(a, value(i));
+      if (!(r > 0.0 && r <= 1.0)) throw UsageError("--render-scale: must be in (0, 1]");
+      v.renderScale = float(r);
     } else if (a == "--animate") {
       v.animate = value(i);
       if (v.animate != "off" && v.animate != "slide" && v.animate != "swing")

@@ -69,10 +69,11 @@ struct ViewOptions {
   bool screenshotOverlay = false;  // --screenshot-overlay: screenshots show the overlay too
   std::vector<std::string> keys;   // --keys "O M +": pressed one per frame from frame 1 on
   bool vsync = true;               // --no-vsync: draw as fast as it can
+  float renderScale = 1.0f;        // --render-scale: renderer pixels per window pixel, (0, 1]
   std::string animate = "off";     // --animate off|slide|swing
   bool scripted() const { return frames > 0 || !path.empty(); }
 };
-// The key names --keys takes: O M + - [ ] , . V shift+V L X C R H F1 P.
+// The key names --keys takes: O M + - [ ] , . V shift+V L X Z C R H F1 P.
 bool isViewKeyName(const std::string& name);
 ViewOptions parseViewOptions(const std::vector<std::string>& args);
 std::string viewUsage();

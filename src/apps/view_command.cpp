@@ -109,7 +109,8 @@ void keyOfName(const std::string& name, int& key, int& mods) {
                                {"R", GLFW_KEY_R, 0},
                                {"H", GLFW_KEY_H, 0},
                                {"F1", GLFW_KEY_F1, 0},
-                               {"P", GLFW_KEY_P, 0}};
+                               {"P", GLFW_KEY_P, 0},
+                               {"Z", GLFW_KEY_Z, 0}};
   for (const Named& k : keys)
     if (name == k.name) {
       key = k.key;
@@ -145,6 +146,7 @@ class Viewer {
         path_(std::move(path)),
         window_(gpu::WindowSettings{o.scene.width, o.scene.height, "linea view - " + o.scene.scene,
                                     o.vsync}),
+        renderScale_(o.renderScale),
         settings_(initialSettings()),
         renderer_(scene_, settings_),
         display_(),
@@ -250,12 +252,18 @@ class Viewer {
   gpu::RenderSettings initialSettings() const {
     gpu::RenderSettings rs = renderSettingsOf(o_.scene);
     rs.reference = false;
-    const glm::ivec2 fb = window_.framebufferSize();
-    if (fb.x > 0 && fb.y > 0) {
-      rs.width = fb.x;
-      rs.height = fb.y;
+    const glm::ivec2 size = renderSize(window_.framebufferSize());
+    if (size.x > 0 && size.y > 0) {
+      rs.width = size.x;
+      rs.height = size.y;
     }
     return rs;
+  }
+
+  // The renderer's image size for a window framebuffer of `fb` at the render scale.
+  glm::ivec2 renderSize(glm::ivec2 fb) const {
+    if (fb.x <= 0 || fb.y <= 0) return fb;
+    return glm::max(glm::ivec2(1), glm::ivec2(glm::round(glm::vec2(fb) * renderScale_)));
   }
 
   nlohmann::json settingsJson() const {
@@ -271,6 +279,7 @@ class Viewer {
             {"view", gpu::debugViewName(view_)},
             {"animate", lightAnimationName(animation_)},
             {"camera", cameraIndex_},
+            {"render_scale", renderScale_},
             {"vsync", o_.vsync}};
   }
 
@@ -344,9 +353,10 @@ class Viewer {
     const glm::ivec2 fb = window_.framebufferSize();
     if (fb.x <= 0 || fb.y <= 0) return false;
     gpu::RenderSettings s = renderer_.settings();
-    if (s.width != fb.x || s.height != fb.y) {
-      s.width = fb.x;
-      s.height = fb.y;
+    const glm::ivec2 size = renderSize(fb);
+    if (s.width != size.x || s.height != size.y) {
+      s.width = size.x;
+      s.height = size.y;
       changeSettings(s);
     }
     renderer_.setCamera(cam);
@@ -356,6 +366,7 @@ class Viewer {
     p.exposure = exposure_;
     p.bounds = scene_.bounds();
     p.heatMax = heatMax_;
+    p.source = size;
     GLuint other = 0;
     if (view_ == gpu::DebugView::difference) {
       syncOther();
@@ -388,8 +399,9 @@ class Viewer {
     const gpu::LightBufferInfo& lb = renderer_.lightBufferInfo();
     std::vector<std::string> l;
     l.push_back("linea view  " + std::filesystem::path(o_.scene.scene).filename().string() + "  " +
-                std::to_string(s.width) + "x" + std::to_string(s.height) + "  " +
-                window_.renderer());
+                std::to_string(s.width) + "x" + std::to_string(s.height) +
+                (renderScale_ < 1.0f ? " (render scale " + fixed(renderScale_, 2) + ")" : "") +
+                "  " + window_.renderer());
     l.push_back("frame " + fixed(frameMs_, 1) + " ms (" +
                 fixed(frameMs_ > 0.0 ? 1000.0 / frameMs_ : 0.0, 1) + " fps)   GPU: G-buffer " +
                 fixed(rec.gpu.gbuffer, 2) + "  lighting " + fixed(rec.gpu.lighting, 2) +
@@ -417,7 +429,7 @@ class Viewer {
       for (const char* k : {"W A S D fly  Q E down/up  drag: look  wheel: speed  Shift: fast",
                             "C next camera  R reset camera  O shadows  M method  + - N of points",
                             "[ ] Chebyshev degree  , . sectors  V / Shift+V debug view",
-                            "L animate lights  X measure exposure  P screenshot",
+                            "L animate lights  X measure exposure  Z render scale  P screenshot",
                             "H hide keys  F1 overlay  Esc quit"})
         l.push_back(k);
     } else {
@@ -510,6 +522,9 @@ class Viewer {
       case GLFW_KEY_X:
         measure(std::nullopt);
         return;
+      case GLFW_KEY_Z:  // the next frame resizes the renderer
+        renderScale_ = renderScale_ > 0.75f ? 0.5f : renderScale_ > 0.375f ? 0.25f : 1.0f;
+        return;
       case GLFW_KEY_P:
         screenshotRequested_ = true;
         return;
@@ -529,6 +544,7 @@ class Viewer {
   Scene& scene_;
   std::optional<CameraPath> path_;
   gpu::WindowContext window_;
+  float renderScale_;  // before settings_: initialSettings reads it
   gpu::RenderSettings settings_;
   gpu::Renderer renderer_;
   gpu::DisplayPass display_;

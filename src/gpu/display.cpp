@@ -63,6 +63,10 @@ void DisplayPass::draw(const FrameTextures& t, GLuint other, const DisplayParams
                         glm::value_ptr(inv));
   gl::ProgramUniform1f(prog, gl::GetUniformLocation(prog, "heatMax"), p.heatMax);
   gl::ProgramUniform1f(prog, gl::GetUniformLocation(prog, "differenceGain"), p.differenceGain);
+  const glm::vec2 source =
+      p.source.x > 0 && p.source.y > 0 ? glm::vec2(p.source) : glm::vec2(width, height);
+  gl::ProgramUniform2f(prog, gl::GetUniformLocation(prog, "sourceScale"), source.x / float(width),
+                       source.y / float(height));
   gl::BindVertexArray(vao_.get());
   gl::DrawArrays(GL_TRIANGLES, 0, 3);
 }

@@ -33,6 +33,7 @@ struct DisplayParams {
   Bounds bounds;                // position view: lo..hi to 0..1
   float heatMax = 64.0f;        // occluder view: the top of the scale
   float differenceGain = 8.0f;  // difference view: exposed radiance times this
+  glm::ivec2 source{0};         // the renderer's image size (0: the window's)
 };
 
 class DisplayPass {

@@ -125,12 +125,12 @@ TEST(View, CameraPathEndsAtItsLastKeyframe) {
 TEST(View, KeysToggleTheSettings) {
   REQUIRE_XVFB();
   TempDir dir;
-  const RunResult w = view({kCafeteria, "--size", "96x72", "--exposure", "0.06", "--frames", "10",
-                            "--keys", "O M + - [ . , ] L", "--screenshot", "k-%d.png", "--json"},
+  const RunResult w = view({kCafeteria, "--size", "96x72", "--exposure", "0.06", "--frames", "11",
+                            "--keys", "O M + - [ . , ] L Z", "--screenshot", "k-%d.png", "--json"},
                            dir.path());
   ASSERT_EQ(w.status, 0) << describe(w);
   const json j = json::parse(w.out);
-  ASSERT_EQ(j["frames"].size(), 10u);
+  ASSERT_EQ(j["frames"].size(), 11u);
   auto s = [&](int frame) { return j["frames"][std::size_t(frame)]["settings"]; };
   EXPECT_EQ(s(0)["shadows"], true);
   EXPECT_EQ(s(1)["shadows"], false);      // O
@@ -144,6 +144,8 @@ TEST(View, KeysToggleTheSettings) {
   EXPECT_EQ(s(8)["animate"], "off");
   EXPECT_EQ(s(9)["animate"], "slide");  // L
   EXPECT_GT(j["frames"][9]["light_buffer_build_ms"].get<double>(), 0.0);
+  EXPECT_EQ(s(10)["render_scale"], 0.5);  // Z
+  EXPECT_EQ(s(10)["width"], 48);
   const RunResult off = render(
       {kCafeteria, "--size", "96x72", "--exposure", "0.06", "--no-shadows", "-o", "no-shadows.png"},
       dir.path());
@@ -231,6 +233,47 @@ TEST(View, AnimatedLightsRebuildTheirBuffersEveryFrame) {
             0.001);
 }
 
+// --render-scale 0.5: the window shows the half-size render, each pixel twice in each direction.
+TEST(View, RenderScaleShowsTheSmallerRenderUpscaled) {
+  REQUIRE_XVFB();
+  TempDir dir;
+  const RunResult w = view({kCafeteria, "--size", "160x120", "--render-scale", "0.5", "--frames",
+                            "2", "--screenshot", "half.png", "--json"},
+                           dir.path());
+  ASSERT_EQ(w.status, 0) << describe(w);
+  EXPECT_EQ(json::parse(w.out)["settings"]["width"], 80);
+  const RunResult h = render({kCafeteria, "--size", "80x60", "-o", "small.png"}, dir.path());
+  ASSERT_EQ(h.status, 0) << describe(h);
+  const linea::ImageF big = linea::readImageF((dir.path() / "half.png").string());
+  ASSERT_EQ(big.width, 160);
+  ASSERT_EQ(big.height, 120);
+  linea::ImageF picked;  // the window's pixel (2x, 2y) and its three neighbours must agree
+  picked.width = 80;
+  picked.height = 60;
+  picked.channels = big.channels;
+  int blocky = 0;
+  for (int y = 0; y < 60; ++y)
+    for (int x = 0; x < 80; ++x) {
+      auto at = [&](int xx, int yy, int c) {
+        return big.pixels[std::size_t((yy * 160 + xx) * big.channels + c)];
+      };
+      for (int c = 0; c < big.channels; ++c) {
+        picked.pixels.push_back(at(2 * x, 2 * y, c));
+        blocky += at(2 * x + 1, 2 * y + 1, c) == at(2 * x, 2 * y, c);
+      }
+    }
+  EXPECT_EQ(blocky, 80 * 60 * big.channels);
+  linea::writePng((dir.path() / "picked.png").string(), [&] {
+    linea::Image8 img;
+    img.width = 80;
+    img.height = 60;
+    img.channels = picked.channels;
+    for (float v : picked.pixels) img.pixels.push_back(std::uint8_t(std::lround(v * 255.0f)));
+    return img;
+  }());
+  expectMatch(dir.path() / "picked.png", dir.path() / "small.png", "render scale 0.5");
+}
+
 TEST(View, HelpListsTheKeys) {
   TempDir dir;
   const RunResult r = runLinea({"view", "--help"}, dir.path());
@@ -259,8 +302,10 @@ TEST(View, BadInputIsAnErrorBeforeAnyWindow) {
       {{"view", kCafeteria, "--frames", "1", "--screenshot", "s-%s.png"}, "frame number"},
       {{"view", kCafeteria, "--screenshot", "s.png"}, "needs --frames or --path"},
       {{"view", kCafeteria, "--frames", "0"}, "out of range"},
-      {{"view", kCafeteria, "--keys", "O Z"}, "unknown key 'Z'"},
+      {{"view", kCafeteria, "--keys", "O Y"}, "unknown key 'Y'"},
       {{"view", kCafeteria, "--animate", "spin"}, "--animate"},
+      {{"view", kCafeteria, "--render-scale", "0"}, "--render-scale"},
+      {{"view", kCafeteria, "--render-scale", "2"}, "--render-scale"},
       {{"view", kCafeteria, "-o", "x.png"}, "not of linea view"},
       {{"view", kCafeteria, "--camera", "99", "--frames", "1"}, "--camera 99"},
       {{"view", kCafeteria, "--bogus"}, "see linea view --help"},
