@@ -332,5 +332,19 @@ TEST(View, NoDisplayIsAClearError) {
   EXPECT_FALSE(fs::exists(dir.path() / "s.png"));
 }
 
+// Mesa can be told to offer no more than OpenGL 3.3: then there is no 4.5 context to be had.
+TEST(View, NoOpenGl45IsAClearError) {
+  REQUIRE_XVFB();
+  TempDir dir;
+  const RunResult r =
+      runLinea({"view", kCafeteria, "--size", "64x48", "--frames", "1", "--screenshot", "s.png"},
+               dir.path(), dir.path(), "env MESA_GL_VERSION_OVERRIDE=3.3 " + kXvfb);
+  if (r.status == 0) GTEST_SKIP() << "the GL driver ignores MESA_GL_VERSION_OVERRIDE (not Mesa)";
+  EXPECT_EQ(r.status, 1) << describe(r);
+  EXPECT_NE(r.err.find("OpenGL 4.5"), std::string::npos) << describe(r);
+  EXPECT_EQ(lines(r.err).size(), 1u) << describe(r);
+  EXPECT_FALSE(fs::exists(dir.path() / "s.png"));
+}
+
 }  // namespace
 }  // namespace clitest
