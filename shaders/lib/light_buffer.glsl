@@ -151,9 +151,10 @@ vec4 linearLightShadowed(vec3 P, vec3 N, vec3 R, GpuLinearLight light, ChebFit f
   int tested = 0;
   bool truncated = false;
   if (shadows) {
-    vec3 O = shadowOrigin(Q, N, A, B);
+    vec3 offset = shadowOffset(Q, N, A, B);
+    vec3 O = Q + offset;
     LightPlane lp;
-    if (lightPlaneOf(O, A, B, t0, t1, lp)) {
+    if (lightPlaneFromShadow(Q, offset, A, B, t0, t1, lp)) {
       int region;
       float axisDistance;
       int sector = lightSectorOf(light, O, region, axisDistance);

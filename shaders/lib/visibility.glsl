@@ -12,20 +12,20 @@
 // convex surfaces cannot shadow themselves through rounding (no acne).
 const float LINEA_SHADOW_BIAS = 1e-5f;
 
-// Occluder points closer to O than this fraction of d, measured towards the light's line, are
-// clipped away: their central projection onto the line is ill-conditioned, and what they hide
-// is the light beyond the horizon of an object touching P, which their farther points also hide.
-const float LINEA_NEAR_CLIP = 1e-6f;
-
 // O inside a sphere occluder, or within this relative margin of its surface, is not shadowed by
 // it: O then belongs to the sphere's own (tessellated, hence inscribed) surface, where the
 // tangent-plane cut already removes the light below the horizon.
 const float LINEA_SPHERE_SELF_MARGIN = 2e-4f;
 
-vec3 shadowOrigin(vec3 P, vec3 N, vec3 A, vec3 B) {
+// O - P. Kept apart from P where the light plane is built (lightPlaneFromShadow): rounded to a
+// float position, O would be off by half an ulp of P's coordinates, up to 6e-8 of their scale or
+// 0.6% of this offset, and the directions from O to an occluder touching P as much.
+vec3 shadowOffset(vec3 P, vec3 N, vec3 A, vec3 B) {
   float scale = max(max(abs(P.x), abs(P.y)), abs(P.z)) + length(0.5f * (A + B) - P);
-  return P + N * (LINEA_SHADOW_BIAS * scale);
+  return N * (LINEA_SHADOW_BIAS * scale);
 }
+
+vec3 shadowOrigin(vec3 P, vec3 N, vec3 A, vec3 B) { return P + shadowOffset(P, N, A, B); }
 
 // ---- The visible set ----------------------------------------------------------------------
 
@@ -94,11 +94,13 @@ float visibleLength(VisibleSet vs) {
 
 // ---- Hidden intervals ---------------------------------------------------------------------
 
-// The light plane seen from O: 2D coordinates x along u = (B - A) / L and y along e2 (from O
-// towards the line, which is y = d); m is the plane's normal. s0 is A's x coordinate, so the
-// line's point at x has parameter t = (x - s0) / L.
+// The light plane seen from O = origin + offset: 2D coordinates x along u = (B - A) / L and y
+// along e2 (from O towards the line, which is y = d); m is the plane's normal. s0 is A's x
+// coordinate, so the line's point at x has parameter t = (x - s0) / L. A point X is taken
+// relative to O as (X - origin) - offset: exact for X near origin, where it matters.
 struct LightPlane {
   vec3 origin;
+  vec3 offset;
   vec3 u;
   vec3 e2;
   vec3 m;
@@ -109,15 +111,18 @@ struct LightPlane {
   float t1;
 };
 
-// False when O lies on the light's line (no light plane).
-bool lightPlaneOf(vec3 O, vec3 A, vec3 B, float t0, float t1, OUT(LightPlane) lp) {
+// The light plane from O = P + offset (offset = shadowOffset). False when O lies on the light's
+// line (no light plane).
+bool lightPlaneFromShadow(vec3 P, vec3 offset, vec3 A, vec3 B, float t0, float t1,
+                          OUT(LightPlane) lp) {
   vec3 ab = B - A;
-  lp.origin = O;
+  lp.origin = P;
+  lp.offset = offset;
   lp.L = length(ab);
   lp.t0 = t0;
   lp.t1 = t1;
   lp.u = ab / lp.L;
-  vec3 ao = A - O;
+  vec3 ao = (A - P) - offset;
   lp.s0 = dot(ao, lp.u);
   vec3 w = ao - lp.s0 * lp.u;
   lp.d = length(w);
@@ -126,24 +131,42 @@ bool lightPlaneOf(vec3 O, vec3 A, vec3 B, float t0, float t1, OUT(LightPlane) lp
   return lp.d > 0.0f && lp.L > 0.0f;
 }
 
+// The light plane from a given O.
+bool lightPlaneOf(vec3 O, vec3 A, vec3 B, float t0, float t1, OUT(LightPlane) lp) {
+  return lightPlaneFromShadow(O, vec3(0.0f), A, B, t0, t1, lp);
+}
+
 // The parameter t at which the ray from O through the plane point (x, y), y > 0, meets the line.
 float projectToLine(LightPlane lp, float x, float y) { return (x * (lp.d / y) - lp.s0) / lp.L; }
+
+// Beyond every parameter a light reaches (the hidden intervals are cut to [t0, t1]).
+const float LINEA_T_INFINITE = 1e30f;
+
+// projectToLine for a point of the strip 0 <= y <= d, its near edge included: as y -> 0+ the
+// ray through (x, y) turns parallel to the line and meets it at t -> +-infinity on x's side.
+// An occluder that crosses y = 0 beside O (a contact shadow: a face through P, which O is just
+// above) hides the light from its crossing to the end on that side, however far its farther
+// points project. (Clipping the near part away instead, at some y > 0, lost that part: the
+// projection's far end is set by the points nearest O.) Never NaN or Inf.
+float projectToLineOrBeyond(LightPlane lp, float x, float y) {
+  if (y > 1e-30f * lp.d) return clamp(projectToLine(lp, x, y), -LINEA_T_INFINITE, LINEA_T_INFINITE);
+  return x < 0.0f ? -LINEA_T_INFINITE : LINEA_T_INFINITE;
+}
 
 vec2 emptyInterval() { return vec2(1.0f, 0.0f); }
 
 // The interval that the plane segment q0-q1 hides: the segment is clipped to the strip between
-// O and the line (LINEA_NEAR_CLIP d <= y <= d), projected from O onto the line (monotone along
-// the segment), and cut to [t0, t1]. Empty when the result has x >= y.
+// O and the line (0 <= y <= d), projected from O onto the line (monotone along the segment;
+// an end on y = 0 projects to infinity), and cut to [t0, t1]. Empty when the result has x >= y.
 vec2 hiddenBySegment2D(LightPlane lp, vec2 q0, vec2 q1) {
-  float yMin = LINEA_NEAR_CLIP * lp.d;
   float yMax = lp.d;
   float a = 0.0f;
   float b = 1.0f;
   float dy = q1.y - q0.y;
   if (dy == 0.0f) {
-    if (q0.y < yMin || q0.y > yMax) return emptyInterval();
+    if (!(q0.y > 0.0f && q0.y <= yMax)) return emptyInterval();
   } else {
-    float sa = (yMin - q0.y) / dy;
+    float sa = -q0.y / dy;
     float sb = (yMax - q0.y) / dy;
     a = max(a, min(sa, sb));
     b = min(b, max(sa, sb));
@@ -151,9 +174,19 @@ vec2 hiddenBySegment2D(LightPlane lp, vec2 q0, vec2 q1) {
   }
   vec2 c0 = q0 + a * (q1 - q0);
   vec2 c1 = q0 + b * (q1 - q0);
-  float ta = projectToLine(lp, c0.x, clamp(c0.y, yMin, yMax));
-  float tb = projectToLine(lp, c1.x, clamp(c1.y, yMin, yMax));
+  float ta = projectToLineOrBeyond(lp, c0.x, min(c0.y, yMax));
+  float tb = projectToLineOrBeyond(lp, c1.x, min(c1.y, yMax));
   return vec2(max(min(ta, tb), lp.t0), min(max(ta, tb), lp.t1));
+}
+
+// Where the edge pa-pb (heights za, zb of opposite signs over the plane) crosses the plane,
+// interpolated from the end nearer the plane: its error is then a fraction of that end's
+// distance. (From the far end, a crossing next to a vertex touching P would carry the rounding
+// of the far vertex's coordinates, ~1e-7 of the triangle's size, which is larger than O's
+// height above P can resolve: a contact shadow's near end would flip sides.)
+vec2 edgeCrossing(vec2 pa, float za, vec2 pb, float zb) {
+  if (abs(za) <= abs(zb)) return pa + (pb - pa) * (za / (za - zb));
+  return pb + (pa - pb) * (zb / (zb - za));
 }
 
 // A triangle cuts the light plane in a segment, between the two edges that cross it (a vertex
@@ -161,9 +194,9 @@ vec2 hiddenBySegment2D(LightPlane lp, vec2 q0, vec2 q1) {
 // itself hides nothing of positive measure for almost every fragment and is skipped.
 vec2 hiddenByTriangle(LightPlane lp, vec3 v0, vec3 v1, vec3 v2) {
   vec3 r[3];
-  r[0] = v0 - lp.origin;
-  r[1] = v1 - lp.origin;
-  r[2] = v2 - lp.origin;
+  r[0] = (v0 - lp.origin) - lp.offset;
+  r[1] = (v1 - lp.origin) - lp.offset;
+  r[2] = (v2 - lp.origin) - lp.offset;
   float z[3];
   bool above[3];
   for (int i = 0; i < 3; ++i) {
@@ -178,27 +211,27 @@ vec2 hiddenByTriangle(LightPlane lp, vec3 v0, vec3 v1, vec3 v2) {
   vec2 pk = vec2(dot(r[k], lp.u), dot(r[k], lp.e2));
   vec2 p0 = vec2(dot(r[j0], lp.u), dot(r[j0], lp.e2));
   vec2 p1 = vec2(dot(r[j1], lp.u), dot(r[j1], lp.e2));
-  vec2 q0 = pk + (p0 - pk) * (z[k] / (z[k] - z[j0]));
-  vec2 q1 = pk + (p1 - pk) * (z[k] / (z[k] - z[j1]));
+  vec2 q0 = edgeCrossing(pk, z[k], p0, z[j0]);
+  vec2 q1 = edgeCrossing(pk, z[k], p1, z[j1]);
   return hiddenBySegment2D(lp, q0, q1);
 }
 
 // A sphere cuts the light plane in a disk (centre c2, radius rho). What it hides is the
 // projection of the disk's part in the strip between O and the line; that convex region's
 // extreme directions from O are tangent points of the circle inside the strip, or corners where
-// the circle crosses the strip's edges (y = d: the circle's crossings with the light's line).
+// the circle crosses the strip's edges (y = d: the circle's crossings with the light's line;
+// y = 0: beside O, projecting to infinity on their side, see projectToLineOrBeyond).
 vec2 hiddenBySphere(LightPlane lp, vec3 c, float r) {
-  vec3 rel = c - lp.origin;
+  vec3 rel = (c - lp.origin) - lp.offset;
   if (dot(rel, rel) <= r * r * (1.0f + LINEA_SPHERE_SELF_MARGIN)) return emptyInterval();
   float cz = abs(dot(rel, lp.m));
   if (cz >= r) return emptyInterval();
   float rho = safeSqrt((r - cz) * (r + cz));
   vec2 c2 = vec2(dot(rel, lp.u), dot(rel, lp.e2));
   float dist = length(c2);  // > rho: O is outside the sphere
-  float yMin = LINEA_NEAR_CLIP * lp.d;
   float yMax = lp.d;
-  float tMin = 1e30f;
-  float tMax = -1e30f;
+  float tMin = 2.0f * LINEA_T_INFINITE;
+  float tMax = -2.0f * LINEA_T_INFINITE;
   vec2 dir = c2 / dist;
   vec2 side = vec2(-dir.y, dir.x);
   float tangentLength = safeSqrt((dist - rho) * (dist + rho));
@@ -206,20 +239,20 @@ vec2 hiddenBySphere(LightPlane lp, vec3 c, float r) {
     float s = k == 0 ? 1.0f : -1.0f;
     // The tangent point: at tangentLength from O, rotated by asin(rho / dist) off the centre.
     vec2 q = tangentLength * ((tangentLength / dist) * dir + s * (rho / dist) * side);
-    if (q.y >= yMin && q.y <= yMax) {
-      float t = projectToLine(lp, q.x, q.y);
+    if (q.y > 0.0f && q.y <= yMax) {
+      float t = projectToLineOrBeyond(lp, q.x, q.y);
       tMin = min(tMin, t);
       tMax = max(tMax, t);
     }
   }
   for (int k = 0; k < 2; ++k) {
-    float y = k == 0 ? yMax : yMin;
+    float y = k == 0 ? yMax : 0.0f;
     float dy = y - c2.y;
     float halfWidth2 = (rho - dy) * (rho + dy);
     if (halfWidth2 >= 0.0f) {
       float hw = sqrt(halfWidth2);
-      float ta = projectToLine(lp, c2.x - hw, y);
-      float tb = projectToLine(lp, c2.x + hw, y);
+      float ta = projectToLineOrBeyond(lp, c2.x - hw, y);
+      float tb = projectToLineOrBeyond(lp, c2.x + hw, y);
       tMin = min(tMin, min(ta, tb));
       tMax = max(tMax, max(ta, tb));
     }

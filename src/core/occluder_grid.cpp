@@ -105,9 +105,10 @@ GridShadow gridShadow(const OccluderGrid& g, const std::vector<GpuOccluder>& occ
   float t0, t1;
   if (!shared::tangentPlaneCut(Q, N, A, B, t0, t1)) return r;
   r.visible = shared::visibleSetOf(t0, t1);
-  const vec3 O = shared::shadowOrigin(Q, N, A, B);
+  const vec3 offset = shared::shadowOffset(Q, N, A, B);
+  const vec3 O = Q + offset;
   shared::LightPlane lp;
-  if (!shared::lightPlaneOf(O, A, B, t0, t1, lp)) return r;
+  if (!shared::lightPlaneFromShadow(Q, offset, A, B, t0, t1, lp)) return r;
   // Scan-convert the light triangle: every voxel of its bounding box that it overlaps.
   const vec3 a = glm::mix(A, B, t0), b = glm::mix(A, B, t1);
   glm::ivec3 i0, i1;

@@ -46,13 +46,14 @@ const char* const kFamilyNames[kFamilies] = {"random, any scale",
                                              "across the clearance edge",
                                              "occluder touching P"};
 
-// Families where the sweep finds configurations beyond 1/256 today (0.003% to 2% of them): P
+// Families where the sweep finds configurations beyond 1/256 today (0.003% to 0.3% of them): P
 // within ~1e-3 L of the line's extension beyond an end (specular), P beside the segment with
-// n >= 1000,
-// P at the clearance distance with n = 10^4, huge lights seen from near their line, and contact
-// shadows of triangles touching P (the near clip of visibility.glsl loses the part of the
-// occluder next to the shadow origin). Open work: see KnownAccuracyGaps.
-const bool kKnownGap[kFamilies] = {false, true, true, false, true, false, false, false, true, true};
+// n >= 1000, P at the clearance distance with n = 10^4 and huge lights seen from near their
+// line. Open work: see KnownAccuracyGaps. (Contact shadows, family 9, were one: the near clip
+// of visibility.glsl dropped the part of an occluder next to the shadow origin, and the edge
+// crossing next to a vertex at P carried the far vertex's rounding; fixed, 227 of 10^4 -> 0.)
+const bool kKnownGap[kFamilies] = {false, true,  true,  false, true,
+                                   false, false, false, true,  false};
 
 struct Shininess {
   std::vector<double> n;

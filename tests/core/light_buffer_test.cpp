@@ -52,9 +52,10 @@ TEST(LightBuffer, CellsListEveryOccluderThatHidesAndShadingIsIdenticalToBruteFor
       const vec3 Q = shared::liftOffLightLine(P, N, s.a, s.b);
       float t0, t1;
       if (!shared::tangentPlaneCut(Q, N, s.a, s.b, t0, t1)) continue;
-      const vec3 O = shared::shadowOrigin(Q, N, s.a, s.b);
+      const vec3 offset = shared::shadowOffset(Q, N, s.a, s.b);
+      const vec3 O = Q + offset;
       shared::LightPlane lp;
-      if (!shared::lightPlaneOf(O, s.a, s.b, t0, t1, lp)) continue;
+      if (!shared::lightPlaneFromShadow(Q, offset, s.a, s.b, t0, t1, lp)) continue;
       ++fragments;
       shared::VisibleSet vs = shared::visibleSetOf(t0, t1);
       std::set<unsigned> hides;

@@ -78,9 +78,9 @@ TEST(OccluderGrid, VisibleSetsMatchBruteForce) {
           EXPECT_EQ(gs.visible.count, 0);
           continue;
         }
-        const vec3 O = shared::shadowOrigin(Q, N, s.a, s.b);
+        const vec3 offset = shared::shadowOffset(Q, N, s.a, s.b);
         shared::LightPlane lp;
-        if (!shared::lightPlaneOf(O, s.a, s.b, t0, t1, lp)) continue;
+        if (!shared::lightPlaneFromShadow(Q, offset, s.a, s.b, t0, t1, lp)) continue;
         shared::VisibleSet vs = shared::visibleSetOf(t0, t1);
         for (const auto& o : s.occluders) {
           const glm::vec2 h = shared::hiddenByOccluder(lp, o);
