@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <numbers>
 
 namespace linea::reference {
 
@@ -10,10 +11,13 @@ using glm::dvec3;
 namespace {
 
 // Parameters where the integrands change fast or have kinks: the tangent-plane crossing, the
-// foot of the perpendicular from P (peak of 1/r^2, with its width d on either side) and the
-// direction closest to R (peak of the specular lobe).
-std::vector<double> breakpoints(const dvec3& P, const dvec3& N, const dvec3& R, const dvec3& A,
-                                const dvec3& B) {
+// foot of the perpendicular from P (peak of 1/r^2, with its width d on either side), the
+// direction closest to R (peak of the specular lobe) and the lobe's widths around it. Without
+// the widths a narrow lobe (n = 10^4 is 0.01 rad wide) next to the foot covers ~1e-4 L of the
+// line, and half of it sits at the end of a piece whose Gauss-Kronrod nodes all miss it: the
+// error estimate is zero there and the adaptive scheme never looks (it lost half the lobe).
+std::vector<double> breakpoints(const dvec3& P, const dvec3& N, const dvec3& R, double n,
+                                const dvec3& A, const dvec3& B) {
   const dvec3 ab = B - A;
   const double L = glm::length(ab);
   const dvec3 u = ab / L;
@@ -27,6 +31,13 @@ std::vector<double> breakpoints(const dvec3& P, const dvec3& N, const dvec3& R, 
   if (d > 0.0) {
     const double rw = glm::dot(R, w / d), ru = glm::dot(R, u);
     if (rw > 0.0) t.push_back((foot + d * ru / rw) / L);
+    // The lobe cos^n ~ exp(-n theta^2 / 2) has width 1/sqrt(n) in the light plane's angle
+    // theta (dl / r^2 = dtheta / d); cut at 1, 4, 16 and 64 widths on either side of its peak.
+    const double thetaR = std::atan2(ru, rw), width = 1.0 / std::sqrt(n + 1.0);
+    for (double k : {-64.0, -16.0, -4.0, -1.0, 1.0, 4.0, 16.0, 64.0}) {
+      const double theta = thetaR + k * width;
+      if (std::abs(theta) < 0.5 * std::numbers::pi) t.push_back((foot + d * std::tan(theta)) / L);
+    }
   }
   for (double& x : t) x = std::clamp(x, 0.0, 1.0);
   std::sort(t.begin(), t.end());
@@ -68,7 +79,7 @@ Integrals linearLight(const dvec3& P, const dvec3& N, const dvec3& R, double n, 
   const dvec3 ab = B - A;
   const double L = glm::length(ab);
   if (!(L > 0.0)) return out;
-  const auto cuts = breakpoints(P, N, R, A, B);
+  const auto cuts = breakpoints(P, N, R, n, A, B);
   auto diffuse = [&](double t) {
     const dvec3 l = A + t * ab - P;
     const double r2 = glm::dot(l, l);

@@ -3,6 +3,7 @@
 #include "core/reference.h"
 
 #include <cmath>
+#include <numbers>
 #include <random>
 
 #include <gtest/gtest.h>
@@ -70,6 +71,65 @@ TEST(Reference, LimitOfManyPointLights) {
   }
   EXPECT_NEAR(sum.diffuse, exact.diffuse, 1e-6 * exact.diffuse);
   EXPECT_NEAR(sum.specular, exact.specular, 1e-5 * exact.specular);
+}
+
+// The specular integral against a brute-force sum in the light plane's angle (dl / r^2 =
+// dtheta / d, midpoints), where the lobe of a high shininess is narrow: P close beside the
+// segment (d down to 1e-4 L) with R pointing at it, n up to 10^4. The lobe then covers a tiny
+// part of the segment next to the foot of the perpendicular.
+TEST(Reference, NarrowSpecularLobesMatchBruteForce) {
+  std::mt19937 rng(11);
+  std::uniform_real_distribution<double> U(0.0, 1.0);
+  auto unit = [&] {
+    const dvec3 v(U(rng) - 0.5, U(rng) - 0.5, U(rng) - 0.5);
+    return glm::normalize(v);
+  };
+  for (int i = 0; i < 150; ++i) {
+    const dvec3 u = unit(), w = glm::normalize(glm::cross(u, unit()));
+    const dvec3 A = -0.5 * u, B = 0.5 * u;
+    const double d = std::pow(10.0, -4.0 + 3.0 * U(rng));
+    const double foot = 0.8 * (U(rng) - 0.5);
+    const dvec3 P = foot * u + d * w;
+    const dvec3 N = glm::normalize(-w + 0.7 * unit());
+    const double n = std::pow(10.0, 2.0 + 2.0 * U(rng));
+    // R towards a point of the line at angle theta from the perpendicular, slightly out of the
+    // light plane: anywhere, or (every other one) within 3 lobe widths beyond 45 or 76 degrees
+    // (r = d sqrt(2) and sqrt(17) d, where the 1/r^2 peak has breakpoints).
+    double theta = 3.0 * (U(rng) - 0.5);
+    if (i % 2 == 1) {
+      theta = std::atan(i % 4 == 1 ? 1.0 : 4.0) + 3.0 * U(rng) / std::sqrt(n);
+      if (U(rng) < 0.5) theta = -theta;
+    }
+    const dvec3 X = (foot + d * std::tan(theta)) * u;
+    const dvec3 R = glm::normalize(glm::normalize(X - P) + 0.003 * U(rng) * unit());
+    // Brute force in theta, measured from the perpendicular towards u.
+    const double th0 = std::atan2(-0.5 - foot, d), th1 = std::atan2(0.5 - foot, d);
+    const int M = 200000;
+    const double h = (th1 - th0) / M;
+    double sum = 0.0;
+    for (int k = 0; k < M; ++k) {
+      const double th = th0 + (k + 0.5) * h;
+      const dvec3 omega = std::cos(th) * -w + std::sin(th) * u;
+      const double c = glm::dot(R, omega);
+      if (glm::dot(N, omega) > 0.0 && c > 0.0) sum += std::pow(c, n);
+    }
+    const double brute = sum * h / d;
+    // Tolerance: 1e-4 of the whole lobe's integral at this distance (the brute force's own
+    // error where the horizon cuts the lobe is below that).
+    const double lobe = 2.0 * std::sqrt(std::numbers::pi / (2.0 * n)) / d;
+    EXPECT_NEAR(linearLight(P, N, R, n, A, B, {{0.0, 1.0}}, 1e-7).specular, brute, 1e-4 * lobe)
+        << i << ": d " << d << ", n " << n;
+  }
+}
+
+// A configuration of the extremes sweep (n = 5623, d = 3e-4 L, the lobe's peak 4.17 d beyond
+// the foot, just past the breakpoint at 4 d) checked by the same brute force in Python and here.
+TEST(Reference, NarrowLobeAtTheEndOfALongPiece) {
+  const dvec3 P(0.183818426, -0.178454566, 0.106455601);
+  const dvec3 N(0.292357304, 0.650339797, 0.701131483), V(-0.431358879, 0.821717769, -0.372437143);
+  const dvec3 A(-0.331063208, 0.321555788, -0.192351314), B = -A;
+  const dvec3 R = 2.0 * glm::dot(N, V) * N - V;
+  EXPECT_NEAR(linearLight(P, N, R, 5623.41, A, B, {{0.0, 1.0}}, 1e-7).specular, 0.389027, 1e-4);
 }
 
 TEST(Reference, VisibleIntervalsAdd) {
