@@ -40,6 +40,26 @@ vec3 liftOffLightLine(vec3 P, vec3 N, vec3 A, vec3 B) {
   return P + (clearance - d) * away;
 }
 
+// The perpendicular from P to the line through A and B: w = (A - P) minus its component along
+// u = (B - A) / L (u and L as the caller computed them from B - A). Close to a long line
+// (d << |A - P|) the plain form loses d to rounding: A - P, B - A and u are each off by ~3e-8 of
+// their size, which tilts and turns the light plane by ~3e-8 |A - P| / d (1e-3 rad at
+// d = 1e-4 L), enough to move a narrow specular lobe (n = 10^4: 0.01 rad) by a tenth of its
+// width. Here the rounding errors of A - P and B - A are kept (TwoSum), the projection is fused,
+// and the errors are added back to first order: w is then as good as the float inputs define it.
+vec3 perpendicularFromLine(vec3 P, vec3 A, vec3 B, vec3 u, float L) {
+  precise vec3 ab = B - A;
+  vec3 abErr = twoSumError(B, -A, ab);
+  precise vec3 ap = A - P;
+  vec3 apErr = twoSumError(A, -P, ap);
+  float s = dot(ap, u);
+  precise vec3 w = fusedMultiplyAdd(vec3(-s), u, ap);
+  // (B - A) exactly, minus u L: u's direction error, times L.
+  precise vec3 uErr = fusedMultiplyAdd(-u, vec3(L), ab) + abErr;
+  w = w + (apErr - (s / L) * uErr);
+  return w - dot(w, u) * u;
+}
+
 // The part [t0, t1] of the segment above P's tangent plane. False when nothing is above it.
 bool tangentPlaneCut(vec3 P, vec3 N, vec3 A, vec3 B, OUT(float) t0, OUT(float) t1) {
   float h0 = dot(N, A - P);
@@ -70,7 +90,7 @@ vec2 linearLightSegment(vec3 P, vec3 N, vec3 R, vec3 A, vec3 B, float ta, float 
   // Distance to the line from the perpendicular component; |l0 x l1| = d * subLength.
   float s0 = dot(l0, u);
   float s1 = s0 + subLength;
-  vec3 w = l0 - s0 * u;
+  vec3 w = perpendicularFromLine(P, A, B, u, L);
   float d = max(length(w), 1e-30f);
   vec3 e2 = w / d;  // unit, from P towards the line, in the light plane
 

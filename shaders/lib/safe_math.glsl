@@ -16,6 +16,21 @@ float differenceOfProducts(float a, float b, float c, float d) {
   return dop + err;
 }
 
+// The rounding error of s = a + b (computed by the caller as exactly that sum): a + b = s + the
+// result, exactly (Knuth's TwoSum). `precise` keeps the GLSL compiler from simplifying it away.
+vec3 twoSumError(vec3 a, vec3 b, vec3 s) {
+  precise vec3 bb = s - a;
+  precise vec3 err = (a - (s - bb)) + (b - bb);
+  return err;
+}
+
+// a * b + c per component with one rounding (GLSL's fma is only fused for a precise result;
+// C++'s std::fma, through glm, is scalar).
+vec3 fusedMultiplyAdd(vec3 a, vec3 b, vec3 c) {
+  precise vec3 r = vec3(fma(a.x, b.x, c.x), fma(a.y, b.y, c.y), fma(a.z, b.z, c.z));
+  return r;
+}
+
 // Unit vector along v, or the zero vector when v has no length (never NaN).
 vec3 safeNormalize(vec3 v) {
   float len2 = dot(v, v);

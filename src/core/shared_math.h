@@ -41,6 +41,8 @@ GpuCellEntry cellEntryAt(int i) {
   return boundShadowBuffers.entries[i];
 }
 
+// GLSL's `precise` (no reassociation or fusion) is what C++ does anyway.
+#define precise
 // clang-format off
 #include "shaders/lib/safe_math.glsl"
 #include "shaders/lib/chebyshev.glsl"
@@ -65,6 +67,7 @@ class ShadowBufferBinding {
 }  // namespace
 #pragma GCC diagnostic pop
 
+#undef precise
 #undef OUT
 #undef INOUT
 }  // namespace linea::shared
