@@ -27,17 +27,27 @@ std::vector<double> breakpoints(const dvec3& P, const dvec3& N, const dvec3& R, 
   const double foot = glm::dot(P - A, u);  // arc length of the foot point from A
   const dvec3 w = (A + foot * u) - P;      // from P to the line
   const double d = glm::length(w);
-  for (double k : {-4.0, -1.0, 0.0, 1.0, 4.0}) t.push_back((foot + k * d) / L);
+  // The 1/r^2 peak's widths, graded by 4 out to the segment's length: a feature at a scale of
+  // d (the lobe's edge where R.omega = 0, say) never sits at the end of a piece thousands of
+  // times longer, where every Gauss-Kronrod node would miss it.
+  t.push_back(foot / L);
+  for (double k = 1.0; k * d < 2.0 * L && k < 1e30; k *= 4.0) {
+    t.push_back((foot + k * d) / L);
+    t.push_back((foot - k * d) / L);
+  }
   if (d > 0.0) {
     const double rw = glm::dot(R, w / d), ru = glm::dot(R, u);
     if (rw > 0.0) t.push_back((foot + d * ru / rw) / L);
     // The lobe cos^n ~ exp(-n theta^2 / 2) has width 1/sqrt(n) in the light plane's angle
     // theta (dl / r^2 = dtheta / d); cut at 1, 4, 16 and 64 widths on either side of its peak.
     const double thetaR = std::atan2(ru, rw), width = 1.0 / std::sqrt(n + 1.0);
+    // And the lobe's edges (R.omega = 0), a kink for small n.
     for (double k : {-64.0, -16.0, -4.0, -1.0, 1.0, 4.0, 16.0, 64.0}) {
       const double theta = thetaR + k * width;
       if (std::abs(theta) < 0.5 * std::numbers::pi) t.push_back((foot + d * std::tan(theta)) / L);
     }
+    for (double edge : {thetaR - 0.5 * std::numbers::pi, thetaR + 0.5 * std::numbers::pi})
+      if (std::abs(edge) < 0.5 * std::numbers::pi) t.push_back((foot + d * std::tan(edge)) / L);
   }
   for (double& x : t) x = std::clamp(x, 0.0, 1.0);
   std::sort(t.begin(), t.end());

@@ -46,13 +46,15 @@ const char* const kFamilyNames[kFamilies] = {"random, any scale",
                                              "across the clearance edge",
                                              "occluder touching P"};
 
-// Families where the sweep finds configurations beyond 1/256 today (0.003% to 0.3% of them): P
-// within ~1e-3 L of the line's extension beyond an end (specular), P beside the segment with
-// n >= 1000, P at the clearance distance with n = 10^4 and huge lights seen from near their
-// line. Open work: see KnownAccuracyGaps. (Contact shadows, family 9, were one: the near clip
-// of visibility.glsl dropped the part of an occluder next to the shadow origin, and the edge
-// crossing next to a vertex at P carried the far vertex's rounding; fixed, 227 of 10^4 -> 0.)
-const bool kKnownGap[kFamilies] = {false, true,  true,  false, true,
+// Families where the sweep finds configurations beyond 1/256 today (up to 0.02% of them): P
+// beside the segment with n >= 1000 (11 of 110000), P at the clearance distance with n = 10^4
+// (24) and P within ~1e-3 L of the line's extension beyond an end (specular, 0 to 3). Open
+// work: see KnownAccuracyGaps. Fixed: contact shadows (family 9: the near clip of
+// visibility.glsl dropped the part of an occluder next to the shadow origin, and the edge
+// crossing next to a vertex at P carried the far vertex's rounding; 227 of 10^4 -> 0) and huge
+// lights seen from near their line (family 4: the light plane was built from a perpendicular
+// that lost d to the rounding of A - P; 15 of 110000 -> 0).
+const bool kKnownGap[kFamilies] = {false, true,  true,  false, false,
                                    false, false, false, true,  false};
 
 struct Shininess {

@@ -132,6 +132,17 @@ TEST(Reference, NarrowLobeAtTheEndOfALongPiece) {
   EXPECT_NEAR(linearLight(P, N, R, 5623.41, A, B, {{0.0, 1.0}}, 1e-7).specular, 0.389027, 1e-4);
 }
 
+// Another (n = 1, L = 1e-4, d = 4e-8): the lobe's edge R.omega = 0 lies 12.8 d before the foot,
+// at the end of a piece 2600 d long. Brute force in the angle: 8.184477e6; the closed form with
+// the exact antiderivative in double: 8.184477e6.
+TEST(Reference, LobeEdgeFarFromEveryBreakpoint) {
+  const dvec3 P(8.73197665e-06, -6.58050207e-06, -5.00959705e-05);
+  const dvec3 N(0.322092216, 0.486986576, 0.811850158), V(0.53871273, -0.766500952, 0.349663959);
+  const dvec3 A(-9.22835082e-06, 6.90170199e-06, 5.27622964e-05), B = -A;
+  const dvec3 R = 2.0 * glm::dot(N, V) * N - V;
+  EXPECT_NEAR(linearLight(P, N, R, 1.0, A, B, {{0.0, 1.0}}, 1e-7).specular, 8.184477e6, 1e2);
+}
+
 TEST(Reference, VisibleIntervalsAdd) {
   const dvec3 P(0, 0, 0), N(0, 1, 0), R = glm::normalize(dvec3(0.2, 1, 0));
   const dvec3 A(-1, 1, 0), B(1, 1, 0);
