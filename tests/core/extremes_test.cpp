@@ -47,8 +47,8 @@ const char* const kFamilyNames[kFamilies] = {"random, any scale",
                                              "occluder touching P"};
 
 // Families where the sweep finds configurations beyond 1/256 today (up to 0.02% of them): P
-// beside the segment with n >= 1000 (11 of 110000), P at the clearance distance with n = 10^4
-// (24) and P within ~1e-3 L of the line's extension beyond an end (specular, 0 to 3). Open
+// beside the segment with n >= 300 (8 of 110000), P at the clearance distance with n = 10^4
+// (21) and P within ~1e-3 L of the line's extension beyond an end (specular, 0 to 1). Open
 // work: see KnownAccuracyGaps. Fixed: contact shadows (family 9: the near clip of
 // visibility.glsl dropped the part of an occluder next to the shadow origin, and the edge
 // crossing next to a vertex at P carried the far vertex's rounding; 227 of 10^4 -> 0) and huge
