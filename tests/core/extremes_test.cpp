@@ -46,13 +46,16 @@ const char* const kFamilyNames[kFamilies] = {"random, any scale",
                                              "across the clearance edge",
                                              "occluder touching P"};
 
-// Families where the sweep finds configurations beyond 1/256 today (0.003% to 2% of them): P
-// within ~1e-3 L of the line's extension beyond an end (specular), P beside the segment with
-// n >= 1000,
-// P at the clearance distance with n = 10^4, huge lights seen from near their line, and contact
-// shadows of triangles touching P (the near clip of visibility.glsl loses the part of the
-// occluder next to the shadow origin). Open work: see KnownAccuracyGaps.
-const bool kKnownGap[kFamilies] = {false, true, true, false, true, false, false, false, true, true};
+// Families where the sweep finds configurations beyond 1/256 today (up to 0.02% of them): P
+// beside the segment with n >= 300 (8 of 110000), P at the clearance distance with n = 10^4
+// (21) and P within ~1e-3 L of the line's extension beyond an end (specular, 0 to 1). Open
+// work: see KnownAccuracyGaps. Fixed: contact shadows (family 9: the near clip of
+// visibility.glsl dropped the part of an occluder next to the shadow origin, and the edge
+// crossing next to a vertex at P carried the far vertex's rounding; 227 of 10^4 -> 0) and huge
+// lights seen from near their line (family 4: the light plane was built from a perpendicular
+// that lost d to the rounding of A - P; 15 of 110000 -> 0).
+const bool kKnownGap[kFamilies] = {false, true,  true,  false, false,
+                                   false, false, false, true,  false};
 
 struct Shininess {
   std::vector<double> n;
