@@ -346,5 +346,47 @@ TEST(View, NoOpenGl45IsAClearError) {
   EXPECT_FALSE(fs::exists(dir.path() / "s.png"));
 }
 
+// A person's keyboard and mouse, played by xdotool in the virtual display: W held flies forward,
+// a drag turns the view, P saves a screenshot, Esc closes the window (the run's JSON says where
+// the camera was each frame).
+TEST(View, KeyboardAndMouseFlyTheCamera) {
+  REQUIRE_XVFB();
+  if (std::system("command -v xdotool >/dev/null 2>&1") != 0)
+    GTEST_SKIP() << "xdotool is missing (Debian's xdotool; tools/setup.sh installs it)";
+  TempDir dir;
+  writeText(
+      dir.path() / "person.sh",
+      "set -e\n"
+      "\"$LINEA\" view \"$SCENE\" --size 64x48 --json > view.json 2> view.err &\n"
+      "viewer=$!\n"
+      "w=$(timeout 120 xdotool search --sync --name 'linea view' | head -1)\n"
+      "sleep 1\n"
+      "xdotool keydown --window \"$w\" w; sleep 2; xdotool keyup --window \"$w\" w; sleep 0.5\n"
+      "xdotool mousemove --window \"$w\" 20 24 mousedown 1 sleep 0.3 mousemove --window "
+      "\"$w\" 50 24 sleep 0.6 mouseup 1; sleep 0.5\n"
+      "xdotool key --window \"$w\" p; sleep 0.5\n"
+      "xdotool key --window \"$w\" Escape\n"
+      "wait $viewer\n");
+  const std::string cmd =
+      "cd " + shellQuote(dir.path().string()) + " && LINEA=" + shellQuote(LINEA_BINARY) +
+      " SCENE=" + shellQuote(kCafeteria) + " " + kXvfb + " bash person.sh > person.out 2>&1";
+  const int status = std::system(cmd.c_str());
+  ASSERT_EQ(status, 0) << readText(dir.path() / "person.out") << readText(dir.path() / "view.err");
+  const json j = json::parse(readText(dir.path() / "view.json"));
+  const json& frames = j["frames"];
+  ASSERT_GE(frames.size(), 3u);
+  auto vec = [](const json& a) {
+    return glm::vec3(a[0].get<float>(), a[1].get<float>(), a[2].get<float>());
+  };
+  const glm::vec3 eye0 = vec(frames.front()["eye"]), eye1 = vec(frames.back()["eye"]);
+  const glm::vec3 fwd0 = vec(frames.front()["forward"]), fwd1 = vec(frames.back()["forward"]);
+  // Forward along the first view direction (W), level (no Q/E), and turned by the drag.
+  EXPECT_GT(glm::dot(eye1 - eye0, fwd0), 0.1f) << "W did not fly forward";
+  EXPECT_LT(std::abs(eye1.y - eye0.y), 0.5f * glm::length(eye1 - eye0) + 1e-3f);
+  EXPECT_LT(glm::dot(glm::normalize(fwd0), glm::normalize(fwd1)), 0.9999f)
+      << "the drag did not turn the view";
+  EXPECT_TRUE(fs::exists(dir.path() / "linea-view-001.png")) << readText(dir.path() / "view.err");
+}
+
 }  // namespace
 }  // namespace clitest
