@@ -89,9 +89,23 @@ void peaks(const dvec3& P, const dvec3& R, double n, const dvec3& A, const dvec3
   specPeak = std::max(std::pow(rp, n), 1e-3) * 2.0 * cosPowerIntegral(n, std::numbers::pi / 2) / d;
 }
 
-Result check(const dvec3& P, const dvec3& N, const dvec3& V, const dvec3& A, const dvec3& B,
+// The configuration as the GPU receives it: each vector rounded to float (G-buffer positions and
+// normals, the light's uniforms). Near the line that rounding alone moves the exact integrals by
+// more than 1/256: at d = 1e-4 L the light plane turns by ulp(|P|) / d ~ 3e-4 rad, which changes
+// |R_p|^n of a narrow lobe (n >= 300) by up to 1.5%, and at d = 1e-6 L beside an end it changes
+// d itself by 3%. No float shader can recover what the rounding lost, so the reference
+// integrates the rounded configuration, exactly the one the shader sees.
+// (volatile: GCC 12.2's SLP vectorizer at -O2 drops the round trip double -> float -> double of
+// the x, y pair, dvec3(float(v.x), float(v.y), float(v.z)) returning v.x and v.y unrounded.)
+dvec3 asFloat(const dvec3& v) {
+  volatile float f[3] = {float(v.x), float(v.y), float(v.z)};
+  return dvec3(f[0], f[1], f[2]);
+}
+
+Result check(const dvec3& P0, const dvec3& N0, const dvec3& V0, const dvec3& A0, const dvec3& B0,
              double n, const ChebFit& fit) {
-  const dvec3 R = 2.0 * glm::dot(N, V) * N - V;
+  const dvec3 P = asFloat(P0), N = asFloat(N0), V = asFloat(V0), A = asFloat(A0), B = asFloat(B0);
+  const dvec3 R = asFloat(2.0 * glm::dot(N, V) * N - V);
   const vec2 gpu = shared::linearLightUnshadowed(vec3(P), vec3(N), vec3(R), vec3(A), vec3(B), fit);
   Result r;
   r.finite = std::isfinite(gpu.x) && std::isfinite(gpu.y);
@@ -121,6 +135,9 @@ struct Tally {
       if (unsafe++ == 0) firstUnsafe = std::string(kFamilyNames[family]) + ": " + what;
     }
     failures += bad;
+    if (bad && std::getenv("LINEA_EXTREMES_VERBOSE"))
+      std::printf("beyond 1/256 [%d]: %s (diffuse %.3f/256, specular %.3f/256)\n", family,
+                  what.c_str(), 256 * r.diffuse, 256 * r.specular);
     if (bad && failuresOf[family]++ == 0)
       firstFailure[family] = what + " (finite " + std::to_string(r.finite) + ", non-negative " +
                              std::to_string(r.nonNegative) + ", diffuse error " +
