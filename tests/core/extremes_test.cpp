@@ -202,21 +202,41 @@ void runOne(int family, std::mt19937& rng, const Shininess& sh, Tally& tally) {
       N = randomUnit(rng);
       if (glm::dot(N, w) > 0.0) N = -N;  // facing the line from P's side
       V = randomUnit(rng);
-      const dvec3 A = -0.5 * L * u, B = 0.5 * L * u;
-      const dvec3 R = 2.0 * glm::dot(N, V) * N - V;
-      const vec2 below = shared::linearLightUnshadowed(vec3(base + w * c * 0.999), vec3(N), vec3(R),
-                                                       vec3(A), vec3(B), *fit);
-      const vec2 above = shared::linearLightUnshadowed(vec3(base + w * c * 1.001), vec3(N), vec3(R),
-                                                       vec3(A), vec3(B), *fit);
+      // In float, as the GPU receives them (see asFloat).
+      const dvec3 A = asFloat(-0.5 * L * u), B = asFloat(0.5 * L * u);
+      N = asFloat(N);
+      V = asFloat(V);
+      const dvec3 R = asFloat(2.0 * glm::dot(N, V) * N - V);
+      const dvec3 Pb = asFloat(base + w * c * 0.999), Pa = asFloat(base + w * c * 1.001);
+      const vec2 below =
+          shared::linearLightUnshadowed(vec3(Pb), vec3(N), vec3(R), vec3(A), vec3(B), *fit);
+      const vec2 above =
+          shared::linearLightUnshadowed(vec3(Pa), vec3(N), vec3(R), vec3(A), vec3(B), *fit);
+      // The exact values on either side: above at Pa itself, below at Pb moved straight out
+      // from the line to the clearance (README, "P on the light"). The two float points lie
+      // 2e-7 L apart, and the rounding that put them there turns the light plane by up to
+      // ulp(|P|) / c ~ 3e-4 rad: for n = 10^4 the exact values differ by several percent
+      // between them. Continuity is the shader's step matching the exact step.
+      const dvec3 ub = glm::normalize(B - A);
+      const dvec3 foot = A + glm::dot(Pb - A, ub) * ub;
+      const double cf = double(shared::LINEA_LINE_CLEARANCE) * glm::length(B - A);
+      const dvec3 lifted = foot + (Pb - foot) * (cf / glm::length(Pb - foot));
+      const reference::Integrals refB =
+          reference::linearLight(lifted, N, R, n, A, B, {{0.0, 1.0}}, 1e-7);
+      const reference::Integrals refA =
+          reference::linearLight(Pa, N, R, n, A, B, {{0.0, 1.0}}, 1e-7);
       double dp, sp;
       peaks(base + w * c, R, n, A, B, dp, sp);
       Result r;
       r.finite = std::isfinite(below.x) && std::isfinite(above.x) && std::isfinite(below.y) &&
                  std::isfinite(above.y);
       r.nonNegative = below.x >= 0 && above.x >= 0 && below.y >= 0 && above.y >= 0;
-      // Continuity: a step of 0.2% of the distance moves the integrals by about 0.2% of them.
-      r.diffuse = std::abs(double(above.x) - double(below.x)) / dp * 0.25;
-      r.specular = std::abs(double(above.y) - double(below.y)) / sp * 0.25;
+      // The step of 0.2% of the distance moves the exact integrals by about 0.2% of them; the
+      // shader's step must match it to a quarter of 1/256.
+      r.diffuse =
+          std::abs((double(above.x) - double(below.x)) - (refA.diffuse - refB.diffuse)) / dp * 0.25;
+      r.specular = std::abs((double(above.y) - double(below.y)) - (refA.specular - refB.specular)) /
+                   sp * 0.25;
       tally.add(family, r, describe(base + w * c, N, V, A, B, n));
       return;
     }
