@@ -18,6 +18,15 @@ const float LINEA_LINE_CLEARANCE = 1e-4f;
 // which would cancel catastrophically when the light subtends a tiny angle.
 const float LINEA_SIMPSON_MAX_WIDTH = 0.1f;
 
+// The direction in which a point closer than the clearance to the segment moves away from it:
+// straight out from the line (w from the line to the point, d = |w|, u along the line), or,
+// so close that w's direction is rounding noise, deterministically towards the lit side.
+vec3 liftDirection(vec3 N, vec3 u, vec3 w, float d, float clearance) {
+  if (d > 0.01f * clearance) return w / d;
+  vec3 nPerp = N - dot(N, u) * u;
+  return dot(nPerp, nPerp) > 1e-12f ? normalize(nPerp) : anyPerpendicular(u);
+}
+
 // P moved away from the segment A-B if it lies closer to it than the clearance. Only beside the
 // segment do the integrals diverge; beyond its ends (even on the line's extension) they are
 // finite and P stays where it is.
@@ -31,13 +40,7 @@ vec3 liftOffLightLine(vec3 P, vec3 N, vec3 A, vec3 B) {
   float d = length(w);
   float clearance = LINEA_LINE_CLEARANCE * L;
   if (d >= clearance || s < 0.0f || s > L) return P;
-  vec3 away = w / max(d, 1e-30f);
-  // So close that w's direction is rounding noise: lift deterministically instead.
-  if (d <= 0.01f * clearance) {
-    vec3 nPerp = N - dot(N, u) * u;  // prefer lifting towards the lit side
-    away = dot(nPerp, nPerp) > 1e-12f ? normalize(nPerp) : anyPerpendicular(u);
-  }
-  return P + (clearance - d) * away;
+  return P + (clearance - d) * liftDirection(N, u, w, d, clearance);
 }
 
 // The perpendicular from P to the line through A and B: w = (A - P) minus its component along
@@ -74,7 +77,11 @@ bool tangentPlaneCut(vec3 P, vec3 N, vec3 A, vec3 B, OUT(float) t0, OUT(float) t
 }
 
 // Diffuse and specular integrals over the sub-segment [ta, tb], all of it above the tangent
-// plane (the caller cuts). P must be off the line (liftOffLightLine); R must be unit length.
+// plane (the caller cuts, at liftOffLightLine's point). P is the shaded point itself: closer
+// than the clearance to the segment, it is lifted here as liftOffLightLine lifts it, but the
+// light plane stays P's own, w scaled out to the clearance. Re-deriving it from the moved point
+// in float would turn it by ulp(|P|) / clearance (3e-4 rad at |P| = L / 2), a jump across the
+// clearance edge of several percent of a narrow lobe (n = 10^4). R must be unit length.
 vec2 linearLightSegment(vec3 P, vec3 N, vec3 R, vec3 A, vec3 B, float ta, float tb,
                         ChebFit fit) {
   vec3 ab = B - A;
@@ -82,17 +89,29 @@ vec2 linearLightSegment(vec3 P, vec3 N, vec3 R, vec3 A, vec3 B, float ta, float 
   float subLength = (tb - ta) * L;
   if (!(subLength > 0.0f)) return vec2(0.0f);
   vec3 u = ab / L;
-  vec3 l0 = A + ta * ab - P;
-  vec3 l1 = A + tb * ab - P;
+
+  // The perpendicular from P to the line, and P's distance d from it.
+  vec3 w = perpendicularFromLine(P, A, B, u, L);
+  float d = length(w);
+  float clearance = LINEA_LINE_CLEARANCE * L;
+  float foot = dot(P - A, u);
+  vec3 lift = vec3(0.0f);  // where the lift moves P
+  if (d < clearance && foot >= 0.0f && foot <= L) {
+    vec3 wLifted = d > 0.01f * clearance ? w * (clearance / d)
+                                         : -clearance * liftDirection(N, u, -w, d, clearance);
+    lift = w - wLifted;
+    w = wLifted;
+  }
+  d = max(length(w), 1e-30f);
+  vec3 e2 = w / d;  // unit, from P towards the line, in the light plane
+
+  vec3 l0 = A + ta * ab - P - lift;
+  vec3 l1 = A + tb * ab - P - lift;
   float r0 = length(l0);
   float r1 = length(l1);
-
-  // Distance to the line from the perpendicular component; |l0 x l1| = d * subLength.
+  // |l0 x l1| = d * subLength.
   float s0 = dot(l0, u);
   float s1 = s0 + subLength;
-  vec3 w = perpendicularFromLine(P, A, B, u, L);
-  float d = max(length(w), 1e-30f);
-  vec3 e2 = w / d;  // unit, from P towards the line, in the light plane
 
   // Diffuse, closed vector form (DESIGN.md section 2):
   //   L (N.l0/|l0| + N.l1/|l1|) / (|l0||l1| + l0.l1).
@@ -143,7 +162,7 @@ vec2 linearLightUnshadowed(vec3 P, vec3 N, vec3 R, vec3 A, vec3 B, ChebFit fit) 
   float t0;
   float t1;
   if (!tangentPlaneCut(Q, N, A, B, t0, t1)) return vec2(0.0f);
-  return linearLightSegment(Q, N, R, A, B, t0, t1, fit);
+  return linearLightSegment(P, N, R, A, B, t0, t1, fit);
 }
 
 // A point light at X: (max(0, N.omega), [N.omega > 0] max(0, R.omega)^n) / r^2.
