@@ -145,7 +145,12 @@ vec2 linearLightSegment(vec3 P, vec3 N, vec3 R, vec3 A, vec3 B, float ta, float 
     float ru = dot(R, u);
     float rw = dot(R, e2);
     float rm = dot(R, cross(u, e2));  // out of the light plane: |R_p|^2 = 1 - rm^2
-    float rpPowN = n > 0.0f ? powOneMinus(rm * rm, 0.5f * n) : 1.0f;
+    // |R_p|^n from 1 - rm^2 near the plane (to relative precision for a huge n), from
+    // ru^2 + rw^2 when R stands nearly perpendicular to it, where 1 - rm^2 cancels (|R_p| =
+    // 0.003 lost 0.5% to it).
+    float rp2 = ru * ru + rw * rw;
+    float rpPowN = 1.0f;
+    if (n > 0.0f) rpPowN = rp2 < 0.5f ? pow(rp2, 0.5f * n) : powOneMinus(rm * rm, 0.5f * n);
     float thetaR = atan(ru, rw);
     float theta0 = atan(s0, d);
     float theta1 = atan(s1, d);

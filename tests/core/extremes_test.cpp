@@ -46,14 +46,28 @@ const char* const kFamilyNames[kFamilies] = {"random, any scale",
                                              "across the clearance edge",
                                              "occluder touching P"};
 
-// Families where the sweep finds configurations beyond 1/256 today (up to 0.02% of them): P
-// beside the segment with n >= 300 (8 of 110000), P at the clearance distance with n = 10^4
-// (21) and P within ~1e-3 L of the line's extension beyond an end (specular, 0 to 1). Open
-// work: see KnownAccuracyGaps. Fixed: contact shadows (family 9: the near clip of
+// Families where the sweep finds configurations beyond 1/256 today (counts at
+// LINEA_EXTREMES_COUNT=5e6 with this set of gap families; another set changes the draws):
+// - P beside the segment with the tangent plane crossing it within ~d of the foot of the
+//   perpendicular (2 of 550000, specular up to 1.75/256, n = 1000 and 5623): the end's angle
+//   atan(s1, d) comes from s1 = s0 + (tb - ta) L, which cancels, and the cut's float t
+//   resolves the horizon only to ulp(t) L / d ~ 4e-4 rad there; the horizon's angle computed
+//   in the light plane (from N.e2 and N.u) would avoid both.
+// - P within ~1e-6 L of an end, beyond it (0 at 5e6 here; 2 of 110000 at 1e6 with family 1
+//   run as a non-gap, specular 4.6 and 9.8/256): there d is far below the clearance that
+//   peaks() floors it at, the values exceed that peak by 15x or more, and the Chebyshev
+//   path's cut-off at thetaC (the paper's 1/256 tail) shows against it.
+// - across the clearance edge (0 at 1e6, 3e6 and 5e6 here; 1 of 110000 at 1.0035/256 at 1e6
+//   with family 1 run as a non-gap).
+// Open work: see KnownAccuracyGaps. Fixed: contact shadows (family 9: the near clip of
 // visibility.glsl dropped the part of an occluder next to the shadow origin, and the edge
-// crossing next to a vertex at P carried the far vertex's rounding; 227 of 10^4 -> 0) and huge
+// crossing next to a vertex at P carried the far vertex's rounding; 227 of 10^4 -> 0), huge
 // lights seen from near their line (family 4: the light plane was built from a perpendicular
-// that lost d to the rounding of A - P; 15 of 110000 -> 0).
+// that lost d to the rounding of A - P; 15 of 110000 -> 0); near the line (families 1, 2: the
+// reference integrates the float-rounded configuration the shader receives, see asFloat;
+// |R_p|^n from ru^2 + rw^2 where 1 - rm^2 cancels; 1 and 28 of 330000 -> 0 and 2 at 3e6) and
+// the clearance edge (family 8: the lift kept the rounded moved point's light plane, and the
+// check subtracts the exact step between the two float points; 50 of 330000 -> 0 at 3e6).
 const bool kKnownGap[kFamilies] = {false, true,  true,  false, false,
                                    false, false, false, true,  false};
 
