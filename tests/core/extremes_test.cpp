@@ -46,14 +46,28 @@ const char* const kFamilyNames[kFamilies] = {"random, any scale",
                                              "across the clearance edge",
                                              "occluder touching P"};
 
-// Families where the sweep finds configurations beyond 1/256 today (up to 0.02% of them): P
-// beside the segment with n >= 300 (8 of 110000), P at the clearance distance with n = 10^4
-// (21) and P within ~1e-3 L of the line's extension beyond an end (specular, 0 to 1). Open
-// work: see KnownAccuracyGaps. Fixed: contact shadows (family 9: the near clip of
+// Families where the sweep finds configurations beyond 1/256 today (counts at
+// LINEA_EXTREMES_COUNT=5e6 with this set of gap families; another set changes the draws):
+// - P beside the segment with the tangent plane crossing it within ~d of the foot of the
+//   perpendicular (2 of 550000, specular up to 1.75/256, n = 1000 and 5623): the end's angle
+//   atan(s1, d) comes from s1 = s0 + (tb - ta) L, which cancels, and the cut's float t
+//   resolves the horizon only to ulp(t) L / d ~ 4e-4 rad there; the horizon's angle computed
+//   in the light plane (from N.e2 and N.u) would avoid both.
+// - P within ~1e-6 L of an end, beyond it (0 at 5e6 here; 2 of 110000 at 1e6 with family 1
+//   run as a non-gap, specular 4.6 and 9.8/256): there d is far below the clearance that
+//   peaks() floors it at, the values exceed that peak by 15x or more, and the Chebyshev
+//   path's cut-off at thetaC (the paper's 1/256 tail) shows against it.
+// - across the clearance edge (0 at 1e6, 3e6 and 5e6 here; 1 of 110000 at 1.0035/256 at 1e6
+//   with family 1 run as a non-gap).
+// Open work: see KnownAccuracyGaps. Fixed: contact shadows (family 9: the near clip of
 // visibility.glsl dropped the part of an occluder next to the shadow origin, and the edge
-// crossing next to a vertex at P carried the far vertex's rounding; 227 of 10^4 -> 0) and huge
+// crossing next to a vertex at P carried the far vertex's rounding; 227 of 10^4 -> 0), huge
 // lights seen from near their line (family 4: the light plane was built from a perpendicular
-// that lost d to the rounding of A - P; 15 of 110000 -> 0).
+// that lost d to the rounding of A - P; 15 of 110000 -> 0); near the line (families 1, 2: the
+// reference integrates the float-rounded configuration the shader receives, see asFloat;
+// |R_p|^n from ru^2 + rw^2 where 1 - rm^2 cancels; 1 and 28 of 330000 -> 0 and 2 at 3e6) and
+// the clearance edge (family 8: the lift kept the rounded moved point's light plane, and the
+// check subtracts the exact step between the two float points; 50 of 330000 -> 0 at 3e6).
 const bool kKnownGap[kFamilies] = {false, true,  true,  false, false,
                                    false, false, false, true,  false};
 
@@ -89,9 +103,23 @@ void peaks(const dvec3& P, const dvec3& R, double n, const dvec3& A, const dvec3
   specPeak = std::max(std::pow(rp, n), 1e-3) * 2.0 * cosPowerIntegral(n, std::numbers::pi / 2) / d;
 }
 
-Result check(const dvec3& P, const dvec3& N, const dvec3& V, const dvec3& A, const dvec3& B,
+// The configuration as the GPU receives it: each vector rounded to float (G-buffer positions and
+// normals, the light's uniforms). Near the line that rounding alone moves the exact integrals by
+// more than 1/256: at d = 1e-4 L the light plane turns by ulp(|P|) / d ~ 3e-4 rad, which changes
+// |R_p|^n of a narrow lobe (n >= 300) by up to 1.5%, and at d = 1e-6 L beside an end it changes
+// d itself by 3%. No float shader can recover what the rounding lost, so the reference
+// integrates the rounded configuration, exactly the one the shader sees.
+// (volatile: GCC 12.2's SLP vectorizer at -O2 drops the round trip double -> float -> double of
+// the x, y pair, dvec3(float(v.x), float(v.y), float(v.z)) returning v.x and v.y unrounded.)
+dvec3 asFloat(const dvec3& v) {
+  volatile float f[3] = {float(v.x), float(v.y), float(v.z)};
+  return dvec3(f[0], f[1], f[2]);
+}
+
+Result check(const dvec3& P0, const dvec3& N0, const dvec3& V0, const dvec3& A0, const dvec3& B0,
              double n, const ChebFit& fit) {
-  const dvec3 R = 2.0 * glm::dot(N, V) * N - V;
+  const dvec3 P = asFloat(P0), N = asFloat(N0), V = asFloat(V0), A = asFloat(A0), B = asFloat(B0);
+  const dvec3 R = asFloat(2.0 * glm::dot(N, V) * N - V);
   const vec2 gpu = shared::linearLightUnshadowed(vec3(P), vec3(N), vec3(R), vec3(A), vec3(B), fit);
   Result r;
   r.finite = std::isfinite(gpu.x) && std::isfinite(gpu.y);
@@ -121,6 +149,9 @@ struct Tally {
       if (unsafe++ == 0) firstUnsafe = std::string(kFamilyNames[family]) + ": " + what;
     }
     failures += bad;
+    if (bad && std::getenv("LINEA_EXTREMES_VERBOSE"))
+      std::printf("beyond 1/256 [%d]: %s (diffuse %.3f/256, specular %.3f/256)\n", family,
+                  what.c_str(), 256 * r.diffuse, 256 * r.specular);
     if (bad && failuresOf[family]++ == 0)
       firstFailure[family] = what + " (finite " + std::to_string(r.finite) + ", non-negative " +
                              std::to_string(r.nonNegative) + ", diffuse error " +
@@ -185,21 +216,41 @@ void runOne(int family, std::mt19937& rng, const Shininess& sh, Tally& tally) {
       N = randomUnit(rng);
       if (glm::dot(N, w) > 0.0) N = -N;  // facing the line from P's side
       V = randomUnit(rng);
-      const dvec3 A = -0.5 * L * u, B = 0.5 * L * u;
-      const dvec3 R = 2.0 * glm::dot(N, V) * N - V;
-      const vec2 below = shared::linearLightUnshadowed(vec3(base + w * c * 0.999), vec3(N), vec3(R),
-                                                       vec3(A), vec3(B), *fit);
-      const vec2 above = shared::linearLightUnshadowed(vec3(base + w * c * 1.001), vec3(N), vec3(R),
-                                                       vec3(A), vec3(B), *fit);
+      // In float, as the GPU receives them (see asFloat).
+      const dvec3 A = asFloat(-0.5 * L * u), B = asFloat(0.5 * L * u);
+      N = asFloat(N);
+      V = asFloat(V);
+      const dvec3 R = asFloat(2.0 * glm::dot(N, V) * N - V);
+      const dvec3 Pb = asFloat(base + w * c * 0.999), Pa = asFloat(base + w * c * 1.001);
+      const vec2 below =
+          shared::linearLightUnshadowed(vec3(Pb), vec3(N), vec3(R), vec3(A), vec3(B), *fit);
+      const vec2 above =
+          shared::linearLightUnshadowed(vec3(Pa), vec3(N), vec3(R), vec3(A), vec3(B), *fit);
+      // The exact values on either side: above at Pa itself, below at Pb moved straight out
+      // from the line to the clearance (README, "P on the light"). The two float points lie
+      // 2e-7 L apart, and the rounding that put them there turns the light plane by up to
+      // ulp(|P|) / c ~ 3e-4 rad: for n = 10^4 the exact values differ by several percent
+      // between them. Continuity is the shader's step matching the exact step.
+      const dvec3 ub = glm::normalize(B - A);
+      const dvec3 foot = A + glm::dot(Pb - A, ub) * ub;
+      const double cf = double(shared::LINEA_LINE_CLEARANCE) * glm::length(B - A);
+      const dvec3 lifted = foot + (Pb - foot) * (cf / glm::length(Pb - foot));
+      const reference::Integrals refB =
+          reference::linearLight(lifted, N, R, n, A, B, {{0.0, 1.0}}, 1e-7);
+      const reference::Integrals refA =
+          reference::linearLight(Pa, N, R, n, A, B, {{0.0, 1.0}}, 1e-7);
       double dp, sp;
       peaks(base + w * c, R, n, A, B, dp, sp);
       Result r;
       r.finite = std::isfinite(below.x) && std::isfinite(above.x) && std::isfinite(below.y) &&
                  std::isfinite(above.y);
       r.nonNegative = below.x >= 0 && above.x >= 0 && below.y >= 0 && above.y >= 0;
-      // Continuity: a step of 0.2% of the distance moves the integrals by about 0.2% of them.
-      r.diffuse = std::abs(double(above.x) - double(below.x)) / dp * 0.25;
-      r.specular = std::abs(double(above.y) - double(below.y)) / sp * 0.25;
+      // The step of 0.2% of the distance moves the exact integrals by about 0.2% of them; the
+      // shader's step must match it to a quarter of 1/256.
+      r.diffuse =
+          std::abs((double(above.x) - double(below.x)) - (refA.diffuse - refB.diffuse)) / dp * 0.25;
+      r.specular = std::abs((double(above.y) - double(below.y)) - (refA.specular - refB.specular)) /
+                   sp * 0.25;
       tally.add(family, r, describe(base + w * c, N, V, A, B, n));
       return;
     }
