@@ -201,6 +201,13 @@ class Viewer {
       }
       rec.frameMs = msBetween(t0, Clock::now());
       frameMs_ = frameMs_ > 0.0 ? 0.9 * frameMs_ + 0.1 * rec.frameMs : rec.frameMs;
+      // The title says the rate too (once a second), for when the overlay is off.
+      if (msBetween(lastTitle_, Clock::now()) > 1000.0) {
+        lastTitle_ = Clock::now();
+        window_.setTitle("linea view - " +
+                         std::filesystem::path(o_.scene.scene).filename().string() + " - " +
+                         fixed(1000.0 / std::max(frameMs_, 1e-3), 1) + " fps");
+      }
       records_.push_back(rec);
     }
   }
@@ -564,6 +571,7 @@ class Viewer {
   bool wasDragging_ = false;
   glm::dvec2 cursor_{0.0};
   double frameMs_ = 0.0;
+  Clock::time_point lastTitle_ = Clock::now();
   std::vector<FrameRecord> records_;
 };
 
