@@ -340,11 +340,19 @@ void sweep(bool gaps, Tally& tally, long& total) {
   const long chunk = 1000;
   auto work = [&] {
     for (long start; (start = next.fetch_add(chunk)) < total;) {
-      std::mt19937 rng(std::uint32_t(start / chunk) * 2654435761u + 17u);
       for (long i = start; i < std::min(total, start + chunk); ++i) {
         // The occluder family costs 1000 rays each: one configuration in 100 is one.
         const int family = i % 100 == 99 ? 9 : int(i % (kFamilies - 1));
-        if (kKnownGap[family] == gaps) runOne(family, rng, sh, tally);
+        if (kKnownGap[family] != gaps) continue;
+        // Each configuration draws from its own generator, seeded by its index alone (which
+        // also fixes its family): which families run, and in which thread, changes no draw.
+        std::uint64_t z = std::uint64_t(i) + 0x9e3779b97f4a7c15u;  // splitmix64
+        z = (z ^ (z >> 30)) * 0xbf58476d1ce4e5b9u;
+        z = (z ^ (z >> 27)) * 0x94d049bb133111ebu;
+        z ^= z >> 31;
+        std::seed_seq seed{std::uint32_t(z), std::uint32_t(z >> 32)};
+        std::mt19937 rng(seed);
+        runOne(family, rng, sh, tally);
       }
     }
   };
