@@ -82,8 +82,11 @@ bool tangentPlaneCut(vec3 P, vec3 N, vec3 A, vec3 B, OUT(float) t0, OUT(float) t
 // light plane stays P's own, w scaled out to the clearance. Re-deriving it from the moved point
 // in float would turn it by ulp(|P|) / clearance (3e-4 rad at |P| = L / 2), a jump across the
 // clearance edge of several percent of a narrow lobe (n = 10^4). R must be unit length.
+// horizonA (horizonB) says that ta (tb) is where the tangent plane cuts the segment: the
+// specular integral then takes that end's angle from N in the light plane instead of from the
+// float t, which resolves it only to ulp(t) L / d (6e-4 rad at d = 1e-4 L near the foot).
 vec2 linearLightSegment(vec3 P, vec3 N, vec3 R, vec3 A, vec3 B, float ta, float tb,
-                        ChebFit fit) {
+                        bool horizonA, bool horizonB, ChebFit fit) {
   vec3 ab = B - A;
   float L = length(ab);
   float subLength = (tb - ta) * L;
@@ -154,6 +157,15 @@ vec2 linearLightSegment(vec3 P, vec3 N, vec3 R, vec3 A, vec3 B, float ta, float 
     float thetaR = atan(ru, rw);
     float theta0 = atan(s0, d);
     float theta1 = atan(s1, d);
+    if (horizonA || horizonB) {
+      // The horizon, N.omega = 0 with omega = cos(theta) e2 + sin(theta) u, on the line's side
+      // (cos(theta) > 0).
+      float nu = dot(N, u);
+      float ne = dot(N, e2);
+      float thetaH = nu >= 0.0f ? atan(-ne, nu) : atan(ne, -nu);
+      if (horizonA) theta0 = thetaH;
+      if (horizonB) theta1 = thetaH;
+    }
     float g = chebAntiderivative(fit, theta1 - thetaR) - chebAntiderivative(fit, theta0 - thetaR);
     specular = rpPowN / d * max(g, 0.0f);
   }
@@ -167,7 +179,7 @@ vec2 linearLightUnshadowed(vec3 P, vec3 N, vec3 R, vec3 A, vec3 B, ChebFit fit) 
   float t0;
   float t1;
   if (!tangentPlaneCut(Q, N, A, B, t0, t1)) return vec2(0.0f);
-  return linearLightSegment(P, N, R, A, B, t0, t1, fit);
+  return linearLightSegment(P, N, R, A, B, t0, t1, t0 > 0.0f, t1 < 1.0f, fit);
 }
 
 // A point light at X: (max(0, N.omega), [N.omega > 0] max(0, R.omega)^n) / r^2.

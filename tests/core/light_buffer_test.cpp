@@ -70,7 +70,9 @@ TEST(LightBuffer, CellsListEveryOccluderThatHidesAndShadingIsIdenticalToBruteFor
       overflowed += vs.overflowed;
       vec2 brute(0.0f);
       for (int i = 0; i < vs.count; ++i)
-        brute += shared::linearLightSegment(P, N, R, s.a, s.b, vs.lo[i], vs.hi[i], fit);
+        brute += shared::linearLightSegment(P, N, R, s.a, s.b, vs.lo[i], vs.hi[i],
+                                            vs.lo[i] == t0 && t0 > 0.0f,
+                                            vs.hi[i] == t1 && t1 < 1.0f, fit);
 
       for (std::size_t k = 0; k < lights.size(); ++k) {
         const GpuLinearLight& light = lights[k];
