@@ -46,30 +46,25 @@ const char* const kFamilyNames[kFamilies] = {"random, any scale",
                                              "across the clearance edge",
                                              "occluder touching P"};
 
-// Families where the sweep finds configurations beyond 1/256 today (counts at
-// LINEA_EXTREMES_COUNT=5e6 with this set of gap families; another set changes the draws):
-// - P beside the segment with the tangent plane crossing it within ~d of the foot of the
-//   perpendicular (2 of 550000, specular up to 1.75/256, n = 1000 and 5623): the end's angle
-//   atan(s1, d) comes from s1 = s0 + (tb - ta) L, which cancels, and the cut's float t
-//   resolves the horizon only to ulp(t) L / d ~ 4e-4 rad there; the horizon's angle computed
-//   in the light plane (from N.e2 and N.u) would avoid both.
-// - P within ~1e-6 L of an end, beyond it (0 at 5e6 here; 2 of 110000 at 1e6 with family 1
-//   run as a non-gap, specular 4.6 and 9.8/256): there d is far below the clearance that
-//   peaks() floors it at, the values exceed that peak by 15x or more, and the Chebyshev
-//   path's cut-off at thetaC (the paper's 1/256 tail) shows against it.
-// - across the clearance edge (0 at 1e6, 3e6 and 5e6 here; 1 of 110000 at 1.0035/256 at 1e6
-//   with family 1 run as a non-gap).
+// Families where the sweep finds configurations beyond 1/256 today (each configuration draws
+// from its own generator, so these counts do not depend on which families are marked):
+// - near the line, outside the segment (0 at 1e6, 1 of 330000 at 3e6, specular 2.12/256):
+//   P 2e-4 L beyond an end at d = 1.75e-6 L, n = 3162. The reference agrees with a brute-force
+//   sum in the angle; the shader's angles and |R_p|^n are right, but the degree-6 Chebyshev
+//   fit of G is 0.84% off over the 0.46-lobe-width interval, and the value there is ~1x a peak
+//   whose d is floored at the clearance (57 d): the fit's error, 3e-4 of the lobe, shows.
 // Open work: see KnownAccuracyGaps. Fixed: contact shadows (family 9: the near clip of
 // visibility.glsl dropped the part of an occluder next to the shadow origin, and the edge
 // crossing next to a vertex at P carried the far vertex's rounding; 227 of 10^4 -> 0), huge
 // lights seen from near their line (family 4: the light plane was built from a perpendicular
 // that lost d to the rounding of A - P; 15 of 110000 -> 0); near the line (families 1, 2: the
 // reference integrates the float-rounded configuration the shader receives, see asFloat;
-// |R_p|^n from ru^2 + rw^2 where 1 - rm^2 cancels; 1 and 28 of 330000 -> 0 and 2 at 3e6) and
-// the clearance edge (family 8: the lift kept the rounded moved point's light plane, and the
-// check subtracts the exact step between the two float points; 50 of 330000 -> 0 at 3e6).
-const bool kKnownGap[kFamilies] = {false, true,  true,  false, false,
-                                   false, false, false, true,  false};
+// |R_p|^n from ru^2 + rw^2 where 1 - rm^2 cancels; the horizon's angle from N in the light
+// plane instead of the cut's float t; family 2 at 3e6: 28 -> 0 of 330000) and the clearance
+// edge (family 8: the lift kept the rounded moved point's light plane, and the check subtracts
+// the exact step between the two float points; the horizon's angle; 50 -> 0 of 330000 at 3e6).
+const bool kKnownGap[kFamilies] = {false, true,  false, false, false,
+                                   false, false, false, false, false};
 
 struct Shininess {
   std::vector<double> n;
