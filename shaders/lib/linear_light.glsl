@@ -15,8 +15,11 @@ const float LINEA_LINE_CLEARANCE = 1e-4f;
 
 // Below this angular width (scaled by the lobe width 1/sqrt(n + 1)) the specular integral is
 // taken by Simpson's rule on the exact integrand instead of a difference of the antiderivative,
-// which would cancel catastrophically when the light subtends a tiny angle.
-const float LINEA_SIMPSON_MAX_WIDTH = 0.1f;
+// which would cancel catastrophically when the light subtends a tiny angle. At 0.5 lobe widths
+// Simpson's error (h^5 / 2880 max |f''''|) is ~1e-5 of the whole lobe, below the degree-6
+// fit's ~3e-4: that error showed (0.84% of the value, 2.1/256 of the peak) for P beyond an end
+// at d << the clearance, where the value exceeds the peak, whose d is floored at the clearance.
+const float LINEA_SIMPSON_MAX_WIDTH = 0.5f;
 
 // The direction in which a point closer than the clearance to the segment moves away from it:
 // straight out from the line (w from the line to the point, d = |w|, u along the line), or,

@@ -46,24 +46,21 @@ const char* const kFamilyNames[kFamilies] = {"random, any scale",
                                              "across the clearance edge",
                                              "occluder touching P"};
 
-// Families where the sweep finds configurations beyond 1/256 today (each configuration draws
-// from its own generator, so these counts do not depend on which families are marked):
-// - near the line, outside the segment (0 at 1e6, 1 of 330000 at 3e6, specular 2.12/256):
-//   P 2e-4 L beyond an end at d = 1.75e-6 L, n = 3162. The reference agrees with a brute-force
-//   sum in the angle; the shader's angles and |R_p|^n are right, but the degree-6 Chebyshev
-//   fit of G is 0.84% off over the 0.46-lobe-width interval, and the value there is ~1x a peak
-//   whose d is floored at the clearance (57 d): the fit's error, 3e-4 of the lobe, shows.
-// Open work: see KnownAccuracyGaps. Fixed: contact shadows (family 9: the near clip of
-// visibility.glsl dropped the part of an occluder next to the shadow origin, and the edge
-// crossing next to a vertex at P carried the far vertex's rounding; 227 of 10^4 -> 0), huge
-// lights seen from near their line (family 4: the light plane was built from a perpendicular
-// that lost d to the rounding of A - P; 15 of 110000 -> 0); near the line (families 1, 2: the
-// reference integrates the float-rounded configuration the shader receives, see asFloat;
-// |R_p|^n from ru^2 + rw^2 where 1 - rm^2 cancels; the horizon's angle from N in the light
-// plane instead of the cut's float t; family 2 at 3e6: 28 -> 0 of 330000) and the clearance
-// edge (family 8: the lift kept the rounded moved point's light plane, and the check subtracts
-// the exact step between the two float points; the horizon's angle; 50 -> 0 of 330000 at 3e6).
-const bool kKnownGap[kFamilies] = {false, true,  false, false, false,
+// Families where the sweep finds configurations beyond 1/256 today: none (0 in every family at
+// LINEA_EXTREMES_COUNT=1e6, the default, and at 3e6; each configuration draws from its own
+// generator, so the counts do not depend on which families are marked).
+// Fixed: contact shadows (family 9: the near clip of visibility.glsl dropped the part of an
+// occluder next to the shadow origin, and the edge crossing next to a vertex at P carried the far
+// vertex's rounding; 227 of 10^4 -> 0), huge lights seen from near their line (family 4: the light
+// plane was built from a perpendicular that lost d to the rounding of A - P; 15 of 110000 -> 0);
+// near the line (families 1, 2: the reference integrates the float-rounded configuration the shader
+// receives, see asFloat; |R_p|^n from ru^2 + rw^2 where 1 - rm^2 cancels; the horizon's angle from
+// N in the light plane instead of the cut's float t; family 2 at 3e6: 28 -> 0 of 330000) and the
+// clearance edge (family 8: the lift kept the rounded moved point's light plane, and the check
+// subtracts the exact step between the two float points; the horizon's angle; 50 -> 0 of 330000 at
+// 3e6); P just beyond an end at d << the clearance (family 1: the degree-6 fit's error over a
+// sub-lobe interval; Simpson up to 0.5 lobe widths; 1 -> 0 of 330000 at 3e6).
+const bool kKnownGap[kFamilies] = {false, false, false, false, false,
                                    false, false, false, false, false};
 
 struct Shininess {
