@@ -15,11 +15,13 @@ const float LINEA_LINE_CLEARANCE = 1e-4f;
 
 // Below this angular width (scaled by the lobe width 1/sqrt(n + 1)) the specular integral is
 // taken by Simpson's rule on the exact integrand instead of a difference of the antiderivative,
-// which would cancel catastrophically when the light subtends a tiny angle. At 0.5 lobe widths
-// Simpson's error (h^5 / 2880 max |f''''|) is ~1e-5 of the whole lobe, below the degree-6
-// fit's ~3e-4: that error showed (0.84% of the value, 2.1/256 of the peak) for P beyond an end
-// at d << the clearance, where the value exceeds the peak, whose d is floored at the clearance.
-const float LINEA_SIMPSON_MAX_WIDTH = 0.5f;
+// which would cancel catastrophically when the light subtends a tiny angle.
+const float LINEA_SIMPSON_MAX_WIDTH = 0.1f;
+// The same up to this width where P is closer than the clearance to the line (beyond an end):
+// there the value can exceed the clearance's peak many times, and the degree-6 fit's error of
+// ~3e-4 of the lobe showed (0.84% of the value, 2.1/256 of the peak, at 0.46 lobe widths);
+// Simpson's error at 0.5 lobe widths (h^5 / 2880 max |f''''|) is ~1e-5 of the lobe.
+const float LINEA_SIMPSON_NEAR_MAX_WIDTH = 0.5f;
 
 // The direction in which a point closer than the clearance to the segment moves away from it:
 // straight out from the line (w from the line to the point, d = |w|, u along the line), or,
@@ -133,7 +135,8 @@ vec2 linearLightSegment(vec3 P, vec3 N, vec3 R, vec3 A, vec3 B, float ta, float 
   float n = fit.shininess;
   float dTheta = atan(c, d * d + s0 * s1);  // theta1 - theta0, without cancellation
   float specular;
-  if (dTheta * sqrt(n + 1.0f) < LINEA_SIMPSON_MAX_WIDTH) {
+  float simpsonMax = d < 0.99f * clearance ? LINEA_SIMPSON_NEAR_MAX_WIDTH : LINEA_SIMPSON_MAX_WIDTH;
+  if (dTheta * sqrt(n + 1.0f) < simpsonMax) {
     // dl / r^2 = dtheta / d; the integrand (R.omega)^n sampled at both ends and at the angular
     // midpoint (the bisector of l0 and l1).
     vec3 w0 = l0 / r0;

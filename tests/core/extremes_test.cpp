@@ -59,7 +59,7 @@ const char* const kFamilyNames[kFamilies] = {"random, any scale",
 // clearance edge (family 8: the lift kept the rounded moved point's light plane, and the check
 // subtracts the exact step between the two float points; the horizon's angle; 50 -> 0 of 330000 at
 // 3e6); P just beyond an end at d << the clearance (family 1: the degree-6 fit's error over a
-// sub-lobe interval; Simpson up to 0.5 lobe widths; 1 -> 0 of 330000 at 3e6).
+// sub-lobe interval; Simpson up to 0.5 lobe widths there; 1 -> 0 of 330000 at 3e6).
 const bool kKnownGap[kFamilies] = {false, false, false, false, false,
                                    false, false, false, false, false};
 
