@@ -17,6 +17,11 @@ const float LINEA_LINE_CLEARANCE = 1e-4f;
 // taken by Simpson's rule on the exact integrand instead of a difference of the antiderivative,
 // which would cancel catastrophically when the light subtends a tiny angle.
 const float LINEA_SIMPSON_MAX_WIDTH = 0.1f;
+// The same up to this width where P is closer than the clearance to the line (beyond an end):
+// there the value can exceed the clearance's peak many times, and the degree-6 fit's error of
+// ~3e-4 of the lobe showed (0.84% of the value, 2.1/256 of the peak, at 0.46 lobe widths);
+// Simpson's error at 0.5 lobe widths (h^5 / 2880 max |f''''|) is ~1e-5 of the lobe.
+const float LINEA_SIMPSON_NEAR_MAX_WIDTH = 0.5f;
 
 // The direction in which a point closer than the clearance to the segment moves away from it:
 // straight out from the line (w from the line to the point, d = |w|, u along the line), or,
@@ -82,8 +87,11 @@ bool tangentPlaneCut(vec3 P, vec3 N, vec3 A, vec3 B, OUT(float) t0, OUT(float) t
 // light plane stays P's own, w scaled out to the clearance. Re-deriving it from the moved point
 // in float would turn it by ulp(|P|) / clearance (3e-4 rad at |P| = L / 2), a jump across the
 // clearance edge of several percent of a narrow lobe (n = 10^4). R must be unit length.
+// horizonA (horizonB) says that ta (tb) is where the tangent plane cuts the segment: the
+// specular integral then takes that end's angle from N in the light plane instead of from the
+// float t, which resolves it only to ulp(t) L / d (6e-4 rad at d = 1e-4 L near the foot).
 vec2 linearLightSegment(vec3 P, vec3 N, vec3 R, vec3 A, vec3 B, float ta, float tb,
-                        ChebFit fit) {
+                        bool horizonA, bool horizonB, ChebFit fit) {
   vec3 ab = B - A;
   float L = length(ab);
   float subLength = (tb - ta) * L;
@@ -127,7 +135,8 @@ vec2 linearLightSegment(vec3 P, vec3 N, vec3 R, vec3 A, vec3 B, float ta, float 
   float n = fit.shininess;
   float dTheta = atan(c, d * d + s0 * s1);  // theta1 - theta0, without cancellation
   float specular;
-  if (dTheta * sqrt(n + 1.0f) < LINEA_SIMPSON_MAX_WIDTH) {
+  float simpsonMax = d < 0.99f * clearance ? LINEA_SIMPSON_NEAR_MAX_WIDTH : LINEA_SIMPSON_MAX_WIDTH;
+  if (dTheta * sqrt(n + 1.0f) < simpsonMax) {
     // dl / r^2 = dtheta / d; the integrand (R.omega)^n sampled at both ends and at the angular
     // midpoint (the bisector of l0 and l1).
     vec3 w0 = l0 / r0;
@@ -154,6 +163,15 @@ vec2 linearLightSegment(vec3 P, vec3 N, vec3 R, vec3 A, vec3 B, float ta, float 
     float thetaR = atan(ru, rw);
     float theta0 = atan(s0, d);
     float theta1 = atan(s1, d);
+    if (horizonA || horizonB) {
+      // The horizon, N.omega = 0 with omega = cos(theta) e2 + sin(theta) u, on the line's side
+      // (cos(theta) > 0).
+      float nu = dot(N, u);
+      float ne = dot(N, e2);
+      float thetaH = nu >= 0.0f ? atan(-ne, nu) : atan(ne, -nu);
+      if (horizonA) theta0 = thetaH;
+      if (horizonB) theta1 = thetaH;
+    }
     float g = chebAntiderivative(fit, theta1 - thetaR) - chebAntiderivative(fit, theta0 - thetaR);
     specular = rpPowN / d * max(g, 0.0f);
   }
@@ -167,7 +185,7 @@ vec2 linearLightUnshadowed(vec3 P, vec3 N, vec3 R, vec3 A, vec3 B, ChebFit fit) 
   float t0;
   float t1;
   if (!tangentPlaneCut(Q, N, A, B, t0, t1)) return vec2(0.0f);
-  return linearLightSegment(P, N, R, A, B, t0, t1, fit);
+  return linearLightSegment(P, N, R, A, B, t0, t1, t0 > 0.0f, t1 < 1.0f, fit);
 }
 
 // A point light at X: (max(0, N.omega), [N.omega > 0] max(0, R.omega)^n) / r^2.

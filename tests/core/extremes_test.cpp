@@ -46,30 +46,22 @@ const char* const kFamilyNames[kFamilies] = {"random, any scale",
                                              "across the clearance edge",
                                              "occluder touching P"};
 
-// Families where the sweep finds configurations beyond 1/256 today (counts at
-// LINEA_EXTREMES_COUNT=5e6 with this set of gap families; another set changes the draws):
-// - P beside the segment with the tangent plane crossing it within ~d of the foot of the
-//   perpendicular (2 of 550000, specular up to 1.75/256, n = 1000 and 5623): the end's angle
-//   atan(s1, d) comes from s1 = s0 + (tb - ta) L, which cancels, and the cut's float t
-//   resolves the horizon only to ulp(t) L / d ~ 4e-4 rad there; the horizon's angle computed
-//   in the light plane (from N.e2 and N.u) would avoid both.
-// - P within ~1e-6 L of an end, beyond it (0 at 5e6 here; 2 of 110000 at 1e6 with family 1
-//   run as a non-gap, specular 4.6 and 9.8/256): there d is far below the clearance that
-//   peaks() floors it at, the values exceed that peak by 15x or more, and the Chebyshev
-//   path's cut-off at thetaC (the paper's 1/256 tail) shows against it.
-// - across the clearance edge (0 at 1e6, 3e6 and 5e6 here; 1 of 110000 at 1.0035/256 at 1e6
-//   with family 1 run as a non-gap).
-// Open work: see KnownAccuracyGaps. Fixed: contact shadows (family 9: the near clip of
-// visibility.glsl dropped the part of an occluder next to the shadow origin, and the edge
-// crossing next to a vertex at P carried the far vertex's rounding; 227 of 10^4 -> 0), huge
-// lights seen from near their line (family 4: the light plane was built from a perpendicular
-// that lost d to the rounding of A - P; 15 of 110000 -> 0); near the line (families 1, 2: the
-// reference integrates the float-rounded configuration the shader receives, see asFloat;
-// |R_p|^n from ru^2 + rw^2 where 1 - rm^2 cancels; 1 and 28 of 330000 -> 0 and 2 at 3e6) and
-// the clearance edge (family 8: the lift kept the rounded moved point's light plane, and the
-// check subtracts the exact step between the two float points; 50 of 330000 -> 0 at 3e6).
-const bool kKnownGap[kFamilies] = {false, true,  true,  false, false,
-                                   false, false, false, true,  false};
+// Families where the sweep finds configurations beyond 1/256 today: none (0 in every family at
+// LINEA_EXTREMES_COUNT=1e6, the default, and at 3e6; each configuration draws from its own
+// generator, so the counts do not depend on which families are marked).
+// Fixed: contact shadows (family 9: the near clip of visibility.glsl dropped the part of an
+// occluder next to the shadow origin, and the edge crossing next to a vertex at P carried the far
+// vertex's rounding; 227 of 10^4 -> 0), huge lights seen from near their line (family 4: the light
+// plane was built from a perpendicular that lost d to the rounding of A - P; 15 of 110000 -> 0);
+// near the line (families 1, 2: the reference integrates the float-rounded configuration the shader
+// receives, see asFloat; |R_p|^n from ru^2 + rw^2 where 1 - rm^2 cancels; the horizon's angle from
+// N in the light plane instead of the cut's float t; family 2 at 3e6: 28 -> 0 of 330000) and the
+// clearance edge (family 8: the lift kept the rounded moved point's light plane, and the check
+// subtracts the exact step between the two float points; the horizon's angle; 50 -> 0 of 330000 at
+// 3e6); P just beyond an end at d << the clearance (family 1: the degree-6 fit's error over a
+// sub-lobe interval; Simpson up to 0.5 lobe widths there; 1 -> 0 of 330000 at 3e6).
+const bool kKnownGap[kFamilies] = {false, false, false, false, false,
+                                   false, false, false, false, false};
 
 struct Shininess {
   std::vector<double> n;
@@ -340,11 +332,19 @@ void sweep(bool gaps, Tally& tally, long& total) {
   const long chunk = 1000;
   auto work = [&] {
     for (long start; (start = next.fetch_add(chunk)) < total;) {
-      std::mt19937 rng(std::uint32_t(start / chunk) * 2654435761u + 17u);
       for (long i = start; i < std::min(total, start + chunk); ++i) {
         // The occluder family costs 1000 rays each: one configuration in 100 is one.
         const int family = i % 100 == 99 ? 9 : int(i % (kFamilies - 1));
-        if (kKnownGap[family] == gaps) runOne(family, rng, sh, tally);
+        if (kKnownGap[family] != gaps) continue;
+        // Each configuration draws from its own generator, seeded by its index alone (which
+        // also fixes its family): which families run, and in which thread, changes no draw.
+        std::uint64_t z = std::uint64_t(i) + 0x9e3779b97f4a7c15u;  // splitmix64
+        z = (z ^ (z >> 30)) * 0xbf58476d1ce4e5b9u;
+        z = (z ^ (z >> 27)) * 0x94d049bb133111ebu;
+        z ^= z >> 31;
+        std::seed_seq seed{std::uint32_t(z), std::uint32_t(z >> 32)};
+        std::mt19937 rng(seed);
+        runOne(family, rng, sh, tally);
       }
     }
   };
