@@ -46,22 +46,20 @@ const char* const kFamilyNames[kFamilies] = {"random, any scale",
                                              "across the clearance edge",
                                              "occluder touching P"};
 
-// Families where the sweep finds configurations beyond 1/256 today: none (0 in every family at
-// LINEA_EXTREMES_COUNT=1e6, the default, and at 3e6; each configuration draws from its own
-// generator, so the counts do not depend on which families are marked).
-// Fixed: contact shadows (family 9: the near clip of visibility.glsl dropped the part of an
-// occluder next to the shadow origin, and the edge crossing next to a vertex at P carried the far
-// vertex's rounding; 227 of 10^4 -> 0), huge lights seen from near their line (family 4: the light
-// plane was built from a perpendicular that lost d to the rounding of A - P; 15 of 110000 -> 0);
-// near the line (families 1, 2: the reference integrates the float-rounded configuration the shader
-// receives, see asFloat; |R_p|^n from ru^2 + rw^2 where 1 - rm^2 cancels; the horizon's angle from
-// N in the light plane instead of the cut's float t; family 2 at 3e6: 28 -> 0 of 330000) and the
+// Every family is asserted: 0 configurations beyond 1/256 in each at LINEA_EXTREMES_COUNT=1e6
+// (the default) and 3e6. The gaps earlier sweeps found, and what fixed them: contact shadows
+// (family 9: the near clip of visibility.glsl dropped the part of an occluder next to the shadow
+// origin, and the edge crossing next to a vertex at P carried the far vertex's rounding; 227 of
+// 10^4 -> 0), huge lights seen from near their line (family 4: the light plane was built from a
+// perpendicular that lost d to the rounding of A - P; 15 of 110000 -> 0); near the line
+// (families 1, 2: the reference integrates the float-rounded configuration the shader receives,
+// see asFloat; |R_p|^n from ru^2 + rw^2 where 1 - rm^2 cancels; the horizon's angle from N in
+// the light plane instead of the cut's float t; family 2 at 3e6: 28 -> 0 of 330000) and the
 // clearance edge (family 8: the lift kept the rounded moved point's light plane, and the check
-// subtracts the exact step between the two float points; the horizon's angle; 50 -> 0 of 330000 at
-// 3e6); P just beyond an end at d << the clearance (family 1: the degree-6 fit's error over a
-// sub-lobe interval; Simpson up to 0.5 lobe widths there; 1 -> 0 of 330000 at 3e6).
-const bool kKnownGap[kFamilies] = {false, false, false, false, false,
-                                   false, false, false, false, false};
+// subtracts the exact step between the two float points; the horizon's angle; 50 -> 0 of 330000
+// at 3e6); P just beyond an end at d << the clearance (family 1: the degree-6 fit's error over a
+// sub-lobe interval; Simpson up to 0.5 lobe widths there; 1 -> 0 of 330000 at 3e6). Where the
+// reference looked wrong it was checked by brute force (reference_test.cpp).
 
 struct Shininess {
   std::vector<double> n;
@@ -322,9 +320,8 @@ void runOne(int family, std::mt19937& rng, const Shininess& sh, Tally& tally) {
   tally.add(9, res, describe(P, N, V, A, B, n) + (occ.spheres.empty() ? " triangle" : " sphere"));
 }
 
-// Runs the configurations of the 10^6 (LINEA_EXTREMES_COUNT) whose family has a known gap
-// (`gaps`) or has none, and prints each family's worst errors.
-void sweep(bool gaps, Tally& tally, long& total) {
+// Runs the 10^6 configurations (LINEA_EXTREMES_COUNT) and prints each family's worst errors.
+void sweep(Tally& tally, long& total) {
   total = 1000000;
   if (const char* e = std::getenv("LINEA_EXTREMES_COUNT")) total = std::max(1000L, std::atol(e));
   const Shininess sh;
@@ -335,7 +332,6 @@ void sweep(bool gaps, Tally& tally, long& total) {
       for (long i = start; i < std::min(total, start + chunk); ++i) {
         // The occluder family costs 1000 rays each: one configuration in 100 is one.
         const int family = i % 100 == 99 ? 9 : int(i % (kFamilies - 1));
-        if (kKnownGap[family] != gaps) continue;
         // Each configuration draws from its own generator, seeded by its index alone (which
         // also fixes its family): which families run, and in which thread, changes no draw.
         std::uint64_t z = std::uint64_t(i) + 0x9e3779b97f4a7c15u;  // splitmix64
@@ -355,45 +351,22 @@ void sweep(bool gaps, Tally& tally, long& total) {
   for (std::thread& t : threads) t.join();
   std::printf("worst errors in 1/256 of the configuration's peak:\n");
   for (int f = 0; f < kFamilies; ++f)
-    if (kKnownGap[f] == gaps)
-      std::printf("  %-38s %8ld  diffuse %.4f  specular %.4f  beyond 1/256: %ld\n", kFamilyNames[f],
-                  tally.count[f], 256 * tally.worstD[f], 256 * tally.worstS[f],
-                  tally.failuresOf[f]);
+    std::printf("  %-38s %8ld  diffuse %.4f  specular %.4f  beyond 1/256: %ld\n", kFamilyNames[f],
+                tally.count[f], 256 * tally.worstD[f], 256 * tally.worstS[f], tally.failuresOf[f]);
 }
 
 TEST(Extremes, MillionConfigurationsAgainstQuadrature) {
   long total = 0;
   Tally tally;
-  sweep(false, tally, total);
+  sweep(tally, total);
   EXPECT_EQ(tally.unsafe, 0) << "the first: " << tally.firstUnsafe;  // never NaN, Inf, < 0
   long sum = 0;
   for (int f = 0; f < kFamilies; ++f) {
-    if (kKnownGap[f]) continue;
     sum += tally.count[f];
     EXPECT_EQ(tally.failuresOf[f], 0)
         << kFamilyNames[f] << ", the first: " << tally.firstFailure[f];
   }
-  EXPECT_GT(sum, total / 2);
-}
-
-// The same sweep over the families with a known gap: never NaN, Inf or negative is asserted;
-// where configurations go beyond 1/256 the test is skipped with what it measured (how many,
-// and the first), so the gap shows in every run until the math is fixed and kKnownGap flipped.
-TEST(Extremes, KnownAccuracyGaps) {
-  long total = 0;
-  Tally tally;
-  sweep(true, tally, total);
-  ASSERT_EQ(tally.unsafe, 0) << "the first: " << tally.firstUnsafe;
-  std::string open;
-  for (int f = 0; f < kFamilies; ++f)
-    if (kKnownGap[f] && tally.failuresOf[f] > 0)
-      open += std::string(kFamilyNames[f]) + ": " + std::to_string(tally.failuresOf[f]) + " of " +
-              std::to_string(tally.count[f]) + " beyond 1/256, the first " + tally.firstFailure[f] +
-              "; ";
-  if (!open.empty())
-    GTEST_SKIP() << "open accuracy gaps (the reference is confirmed by brute force; the "
-                    "shaders' math must improve): "
-                 << open;
+  EXPECT_EQ(sum, total);  // every configuration ran and was checked
 }
 
 // Inside the clearance (P closer to the segment than LINEA_LINE_CLEARANCE L, P on it included)
