@@ -44,6 +44,7 @@ uniform vec3 eyeWorld;
 uniform int linearLightCount;
 uniform int pointLightCount;
 uniform bool shadows;
+uniform bool visibleFraction;  // compute outStats.w (otherwise 1)
 
 layout(location = 0) out vec4 outDiffuse;
 layout(location = 1) out vec4 outSpecular;
@@ -51,7 +52,8 @@ layout(location = 2) out vec4 outBeauty;
 layout(location = 3) out vec4 outStats;  // x: occluders tested, y: 1 if a visible set overflowed,
                                          // z: 1 if a cell walk was cut at LINEA_MAX_CELL_WALK,
                                          // w: visible fraction of the first light's diffuse
-                                         //    (linea view's debug view; 1 where it is unlit)
+                                         //    (linea view's debug view, with visibleFraction;
+                                         //    1 where it is unlit or not asked for)
 
 
 vec3 finiteOrZero(vec3 v) { return any(isnan(v)) || any(isinf(v)) ? vec3(0.0) : v; }
@@ -89,7 +91,9 @@ void main() {
     vec4 terms = linearLightShadowed(P, N, R, light, fit, shadows);
     if (i == 0) {
       firstVisible = terms.x;
-      firstUnshadowed = shadows ? linearLightShadowed(P, N, R, light, fit, false).x : terms.x;
+      firstUnshadowed = shadows && visibleFraction
+                            ? linearLightShadowed(P, N, R, light, fit, false).x
+                            : terms.x;
     }
     diffuse += terms.x * light.intensity.rgb;
     specular += terms.y * light.intensity.rgb;
@@ -100,7 +104,7 @@ void main() {
   for (int i = 0; i < pointLightCount; ++i) {
     GpuPointLight light = pointLights[i];
     vec2 terms = pointLightTerms(P, N, R, light.position.xyz, fit.shininess);
-    bool first = linearLightCount == 0 && light.shadow.x == 0;
+    bool first = visibleFraction && linearLightCount == 0 && light.shadow.x == 0;
     if (first) firstUnshadowed += terms.x;
     // A shadow ray only where the light is above the horizon.
     if (shadows && terms.x > 0.0) {
@@ -117,8 +121,8 @@ void main() {
   outDiffuse = vec4(diffuse, 1.0);
   outSpecular = vec4(specular, 1.0);
   outBeauty = vec4(diffuse + specular + emission, 1.0);
-  float visibleFraction = firstUnshadowed > 0.0 ? clamp(firstVisible / firstUnshadowed, 0.0, 1.0)
-                                                : 1.0;
+  float fraction = firstUnshadowed > 0.0 ? clamp(firstVisible / firstUnshadowed, 0.0, 1.0)
+                                         : 1.0;
   outStats = vec4(float(tested), overflowed ? 1.0 : 0.0, truncated ? 1.0 : 0.0,
-                  finiteOrZero(vec3(visibleFraction)).x);
+                  finiteOrZero(vec3(fraction)).x);
 }

@@ -6,6 +6,9 @@
 #include <cstdlib>
 #include <sstream>
 
+#define GLFW_INCLUDE_NONE
+#include <GLFW/glfw3.h>
+
 namespace linea::app {
 
 double parseNumber(const std::string& option, const std::string& text) {
@@ -265,12 +268,30 @@ no OpenGL 4.5, GL error).
 )";
 }
 
-bool isViewKeyName(const std::string& k) {
-  static const char* const names[] = {"O",       "M", "+", "-", "[", "]", ",", ".",  "V",
-                                      "shift+V", "L", "X", "Z", "C", "R", "H", "F1", "P"};
-  for (const char* n : names)
-    if (k == n) return true;
-  return false;
+const ViewKey* findViewKey(const std::string& name) {
+  static const ViewKey keys[] = {
+      {"O", GLFW_KEY_O, 0},
+      {"M", GLFW_KEY_M, 0},
+      {"+", GLFW_KEY_EQUAL, 0},
+      {"-", GLFW_KEY_MINUS, 0},
+      {"[", GLFW_KEY_LEFT_BRACKET, 0},
+      {"]", GLFW_KEY_RIGHT_BRACKET, 0},
+      {",", GLFW_KEY_COMMA, 0},
+      {".", GLFW_KEY_PERIOD, 0},
+      {"V", GLFW_KEY_V, 0},
+      {"shift+V", GLFW_KEY_V, GLFW_MOD_SHIFT},
+      {"L", GLFW_KEY_L, 0},
+      {"X", GLFW_KEY_X, 0},
+      {"Z", GLFW_KEY_Z, 0},
+      {"C", GLFW_KEY_C, 0},
+      {"R", GLFW_KEY_R, 0},
+      {"H", GLFW_KEY_H, 0},
+      {"F1", GLFW_KEY_F1, 0},
+      {"P", GLFW_KEY_P, 0},
+  };
+  for (const ViewKey& k : keys)
+    if (name == k.name) return &k;
+  return nullptr;
 }
 
 ViewOptions parseViewOptions(const std::vector<std::string>& rawArgs) {
@@ -309,7 +330,7 @@ ViewOptions parseViewOptions(const std::vector<std::string>& rawArgs) {
     } else if (a == "--keys") {
       std::istringstream words(value(i));
       for (std::string k; words >> k;) {
-        if (!isViewKeyName(k))
+        if (!findViewKey(k))
           throw UsageError("--keys: unknown key '" + k + "' (see the keys in linea view --help)");
         v.keys.push_back(k);
       }

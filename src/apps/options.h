@@ -73,8 +73,13 @@ struct ViewOptions {
   std::string animate = "off";     // --animate off|slide|swing
   bool scripted() const { return frames > 0 || !path.empty(); }
 };
-// The key names --keys takes: O M + - [ ] , . V shift+V L X Z C R H F1 P.
-bool isViewKeyName(const std::string& name);
+// A key --keys can press, by name (O M + - [ ] , . V shift+V L X Z C R H F1 P), as the GLFW
+// key and modifiers the window's handler receives; nullptr for any other name.
+struct ViewKey {
+  const char* name;
+  int key, mods;
+};
+const ViewKey* findViewKey(const std::string& name);
 ViewOptions parseViewOptions(const std::vector<std::string>& args);
 std::string viewUsage();
 

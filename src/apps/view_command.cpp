@@ -87,40 +87,6 @@ std::string nextScreenshotName() {
   }
 }
 
-// --keys names (apps/options.h) as GLFW keys and modifiers.
-void keyOfName(const std::string& name, int& key, int& mods) {
-  struct Named {
-    const char* name;
-    int key, mods;
-  };
-  static const Named keys[] = {{"O", GLFW_KEY_O, 0},
-                               {"M", GLFW_KEY_M, 0},
-                               {"+", GLFW_KEY_EQUAL, 0},
-                               {"-", GLFW_KEY_MINUS, 0},
-                               {"[", GLFW_KEY_LEFT_BRACKET, 0},
-                               {"]", GLFW_KEY_RIGHT_BRACKET, 0},
-                               {",", GLFW_KEY_COMMA, 0},
-                               {".", GLFW_KEY_PERIOD, 0},
-                               {"V", GLFW_KEY_V, 0},
-                               {"shift+V", GLFW_KEY_V, GLFW_MOD_SHIFT},
-                               {"L", GLFW_KEY_L, 0},
-                               {"X", GLFW_KEY_X, 0},
-                               {"C", GLFW_KEY_C, 0},
-                               {"R", GLFW_KEY_R, 0},
-                               {"H", GLFW_KEY_H, 0},
-                               {"F1", GLFW_KEY_F1, 0},
-                               {"P", GLFW_KEY_P, 0},
-                               {"Z", GLFW_KEY_Z, 0}};
-  for (const Named& k : keys)
-    if (name == k.name) {
-      key = k.key;
-      mods = k.mods;
-      return;
-    }
-  key = GLFW_KEY_UNKNOWN;
-  mods = 0;
-}
-
 // The name of frame `i` of a --screenshot pattern (one %d or %0Nd, checked by the parser).
 std::string numberedName(const std::string& pattern, int i) {
   char buf[4096];
@@ -179,9 +145,8 @@ class Viewer {
       glfwPollEvents();
       if (window_.shouldClose()) break;
       if (i >= 1 && std::size_t(i - 1) < o_.keys.size()) {
-        int key = 0, mods = 0;
-        keyOfName(o_.keys[std::size_t(i - 1)], key, mods);
-        onKey(key, GLFW_PRESS, mods);
+        const ViewKey* k = findViewKey(o_.keys[std::size_t(i - 1)]);  // checked by the parser
+        if (k) onKey(k->key, GLFW_PRESS, k->mods);
       }
       const auto t0 = Clock::now();
       const double dt = std::min(0.25, msBetween(last, t0) * 1e-3);
@@ -333,7 +298,6 @@ class Viewer {
     lastLightTime_ = seconds;
     const std::vector<LinearLight> now = animateLights(restLights_, animation_, seconds);
     renderer_.setLinearLights(now);
-    if (other_) other_->setLinearLights(now);
     return renderer_.lightBufferInfo().buildMs;
   }
 
@@ -347,9 +311,7 @@ class Viewer {
     gpu::RenderSettings s = renderer_.settings();
     s.pointsPerLight = s.pointsPerLight > 0 ? 0 : points_;
     if (!other_) {
-      other_ = std::make_unique<gpu::Renderer>(scene_, s);
-      if (animation_ != LightAnimation::off)
-        other_->setLinearLights(animateLights(restLights_, animation_, lastLightTime_));
+      other_ = std::make_unique<gpu::Renderer>(scene_, s);  // its lights: set when drawn
     } else {
       other_->setSettings(s);
     }
@@ -360,8 +322,10 @@ class Viewer {
     const glm::ivec2 fb = window_.framebufferSize();
     if (fb.x <= 0 || fb.y <= 0) return false;
     gpu::RenderSettings s = renderer_.settings();
+    s.visibleFraction = view_ == gpu::DebugView::visibleFraction;  // a uniform: nothing rebuilt
     const glm::ivec2 size = renderSize(fb);
-    if (s.width != size.x || s.height != size.y) {
+    if (s.width != size.x || s.height != size.y ||
+        s.visibleFraction != renderer_.settings().visibleFraction) {
       s.width = size.x;
       s.height = size.y;
       changeSettings(s);
@@ -377,6 +341,9 @@ class Viewer {
     GLuint other = 0;
     if (view_ == gpu::DebugView::difference) {
       syncOther();
+      // Its lights follow the animation only while it is shown (no second rebuild otherwise).
+      if (animation_ != LightAnimation::off)
+        other_->setLinearLights(animateLights(restLights_, animation_, lastLightTime_));
       other_->setCamera(cam);
       other_->draw(exposure_);
       other = other_->textures().beauty;

@@ -520,6 +520,8 @@ struct Renderer::Impl {
     gl::BindBufferBase(GL_SHADER_STORAGE_BUFFER, shared::LINEA_SSBO_CELL_ENTRIES,
                        entryBuffer.get());
     gl::ProgramUniform1i(prog, gl::GetUniformLocation(prog, "shadows"), shadowsActive ? 1 : 0);
+    gl::ProgramUniform1i(prog, gl::GetUniformLocation(prog, "visibleFraction"),
+                         settings.visibleFraction ? 1 : 0);
     const glm::vec3 eye(camera().worldFromView[3]);
     gl::ProgramUniform3fv(prog, gl::GetUniformLocation(prog, "eyeWorld"), 1, glm::value_ptr(eye));
     gl::ProgramUniform1i(prog, gl::GetUniformLocation(prog, "linearLightCount"),

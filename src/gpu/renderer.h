@@ -25,6 +25,8 @@ struct RenderSettings {
   bool shadows = true;            // visibility against every occluder (--no-shadows: off)
   int sectors = 72;               // S, angular sectors of each linear light buffer
   bool reference = false;         // shade the G-buffer on the CPU by adaptive quadrature
+  bool visibleFraction = false;   // stats.w: the first light's visible fraction (an extra
+                                  // unshadowed evaluation per fragment; linea view's debug view)
   std::optional<float> exposure;  // linear multiplier; automatic when empty
 };
 

@@ -59,6 +59,12 @@ double pixelDifference(const linea::ImageF& a, const linea::ImageF& b) {
   return sum / double(a.pixels.size());
 }
 
+// The same for two PNGs of one folder.
+double pngDifference(const fs::path& dir, const std::string& a, const std::string& b) {
+  return pixelDifference(linea::readImageF((dir / a).string()),
+                         linea::readImageF((dir / b).string()));
+}
+
 TEST(View, ScriptedCafeteriaMatchesTheHeadlessRenderAndReportsEveryFrame) {
   REQUIRE_XVFB();
   TempDir dir;
@@ -157,9 +163,7 @@ TEST(View, KeysToggleTheSettings) {
   ASSERT_EQ(pts.status, 0) << describe(pts);
   expectMatch(dir.path() / "k-2.png", dir.path() / "points.png", "after O M");
   // The shadows' absence shows: the first two frames differ.
-  EXPECT_GT(pixelDifference(linea::readImageF((dir.path() / "k-0.png").string()),
-                            linea::readImageF((dir.path() / "k-1.png").string())),
-            0.005);
+  EXPECT_GT(pngDifference(dir.path(), "k-0.png", "k-1.png"), 0.005);
 }
 
 TEST(View, DebugViewsShowTheirChannel) {
@@ -228,9 +232,7 @@ TEST(View, AnimatedLightsRebuildTheirBuffersEveryFrame) {
   const json j = json::parse(w.out);
   ASSERT_EQ(j["frames"].size(), 3u);
   for (const json& f : j["frames"]) EXPECT_GT(f["light_buffer_build_ms"].get<double>(), 0.0);
-  EXPECT_GT(pixelDifference(linea::readImageF((dir.path() / "a-0.png").string()),
-                            linea::readImageF((dir.path() / "a-2.png").string())),
-            0.001);
+  EXPECT_GT(pngDifference(dir.path(), "a-0.png", "a-2.png"), 0.001);
 }
 
 // --render-scale 0.5: the window shows the half-size render, each pixel twice in each direction.
