@@ -9,7 +9,7 @@ if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
   set(CMAKE_BUILD_TYPE RelWithDebInfo CACHE STRING "Build type" FORCE)
 endif()
 
-option(LINEA_WERROR "Treat warnings in project code as errors" ON)
+option(LINEA_WERROR "Treat warnings in project code as errors (the project's own scripts and CI turn it on)" OFF)
 option(LINEA_BUILD_TESTS "Build the test suite" ON)
 option(LINEA_FUZZ "Build the libFuzzer targets (clang; ASan and UBSan everywhere): tools/fuzz.sh" OFF)
 option(LINEA_SANITIZE "Build everything with ASan and UBSan (tools/sanitize.sh)" OFF)

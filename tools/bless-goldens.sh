@@ -4,7 +4,7 @@
 # pictures) before committing them: a golden is only as good as the render it was blessed from.
 set -euo pipefail
 cd "$(dirname "$0")/.."
-[ -f build/CMakeCache.txt ] || cmake -S . -B build -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo
+bash tools/configure.sh
 cmake --build build -j"$(nproc)"
 LINEA_BLESS_GOLDENS=1 ctest --test-dir build -j"$(nproc)" -R '^Scenes/Golden\.' "$@"
 git status --short tests/golden

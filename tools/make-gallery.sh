@@ -3,7 +3,7 @@
 # options as the golden tests) at 320x240 into docs/scenes/NAME.png.
 set -euo pipefail
 cd "$(dirname "$0")/.."
-[ -f build/CMakeCache.txt ] || cmake -S . -B build -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo
+bash tools/configure.sh
 cmake --build build -j"$(nproc)" --target linea
 mkdir -p docs/scenes
 grep -v '^#' tests/golden/cases.txt | while read -r name scene args; do

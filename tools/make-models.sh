@@ -4,7 +4,7 @@
 # the committed files match the generators; run this after changing one, and commit both.
 set -euo pipefail
 cd "$(dirname "$0")/.."
-[ -f build/CMakeCache.txt ] || cmake -S . -B build -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo
+bash tools/configure.sh
 cmake --build build -j"$(nproc)" --target linea
 for name in $(./build/bin/linea scene --list | awk '{print $1}'); do
   ./build/bin/linea scene "$name" -o "models/$name.gltf"

@@ -5,7 +5,7 @@
 # openimageio-tools to tile them).
 set -euo pipefail
 cd "$(dirname "$0")/.."
-[ -f build/CMakeCache.txt ] || cmake -S . -B build -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo
+bash tools/configure.sh
 cmake --build build -j"$(nproc)" --target linea
 mkdir -p docs/view
 tmp=$(mktemp -d)

@@ -19,7 +19,7 @@ if [ ${#missing[@]} -gt 0 ]; then
   DEBIAN_FRONTEND=noninteractive $SUDO apt-get install -y -qq --no-install-recommends "${missing[@]}"
 fi
 
-cmake -S . -B build -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo
+bash tools/configure.sh --force
 cmake --build build -j"$(nproc)"
 mkdir -p out
 ./build/bin/linea render models/default.gltf -o out/default.png --size 960x720

@@ -99,8 +99,11 @@ void writeExrTemporary(const std::string& path, const std::string& temporary, co
   OIIO::ImageSpec spec(img.width, img.height, channelsToWrite, OIIO::TypeDesc::FLOAT);
   static const char* const names[] = {"R", "G", "B", "A"};
   spec.channelnames.clear();
+  // Built by append, not operator+: GCC 12 at -O3 warns falsely (-Wrestrict) inside
+  // std::string's operator+ with a literal.
   for (int c = 0; c < channelsToWrite; ++c)
-    spec.channelnames.push_back(c < 4 ? names[c] : "C" + std::to_string(c));
+    spec.channelnames.push_back(c < 4 ? std::string(names[c])
+                                      : std::string("C").append(std::to_string(c)));
   spec.alpha_channel = channelsToWrite >= 4 ? 3 : -1;
   spec.attribute("compression", "zip");
   writeTemporary(path, temporary, "openexr", spec, img.pixels.data(),
