@@ -42,6 +42,9 @@ pkg_check_modules(EGL REQUIRED IMPORTED_TARGET egl)
 # missing /usr/include/opencv4.
 pkg_check_modules(OIIO REQUIRED IMPORTED_TARGET OpenImageIO Imath)
 find_path(STB_INCLUDE_DIR stb_image.h PATH_SUFFIXES stb REQUIRED)
+# libstb: the loader reads an image's size from its header (stbi_info_from_memory) before
+# tinygltf decodes it; tinygltf itself links the same library.
+find_library(STB_LIBRARY stb REQUIRED)
 if(LINEA_BUILD_TESTS)
   find_package(GTest CONFIG REQUIRED)
 endif()
@@ -81,6 +84,9 @@ target_link_libraries(linea_core PUBLIC glm::glm Threads::Threads PRIVATE linea_
 
 # scene: scene model and loaders, no GL.
 add_library(linea_scene STATIC
+  src/scene/gltf_accessors.cpp
+  src/scene/gltf_document.cpp
+  src/scene/gltf_json.cpp
   src/scene/gltf_loader.cpp
   src/scene/gltf_writer.cpp
   src/scene/nff_loader.cpp
@@ -90,7 +96,7 @@ add_library(linea_scene STATIC
   src/scene/shapes.cpp
   src/scene/walkthrough.cpp)
 target_include_directories(linea_scene SYSTEM PRIVATE ${STB_INCLUDE_DIR})
-target_link_libraries(linea_scene PUBLIC linea_core PRIVATE TinyGLTF::TinyGLTF
+target_link_libraries(linea_scene PUBLIC linea_core PRIVATE TinyGLTF::TinyGLTF ${STB_LIBRARY}
                       nlohmann_json::nlohmann_json linea_warnings)
 
 # io: images in and out (OpenImageIO), written atomically.

@@ -1,663 +1,38 @@
-// glTF 2.0 loader. tinygltf parses buffers and images; everything it does not check (accessor
-// bounds, index ranges, transforms, extension contents) is validated here, because a renderer
-// must never read out of bounds or see NaN. The raw JSON is parsed a second time with nlohmann
-// so that required extensions are refused before tinygltf trips over them, so that buffers can
-// be checked with clear messages, and so that linea's own extensions are read in one way.
+// glTF 2.0 loader: scene assembly. gltf_document.cpp reads and bounds the file and runs
+// tinygltf on it; gltf_accessors.cpp decodes and validates accessors; here nodes are walked,
+// primitives baked to world space, materials mapped to Phong, and linea's extensions (linear
+// lights, Phong materials, occluders) read from the raw JSON. Everything tinygltf does not
+// check (index ranges, transforms, extension contents) is validated, because a renderer must
+// never read out of bounds or see NaN.
 #include "scene/gltf_loader.h"
 
 #include <tiny_gltf.h>
 
 #include <algorithm>
-#include <cctype>
 #include <cmath>
 #include <cstdint>
 #include <cstring>
-#include <filesystem>
-#include <fstream>
 #include <limits>
-#include <map>
 #include <optional>
-#include <set>
-#include <sstream>
-#include <stdexcept>
-#include <string_view>
+#include <string>
 #include <utility>
 #include <vector>
 
 #include <glm/gtc/quaternion.hpp>
-#include <nlohmann/json.hpp>
+
+#include "scene/gltf_accessors.h"
+#include "scene/gltf_document.h"
+#include "scene/gltf_json.h"
 
 namespace linea {
 namespace {
 
-namespace fs = std::filesystem;
-using json = nlohmann::json;
+using namespace gltf;
 
 constexpr double kMaxShininess = 1e4;
-
-// ---------------------------------------------------------------------------------------------
-// Errors and small helpers
-
-// Thrown by the helpers below; loadGltf() turns it into SceneError(path, message).
-struct LoadError : std::runtime_error {
-  using std::runtime_error::runtime_error;
-};
-
-[[noreturn]] void fail(const std::string& message) {
-  throw LoadError(message);
-}
-
-std::string str(std::size_t v) {
-  return std::to_string(v);
-}
-std::string str(int v) {
-  return std::to_string(v);
-}
-std::string str(double v) {
-  std::ostringstream s;
-  s << v;
-  return s.str();
-}
-
-// tinygltf and nlohmann report multi-line or prefixed messages; the CLI wants one short line.
-std::string oneLine(const std::string& text) {
-  std::string line;
-  std::istringstream in(text);
-  while (std::getline(in, line)) {
-    const auto b = line.find_first_not_of(" \t\r");
-    if (b == std::string::npos) continue;
-    line = line.substr(b, line.find_last_not_of(" \t\r") - b + 1);
-    break;
-  }
-  // Data URIs can be megabytes long: never echo their payload.
-  const auto data = line.find("data:");
-  if (data != std::string::npos) {
-    const auto end = line.find_first_of(" \t", data);
-    line.replace(data, end == std::string::npos ? std::string::npos : end - data, "data:...");
-  }
-  if (line.size() > 200) line = line.substr(0, 197) + "...";
-  return line;
-}
-
-bool isFinite(const glm::dvec3& v) {
-  return std::isfinite(v.x) && std::isfinite(v.y) && std::isfinite(v.z);
-}
-
-// Unit vector, or nothing when v is zero, denormal-tiny or not finite.
-std::optional<glm::dvec3> safeNormalize(const glm::dvec3& v) {
-  const double len = glm::length(v);
-  if (!(len > 1e-300) || !std::isfinite(len)) return std::nullopt;
-  return v / len;
-}
-
-// ---------------------------------------------------------------------------------------------
-// Reading JSON values of extensions (which tinygltf leaves as untyped values)
-
-const json* member(const json& object, const char* key) {
-  if (!object.is_object()) return nullptr;
-  const auto it = object.find(key);
-  return it == object.end() ? nullptr : &*it;
-}
-
-const json* extension(const json& object, const char* name) {
-  const json* exts = member(object, "extensions");
-  return exts ? member(*exts, name) : nullptr;
-}
-
-double numberOr(const json& object, const char* key, double fallback, const std::string& where) {
-  const json* v = member(object, key);
-  if (!v) return fallback;
-  if (!v->is_number()) fail(where + ": '" + key + "' must be a number");
-  const double d = v->get<double>();
-  if (!std::isfinite(d)) fail(where + ": '" + key + "' is not finite");
-  return d;
-}
-
-glm::dvec3 vec3Or(const json& object, const char* key, const glm::dvec3& fallback,
-                  const std::string& where) {
-  const json* v = member(object, key);
-  if (!v) return fallback;
-  if (!v->is_array() || v->size() != 3)
-    fail(where + ": '" + key + "' must be an array of 3 numbers");
-  glm::dvec3 r;
-  for (int i = 0; i < 3; ++i) {
-    const json& e = (*v)[static_cast<std::size_t>(i)];
-    if (!e.is_number()) fail(where + ": '" + key + "' must be an array of 3 numbers");
-    r[i] = e.get<double>();
-  }
-  if (!isFinite(r)) fail(where + ": '" + key + "' is not finite");
-  return r;
-}
-
-int indexIn(const json& object, const char* key, std::size_t size, const std::string& where) {
-  const json* v = member(object, key);
-  if (!v || !v->is_number_integer()) fail(where + ": '" + key + "' must be an integer index");
-  const auto i = v->get<std::int64_t>();
-  if (i < 0 || static_cast<std::uint64_t>(i) >= size)
-    fail(where + ": " + key + " index " + std::to_string(i) + " out of range (" + str(size) +
-         " defined)");
-  return static_cast<int>(i);
-}
-
-// ---------------------------------------------------------------------------------------------
-// File and container level
-
-std::vector<unsigned char> readFile(const std::string& path) {
-  std::error_code ec;
-  const fs::file_status st = fs::status(path, ec);
-  if (ec || !fs::exists(st)) fail("file not found");
-  if (fs::is_directory(st)) fail("is a directory, not a glTF file");
-  const auto size = fs::file_size(path, ec);
-  if (ec) fail("cannot determine the file's size");
-  if (size == 0) fail("file is empty");
-  if (size > std::numeric_limits<unsigned int>::max()) fail("file is larger than 4 GiB");
-  std::ifstream in(path, std::ios::binary);
-  if (!in) fail("cannot open file");
-  std::vector<unsigned char> bytes(static_cast<std::size_t>(size));
-  in.read(reinterpret_cast<char*>(bytes.data()), std::streamsize(size));
-  if (in.gcount() != std::streamsize(size)) fail("read error");
-  return bytes;
-}
-
-std::uint32_t le32(const std::vector<unsigned char>& b, std::size_t at) {
-  return std::uint32_t(b[at]) | std::uint32_t(b[at + 1]) << 8 | std::uint32_t(b[at + 2]) << 16 |
-         std::uint32_t(b[at + 3]) << 24;
-}
-
-struct Container {
-  bool binary = false;
-  std::string_view jsonText;
-  std::size_t binChunkSize = 0;  // 0: no BIN chunk
-};
-
-// GLB layout (glTF 2.0 spec section 4.4): 12-byte header, JSON chunk, optional BIN chunk.
-// tinygltf accepts a header length smaller than the file; the spec does not, nor do we.
-Container splitContainer(const std::vector<unsigned char>& b, const std::string& path) {
-  Container c;
-  const bool magic = b.size() >= 4 && std::memcmp(b.data(), "glTF", 4) == 0;
-  std::string ext = fs::path(path).extension().string();
-  std::transform(ext.begin(), ext.end(), ext.begin(),
-                 [](unsigned char ch) { return static_cast<char>(std::tolower(ch)); });
-  if (!magic && ext != ".glb") {
-    c.jsonText = std::string_view(reinterpret_cast<const char*>(b.data()), b.size());
-    return c;
-  }
-  c.binary = true;
-  if (!magic) fail("not a binary glTF file (bad magic, expected \"glTF\")");
-  if (b.size() < 12) fail("truncated .glb header (" + str(b.size()) + " bytes)");
-  const std::uint32_t version = le32(b, 4);
-  const std::uint32_t length = le32(b, 8);
-  if (version != 2) fail("unsupported .glb container version " + std::to_string(version));
-  if (length != b.size())
-    fail(".glb header length " + std::to_string(length) + " does not match the file size " +
-         str(b.size()));
-  if (b.size() < 20) fail("truncated .glb: no JSON chunk");
-  const std::uint32_t jsonLength = le32(b, 12);
-  if (le32(b, 16) != 0x4E4F534Au) fail("first .glb chunk is not JSON");
-  if (jsonLength == 0 || jsonLength > b.size() - 20)
-    fail(".glb JSON chunk length " + std::to_string(jsonLength) + " exceeds the file");
-  c.jsonText = std::string_view(reinterpret_cast<const char*>(b.data()) + 20, jsonLength);
-  const std::size_t next = 20 + std::size_t(jsonLength);
-  if (next < b.size()) {
-    if (b.size() - next < 8) fail("truncated .glb BIN chunk header");
-    const std::uint32_t binLength = le32(b, next);
-    if (le32(b, next + 4) != 0x004E4942u) fail("second .glb chunk is not BIN");
-    if (binLength > b.size() - next - 8)
-      fail(".glb BIN chunk length " + std::to_string(binLength) + " exceeds the file");
-    c.binChunkSize = binLength;
-  }
-  return c;
-}
-
-json parseJson(std::string_view text) {
-  json doc;
-  try {
-    doc = json::parse(text.begin(), text.end());
-  } catch (const json::exception& e) {
-    std::string what = e.what();
-    const auto close = what.find("] ");
-    if (what.rfind("[json.exception", 0) == 0 && close != std::string::npos)
-      what = what.substr(close + 2);
-    fail("invalid JSON: " + oneLine(what));
-  }
-  if (!doc.is_object()) fail("invalid glTF: the top-level JSON value is not an object");
-  return doc;
-}
-
-void checkVersion(const json& doc) {
-  const json* asset = member(doc, "asset");
-  const json* version = asset ? member(*asset, "version") : nullptr;
-  if (!version || !version->is_string()) fail("invalid glTF: missing asset.version");
-  const std::string v = version->get<std::string>();
-  if (v.rfind("2.", 0) != 0) fail("unsupported glTF version " + v + " (linea reads glTF 2.x)");
-}
-
-const std::set<std::string>& supportedExtensions() {
-  static const std::set<std::string> s = {"LINEA_lights_linear", "LINEA_materials_phong",
-                                          "LINEA_occluder", "KHR_lights_punctual",
-                                          "KHR_materials_emissive_strength"};
-  return s;
-}
-
-std::vector<std::string> stringList(const json& doc, const char* key) {
-  std::vector<std::string> out;
-  const json* list = member(doc, key);
-  if (!list) return out;
-  if (!list->is_array()) fail(std::string("invalid glTF: '") + key + "' is not an array");
-  for (const json& e : *list) {
-    if (!e.is_string()) fail(std::string("invalid glTF: '") + key + "' holds a non-string");
-    out.push_back(e.get<std::string>());
-  }
-  return out;
-}
-
-// Done before tinygltf runs: a file needing e.g. EXT_meshopt_compression has buffers that
-// tinygltf cannot make sense of, and the user must hear about the extension, not the symptom.
-void checkExtensions(const json& doc, std::vector<std::string>& notes) {
-  for (const std::string& e : stringList(doc, "extensionsRequired"))
-    if (!supportedExtensions().count(e)) fail("requires unsupported extension " + e);
-  for (const std::string& e : stringList(doc, "extensionsUsed"))
-    if (!supportedExtensions().count(e)) notes.push_back("ignored optional extension " + e);
-}
-
-std::string percentDecode(const std::string& s) {
-  std::string out;
-  for (std::size_t i = 0; i < s.size(); ++i) {
-    if (s[i] == '%' && i + 2 < s.size() && std::isxdigit(static_cast<unsigned char>(s[i + 1])) &&
-        std::isxdigit(static_cast<unsigned char>(s[i + 2]))) {
-      out += static_cast<char>(std::stoi(s.substr(i + 1, 2), nullptr, 16));
-      i += 2;
-    } else {
-      out += s[i];
-    }
-  }
-  return out;
-}
-
-// What tinygltf's base64 decoder yields for a data URI: it stops at the first character that
-// is not base64 (padding included). Computed, not decoded: buffers can be large.
-std::size_t base64PayloadBytes(const std::string& uri) {
-  const auto start = uri.find(";base64,");
-  if (start == std::string::npos) return 0;
-  std::size_t n = 0;
-  for (std::size_t i = start + 8; i < uri.size(); ++i, ++n) {
-    const auto ch = static_cast<unsigned char>(uri[i]);
-    if (!std::isalnum(ch) && ch != '+' && ch != '/') break;
-  }
-  return n / 4 * 3 + (n % 4 == 0 ? 0 : n % 4 - 1);
-}
-
-std::size_t byteLengthOf(const json& object, const std::string& where) {
-  const json* v = member(object, "byteLength");
-  if (!v || !v->is_number_integer() || v->get<std::int64_t>() < 0)
-    fail(where + ": missing or invalid byteLength");
-  return static_cast<std::size_t>(v->get<std::int64_t>());
-}
-
-// Gives clear messages for the usual buffer problems (tinygltf's are long or vague) and makes
-// sure every buffer has exactly byteLength bytes, which tinygltf insists on anyway.
-void checkBuffers(const json& doc, const Container& c, const fs::path& baseDir) {
-  const json* buffers = member(doc, "buffers");
-  if (!buffers) return;
-  if (!buffers->is_array()) fail("invalid glTF: 'buffers' is not an array");
-  for (std::size_t i = 0; i < buffers->size(); ++i) {
-    const json& buffer = (*buffers)[i];
-    const std::string where = "buffer " + str(i);
-    const std::size_t length = byteLengthOf(buffer, where);
-    const json* uri = member(buffer, "uri");
-    if (!uri) {
-      if (!c.binary || i != 0) fail(where + " has no uri");
-      if (length > c.binChunkSize)
-        fail(where + ": byteLength " + str(length) + " exceeds the .glb BIN chunk (" +
-             str(c.binChunkSize) + " bytes)");
-      continue;
-    }
-    if (!uri->is_string()) fail(where + ": uri is not a string");
-    const std::string u = uri->get<std::string>();
-    std::size_t actual = 0;
-    if (u.rfind("data:", 0) == 0) {
-      actual = tinygltf::IsDataURI(u) ? base64PayloadBytes(u) : 0;
-      if (actual == 0) fail(where + ": unsupported or empty data URI");
-    } else {
-      const fs::path file = baseDir / percentDecode(u);
-      std::error_code ec;
-      if (!fs::is_regular_file(file, ec)) fail(where + ": file '" + u + "' not found");
-      actual = static_cast<std::size_t>(fs::file_size(file, ec));
-      if (ec) fail(where + ": cannot read file '" + u + "'");
-    }
-    if (actual < length)
-      fail(where + " is shorter than its byteLength: " + str(actual) + " bytes, byteLength " +
-           str(length));
-    if (actual > length)
-      fail(where + " is longer than its byteLength: " + str(actual) + " bytes, byteLength " +
-           str(length) + " (must be equal)");
-  }
-}
-
-// tinygltf decodes images stored in bufferViews without checking the view against its buffer
-// (an out-of-bounds read): check those views before it runs.
-void checkImageViews(const json& doc) {
-  const json* images = member(doc, "images");
-  if (!images || !images->is_array()) return;
-  const json* views = member(doc, "bufferViews");
-  const json* buffers = member(doc, "buffers");
-  for (std::size_t i = 0; i < images->size(); ++i) {
-    const json& image = (*images)[i];
-    if (!member(image, "bufferView")) continue;
-    const std::string where = "image " + str(i);
-    if (!views || !views->is_array() || !buffers || !buffers->is_array())
-      fail(where + ": refers to a bufferView but the file has none");
-    const json& view = (*views)[std::size_t(indexIn(image, "bufferView", views->size(), where))];
-    const std::string vwhere = "bufferView " + std::to_string(image["bufferView"].get<int>());
-    const json& buffer = (*buffers)[std::size_t(indexIn(view, "buffer", buffers->size(), vwhere))];
-    const double offsetValue = numberOr(view, "byteOffset", 0, vwhere);
-    if (offsetValue < 0) fail(vwhere + ": negative byteOffset");
-    const auto offset = static_cast<std::size_t>(offsetValue);
-    const std::size_t length = byteLengthOf(view, vwhere);
-    const std::size_t bufferLength = byteLengthOf(buffer, "buffer");
-    if (offset > bufferLength || length > bufferLength - offset)
-      fail(where + ": " + vwhere + " exceeds its buffer");
-  }
-}
-
-// ---------------------------------------------------------------------------------------------
-// tinygltf with callbacks that keep it inside the file's folder and tolerant of bad images
-
-struct ImageFailures {
-  std::map<int, std::string> why;  // image index -> decoder message
-};
-
-// An image that fails to decode must not fail the load (DESIGN.md: skip what we cannot use):
-// remember why and report success with no pixels.
-bool decodeImageTolerantly(tinygltf::Image* image, const int index, std::string* /*err*/,
-                           std::string* warn, int /*reqWidth*/, int /*reqHeight*/,
-                           const unsigned char* bytes, int size, void* user) {
-  std::string why;
-  // nullptr options: expand every image to RGBA, which is what Texture stores.
-  if (!tinygltf::LoadImageData(image, index, &why, warn, 0, 0, bytes, size, nullptr)) {
-    static_cast<ImageFailures*>(user)->why[index] = oneLine(why);
-    image->image.clear();
-    image->width = image->height = -1;
-  }
-  return true;
-}
-
-// tinygltf tries the base folder and then "." (the process's working directory); relative
-// URIs must resolve against the file's folder only, so only absolute paths "exist".
-bool fileExistsAbsolute(const std::string& path, void*) {
-  std::error_code ec;
-  return fs::path(path).is_absolute() && fs::is_regular_file(path, ec);
-}
-
-std::string expandNothing(const std::string& path, void*) {
-  return path;
-}
-
-bool readRegularFile(std::vector<unsigned char>* out, std::string* err, const std::string& path,
-                     void*) {
-  std::ifstream in(path, std::ios::binary);
-  if (in) out->assign(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
-  if (!in.bad() && !out->empty()) return true;
-  // An empty image file would otherwise make tinygltf fail the whole load.
-  if (err) *err += out->empty() ? "file is empty or unreadable" : "read error";
-  out->clear();
-  return false;
-}
-
-bool refuseWrite(std::string* err, const std::string&, const std::vector<unsigned char>&, void*) {
-  if (err) *err += "writing is disabled";
-  return false;
-}
-
-tinygltf::Model runTinyGltf(const std::vector<unsigned char>& bytes, const Container& c,
-                            const fs::path& baseDir, ImageFailures& failures) {
-  tinygltf::TinyGLTF parser;
-  parser.SetFsCallbacks(
-      {&fileExistsAbsolute, &expandNothing, &readRegularFile, &refuseWrite, nullptr});
-  parser.SetImageLoader(&decodeImageTolerantly, &failures);
-  tinygltf::Model model;
-  std::string err, warn;
-  bool ok = false;
-  try {
-    const auto size = static_cast<unsigned int>(bytes.size());
-    ok = c.binary ? parser.LoadBinaryFromMemory(&model, &err, &warn, bytes.data(), size,
-                                                baseDir.string())
-                  : parser.LoadASCIIFromString(&model, &err, &warn,
-                                               reinterpret_cast<const char*>(bytes.data()), size,
-                                               baseDir.string());
-  } catch (const std::exception& e) {
-    fail(std::string("glTF parser failed: ") + oneLine(e.what()));
-  }
-  if (!ok) {
-    const std::string msg = oneLine(err.empty() ? warn : err);
-    fail(msg.empty() ? "glTF parser failed" : "invalid glTF: " + msg);
-  }
-  return model;
-}
-
-// ---------------------------------------------------------------------------------------------
-// Accessors
-
-std::size_t componentSize(int componentType) {
-  switch (componentType) {
-    case TINYGLTF_COMPONENT_TYPE_BYTE:
-    case TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE:
-      return 1;
-    case TINYGLTF_COMPONENT_TYPE_SHORT:
-    case TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT:
-      return 2;
-    case TINYGLTF_COMPONENT_TYPE_UNSIGNED_INT:
-    case TINYGLTF_COMPONENT_TYPE_FLOAT:
-      return 4;
-    default:
-      return 0;
-  }
-}
-
-std::size_t componentCount(int type) {
-  switch (type) {
-    case TINYGLTF_TYPE_SCALAR:
-      return 1;
-    case TINYGLTF_TYPE_VEC2:
-      return 2;
-    case TINYGLTF_TYPE_VEC3:
-      return 3;
-    case TINYGLTF_TYPE_VEC4:
-      return 4;
-    default:
-      return 0;  // matrices have column padding rules; linea never reads them
-  }
-}
-
-double decodeComponent(const unsigned char* p, int componentType, bool normalized) {
-  switch (componentType) {
-    case TINYGLTF_COMPONENT_TYPE_FLOAT: {
-      float f;
-      std::memcpy(&f, p, 4);
-      return f;
-    }
-    case TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE:
-      return normalized ? p[0] / 255.0 : p[0];
-    case TINYGLTF_COMPONENT_TYPE_BYTE: {
-      const auto v = static_cast<std::int8_t>(p[0]);
-      return normalized ? std::max(v / 127.0, -1.0) : v;
-    }
-    case TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT: {
-      std::uint16_t v;
-      std::memcpy(&v, p, 2);
-      return normalized ? v / 65535.0 : v;
-    }
-    case TINYGLTF_COMPONENT_TYPE_SHORT: {
-      std::int16_t v;
-      std::memcpy(&v, p, 2);
-      return normalized ? std::max(v / 32767.0, -1.0) : v;
-    }
-    default: {  // UNSIGNED_INT
-      std::uint32_t v;
-      std::memcpy(&v, p, 4);
-      return normalized ? v / 4294967295.0 : v;
-    }
-  }
-}
-
-// Start of `count` elements of `elementSize` bytes, `stride` apart, at `offset` inside a buffer
-// view, after checking that all of them lie inside the view and the view inside its buffer.
-const unsigned char* viewData(const tinygltf::Model& m, int viewIndex, std::size_t offset,
-                              std::size_t count, std::size_t elementSize, std::size_t stride,
-                              const std::string& where) {
-  if (viewIndex < 0 || std::size_t(viewIndex) >= m.bufferViews.size())
-    fail(where + ": bufferView " + str(viewIndex) + " does not exist");
-  const tinygltf::BufferView& view = m.bufferViews[std::size_t(viewIndex)];
-  const std::string vwhere = "bufferView " + str(viewIndex);
-  if (view.buffer < 0 || std::size_t(view.buffer) >= m.buffers.size())
-    fail(vwhere + ": buffer " + str(view.buffer) + " does not exist");
-  const std::vector<unsigned char>& data = m.buffers[std::size_t(view.buffer)].data;
-  if (view.byteOffset > data.size() || view.byteLength > data.size() - view.byteOffset)
-    fail(vwhere + " (offset " + str(view.byteOffset) + ", length " + str(view.byteLength) +
-         ") exceeds buffer " + str(view.buffer) + " (" + str(data.size()) + " bytes)");
-  if (count > 0) {
-    const bool fits = offset <= view.byteLength && elementSize <= view.byteLength - offset &&
-                      count - 1 <= (view.byteLength - offset - elementSize) / stride;
-    if (!fits)
-      fail(where + ": " + str(count) + " elements of " + str(elementSize) + " bytes (offset " +
-           str(offset) + ", stride " + str(stride) + ") exceed " + vwhere + " (" +
-           str(view.byteLength) + " bytes)");
-  }
-  return data.data() + view.byteOffset + offset;
-}
-
-struct AccessorValues {
-  std::size_t count = 0;
-  std::size_t components = 0;
-  std::vector<double> values;  // count * components, row by row
-  double at(std::size_t i, std::size_t c) const { return values[i * components + c]; }
-};
-
-void applySparse(const tinygltf::Model& m, const tinygltf::Accessor& a, std::size_t elementSize,
-                 AccessorValues& out, const std::string& where) {
-  const auto& s = a.sparse;
-  if (s.count < 1 || std::size_t(s.count) > a.count)
-    fail(where + ": sparse count " + str(s.count) + " out of range");
-  if (s.indices.byteOffset < 0 || s.values.byteOffset < 0)
-    fail(where + ": negative sparse byteOffset");
-  const std::size_t n = std::size_t(s.count);
-  const std::size_t indexSize = componentSize(s.indices.componentType);
-  if (s.indices.componentType != TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE &&
-      s.indices.componentType != TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT &&
-      s.indices.componentType != TINYGLTF_COMPONENT_TYPE_UNSIGNED_INT)
-    fail(where + ": invalid sparse index componentType " + str(s.indices.componentType));
-  // Sparse data is tightly packed (the spec forbids byteStride on these views).
-  const unsigned char* idx = viewData(m, s.indices.bufferView, std::size_t(s.indices.byteOffset), n,
-                                      indexSize, indexSize, where + " sparse indices");
-  const unsigned char* val = viewData(m, s.values.bufferView, std::size_t(s.values.byteOffset), n,
-                                      elementSize, elementSize, where + " sparse values");
-  const std::size_t cs = componentSize(a.componentType);
-  for (std::size_t k = 0; k < n; ++k) {
-    const auto target = static_cast<std::size_t>(
-        decodeComponent(idx + k * indexSize, s.indices.componentType, false));
-    if (target >= a.count)
-      fail(where + ": sparse index " + str(target) + " out of range (" + str(a.count) +
-           " elements)");
-    for (std::size_t c = 0; c < out.components; ++c)
-      out.values[target * out.components + c] =
-          decodeComponent(val + k * elementSize + c * cs, a.componentType, a.normalized);
-  }
-}
-
-// Reads one accessor (base data, or zeros when it has no bufferView, then sparse substitution)
-// after checking its type and component type against what the caller accepts.
-AccessorValues readAccessor(const tinygltf::Model& m, int index, int expectedType,
-                            std::initializer_list<int> allowedComponents, bool allowNormalized,
-                            const std::string& where) {
-  if (index < 0 || std::size_t(index) >= m.accessors.size())
-    fail(where + ": accessor " + str(index) + " does not exist");
-  const tinygltf::Accessor& a = m.accessors[std::size_t(index)];
-  const std::string awhere = where + " (accessor " + str(index) + ")";
-  if (a.type != expectedType) fail(awhere + ": unexpected accessor type");
-  if (std::find(allowedComponents.begin(), allowedComponents.end(), a.componentType) ==
-          allowedComponents.end() ||
-      (a.normalized && !allowNormalized))
-    fail(awhere + ": unsupported componentType " + str(a.componentType) +
-         (a.normalized ? " (normalized)" : ""));
-  const std::size_t cs = componentSize(a.componentType);
-  AccessorValues out;
-  out.count = a.count;
-  out.components = componentCount(a.type);
-  const std::size_t elementSize = cs * out.components;
-  const unsigned char* base = nullptr;
-  std::size_t stride = elementSize;
-  if (a.bufferView >= 0) {
-    if (std::size_t(a.bufferView) < m.bufferViews.size()) {
-      const std::size_t declared = m.bufferViews[std::size_t(a.bufferView)].byteStride;
-      if (declared != 0 && (declared < elementSize || declared % cs != 0))
-        fail(awhere + ": byteStride " + str(declared) + " does not fit elements of " +
-             str(elementSize) + " bytes");
-      if (declared != 0) stride = declared;
-    }
-    base = viewData(m, a.bufferView, a.byteOffset, a.count, elementSize, stride, awhere);
-  } else if (a.count > (std::size_t(1) << 28)) {
-    fail(awhere + ": count " + str(a.count) + " is implausibly large");
-  }
-  out.values.assign(a.count * out.components, 0.0);
-  if (base)
-    for (std::size_t i = 0; i < a.count; ++i)
-      for (std::size_t c = 0; c < out.components; ++c)
-        out.values[i * out.components + c] =
-            decodeComponent(base + i * stride + c * cs, a.componentType, a.normalized);
-  if (a.sparse.isSparse) applySparse(m, a, elementSize, out, awhere);
-  return out;
-}
-
-std::vector<glm::dvec3> readPositions(const tinygltf::Model& m, int index,
-                                      const std::string& where) {
-  const AccessorValues v = readAccessor(
-      m, index, TINYGLTF_TYPE_VEC3, {TINYGLTF_COMPONENT_TYPE_FLOAT}, false, where + " POSITION");
-  std::vector<glm::dvec3> out(v.count);
-  for (std::size_t i = 0; i < v.count; ++i) {
-    out[i] = {v.at(i, 0), v.at(i, 1), v.at(i, 2)};
-    if (!isFinite(out[i])) fail(where + ": POSITION has NaN or Inf (vertex " + str(i) + ")");
-  }
-  return out;
-}
-
-std::vector<glm::dvec3> readNormals(const tinygltf::Model& m, int index, const std::string& where) {
-  const AccessorValues v = readAccessor(m, index, TINYGLTF_TYPE_VEC3,
-                                        {TINYGLTF_COMPONENT_TYPE_FLOAT}, false, where + " NORMAL");
-  std::vector<glm::dvec3> out(v.count);
-  for (std::size_t i = 0; i < v.count; ++i) out[i] = {v.at(i, 0), v.at(i, 1), v.at(i, 2)};
-  return out;  // invalid ones are repaired after baking
-}
-
-std::vector<glm::vec2> readTexcoords(const tinygltf::Model& m, int index,
-                                     const std::string& where) {
-  const AccessorValues v =
-      readAccessor(m, index, TINYGLTF_TYPE_VEC2,
-                   {TINYGLTF_COMPONENT_TYPE_FLOAT, TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE,
-                    TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT},
-                   true, where + " TEXCOORD_0");
-  const int ct = m.accessors[std::size_t(index)].componentType;
-  if (ct != TINYGLTF_COMPONENT_TYPE_FLOAT && !m.accessors[std::size_t(index)].normalized)
-    fail(where + " TEXCOORD_0: integer texture coordinates must be normalized");
-  std::vector<glm::vec2> out(v.count);
-  for (std::size_t i = 0; i < v.count; ++i) {
-    out[i] = {float(v.at(i, 0)), float(v.at(i, 1))};
-    if (!std::isfinite(out[i].x) || !std::isfinite(out[i].y))
-      fail(where + ": TEXCOORD_0 has NaN or Inf (vertex " + str(i) + ")");
-  }
-  return out;
-}
-
-std::vector<std::uint32_t> readIndices(const tinygltf::Model& m, int index,
-                                       const std::string& where) {
-  const AccessorValues v =
-      readAccessor(m, index, TINYGLTF_TYPE_SCALAR,
-                   {TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE, TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT,
-                    TINYGLTF_COMPONENT_TYPE_UNSIGNED_INT},
-                   false, where + " indices");
-  std::vector<std::uint32_t> out(v.count);
-  for (std::size_t i = 0; i < v.count; ++i) out[i] = static_cast<std::uint32_t>(v.values[i]);
-  return out;
-}
+// Triangles of one scene after instancing: 16.7 million, about 1.6 GB of vertices when flat
+// shaded; far beyond what an interactive renderer of linea's kind draws.
+constexpr std::size_t kMaxTriangles = std::size_t(1) << 24;
 
 // ---------------------------------------------------------------------------------------------
 // Geometry
@@ -715,7 +90,8 @@ int attribute(const tinygltf::Primitive& p, const char* name) {
 // Bakes one primitive instanced by one node into a world-space triangle list. Returns nothing
 // for primitives linea skips (points, lines, no POSITION).
 std::optional<Mesh> bakePrimitive(const tinygltf::Model& m, int meshIndex, int primIndex, int node,
-                                  const glm::dmat4& world, PrimitiveStats& stats) {
+                                  const glm::dmat4& world, PrimitiveStats& stats,
+                                  DecodeBudget& budget) {
   const tinygltf::Mesh& gmesh = m.meshes[std::size_t(meshIndex)];
   const tinygltf::Primitive& prim = gmesh.primitives[std::size_t(primIndex)];
   const std::string where = "mesh " + str(meshIndex) + " primitive " + str(primIndex);
@@ -732,11 +108,11 @@ std::optional<Mesh> bakePrimitive(const tinygltf::Model& m, int meshIndex, int p
     return std::nullopt;
   }
 
-  const std::vector<glm::dvec3> local = readPositions(m, positionIndex, where);
+  const std::vector<glm::dvec3> local = readPositions(m, positionIndex, budget, where);
   const std::size_t n = local.size();
   std::vector<std::uint32_t> elements;
   if (prim.indices >= 0) {
-    elements = readIndices(m, prim.indices, where);
+    elements = readIndices(m, prim.indices, budget, where);
     for (std::uint32_t i : elements)
       if (i >= n)
         fail(where + ": index " + std::to_string(i) + " out of range (" + str(n) + " vertices)");
@@ -749,12 +125,12 @@ std::optional<Mesh> bakePrimitive(const tinygltf::Model& m, int meshIndex, int p
 
   std::vector<glm::dvec3> localNormals;
   if (const int ni = attribute(prim, "NORMAL"); ni >= 0) {
-    localNormals = readNormals(m, ni, where);
+    localNormals = readNormals(m, ni, budget, where);
     if (localNormals.size() != n) fail(where + ": NORMAL count differs from POSITION count");
   }
   std::vector<glm::vec2> localUvs;
   if (const int ti = attribute(prim, "TEXCOORD_0"); ti >= 0) {
-    localUvs = readTexcoords(m, ti, where);
+    localUvs = readTexcoords(m, ti, budget, where);
     if (localUvs.size() != n) fail(where + ": TEXCOORD_0 count differs from POSITION count");
   }
 
@@ -858,12 +234,12 @@ struct TextureTable {
 };
 
 std::optional<Texture> convertImage(const tinygltf::Image& image, int index,
-                                    const ImageFailures& failures, std::string& why) {
+                                    const ImageDecoding& decoding, std::string& why) {
   if (image.image.empty()) {
-    const auto it = failures.why.find(index);
-    why = it != failures.why.end() ? "cannot be decoded (" + it->second + ")"
-          : image.uri.empty()      ? "has no data"
-                                   : "file not found or unreadable";
+    const auto it = decoding.failures.find(index);
+    why = it != decoding.failures.end() ? "cannot be decoded (" + it->second + ")"
+          : image.uri.empty()           ? "has no data"
+                                        : "file not found or unreadable";
     return std::nullopt;
   }
   const std::size_t pixels =
@@ -894,7 +270,7 @@ std::optional<Texture> convertImage(const tinygltf::Image& image, int index,
 }
 
 // One Scene texture per decodable image that some glTF texture uses; broken ones are noted.
-TextureTable loadTextures(const tinygltf::Model& m, const ImageFailures& failures, Scene& scene) {
+TextureTable loadTextures(const tinygltf::Model& m, const ImageDecoding& decoding, Scene& scene) {
   TextureTable table;
   std::vector<int> sceneIndexOfImage(m.images.size(), -2);  // -2: not converted yet
   for (std::size_t t = 0; t < m.textures.size(); ++t) {
@@ -908,7 +284,7 @@ TextureTable loadTextures(const tinygltf::Model& m, const ImageFailures& failure
     } else {
       std::string why;
       const tinygltf::Image& image = m.images[std::size_t(src)];
-      if (auto tex = convertImage(image, src, failures, why)) {
+      if (auto tex = convertImage(image, src, decoding, why)) {
         sceneIndex = int(scene.textures.size());
         scene.textures.push_back(std::move(*tex));
       } else {
@@ -1162,7 +538,9 @@ class SceneBuilder {
         punctualDefs_(loadPunctualLightDefs(doc)) {}
 
   void build() {
-    for (int root : rootNodes()) walk(root);
+    const std::vector<int> roots = rootNodes();
+    checkInstancedTriangles(roots);
+    for (int root : roots) walk(root);
     addNotes();
   }
 
@@ -1207,6 +585,43 @@ class SceneBuilder {
     }
   }
 
+  // The triangles the walk will bake, from the accessors' counts alone, before any is decoded:
+  // a mesh instanced by many nodes is baked once per node, so a small file could otherwise ask
+  // for billions. Nodes, meshes and accessors out of range are left for the walk to report.
+  void checkInstancedTriangles(const std::vector<int>& roots) const {
+    std::vector<char> seen(m_.nodes.size(), 0);
+    std::vector<int> stack(roots.rbegin(), roots.rend());
+    std::size_t total = 0;
+    while (!stack.empty()) {
+      const int index = stack.back();
+      stack.pop_back();
+      if (index < 0 || std::size_t(index) >= m_.nodes.size() || seen[std::size_t(index)]) continue;
+      seen[std::size_t(index)] = 1;
+      const tinygltf::Node& node = m_.nodes[std::size_t(index)];
+      if (node.mesh >= 0 && std::size_t(node.mesh) < m_.meshes.size())
+        for (const tinygltf::Primitive& prim : m_.meshes[std::size_t(node.mesh)].primitives) {
+          total += triangleCountOf(prim);
+          if (total > kMaxTriangles)
+            fail("the scene holds more than " + str(kMaxTriangles) +
+                 " triangles (meshes counted once per node that uses them; node " + str(index) +
+                 ")");
+        }
+      stack.insert(stack.end(), node.children.rbegin(), node.children.rend());
+    }
+  }
+
+  // Triangles of a primitive by its element count (indices, else POSITION); 0 for points and
+  // lines and whatever the baking will refuse.
+  std::size_t triangleCountOf(const tinygltf::Primitive& prim) const {
+    const int mode = prim.mode < 0 ? TINYGLTF_MODE_TRIANGLES : prim.mode;
+    if (mode < TINYGLTF_MODE_TRIANGLES || mode > TINYGLTF_MODE_TRIANGLE_FAN) return 0;
+    const int source = prim.indices >= 0 ? prim.indices : attribute(prim, "POSITION");
+    if (source < 0 || std::size_t(source) >= m_.accessors.size()) return 0;
+    const std::size_t n = m_.accessors[std::size_t(source)].count;
+    if (mode == TINYGLTF_MODE_TRIANGLES) return n / 3;
+    return n >= 3 ? n - 2 : 0;
+  }
+
   const json& nodeJson(int index) const {
     static const json empty = json::object();
     const json* nodes = member(doc_, "nodes");
@@ -1237,7 +652,7 @@ class SceneBuilder {
     const bool replaced = occ && member(*occ, "sphere");
     const auto& prims = m_.meshes[std::size_t(node.mesh)].primitives;
     for (std::size_t p = 0; p < prims.size(); ++p) {
-      auto mesh = bakePrimitive(m_, node.mesh, int(p), index, world, stats_);
+      auto mesh = bakePrimitive(m_, node.mesh, int(p), index, world, stats_, budget_);
       if (!mesh) continue;
       if (mesh->material < 0) {
         mesh->material = defaultMaterialIndex();
@@ -1320,7 +735,8 @@ class SceneBuilder {
     const glm::dvec3 b = glm::dvec3(world * glm::dvec4(0.5 * def.length, 0.0, 0.0, 1.0));
     if (!isFinite(a) || !isFinite(b) || !(glm::length(glm::vec3(b) - glm::vec3(a)) > 0.0f))
       fail(w + ": the light's segment is degenerate after the node's transform");
-    scene_.linearLights.push_back({def.name, glm::vec3(a), glm::vec3(b), glm::vec3(def.intensity)});
+    scene_.linearLights.push_back(
+        {def.name, glm::vec3(a), glm::vec3(b), glm::vec3(def.intensity)});
   }
 
   void addPunctualLight(const json& e, const glm::dmat4& world, const std::string& where) {
@@ -1369,6 +785,7 @@ class SceneBuilder {
   std::vector<PunctualLightDef> punctualDefs_;
   std::vector<char> visited_;
   PrimitiveStats stats_;
+  DecodeBudget budget_;
   int defaultMaterial_ = -1;
   int defaultMaterialUses_ = 0;
   int skippedCameras_ = 0;
@@ -1377,24 +794,12 @@ class SceneBuilder {
 };
 
 Scene load(const std::string& path) {
-  const std::vector<unsigned char> bytes = readFile(path);
-  const Container container = splitContainer(bytes, path);
-  const json doc = parseJson(container.jsonText);
-  checkVersion(doc);
   Scene scene;
   scene.sourceFile = path;
-  checkExtensions(doc, scene.notes);
-  std::error_code ec;
-  fs::path baseDir = fs::absolute(fs::path(path), ec).parent_path();
-  if (ec) fail("cannot resolve the file's folder");
-  checkBuffers(doc, container, baseDir);
-  checkImageViews(doc);
-
-  ImageFailures failures;
-  const tinygltf::Model model = runTinyGltf(bytes, container, baseDir, failures);
-  const TextureTable textures = loadTextures(model, failures, scene);
-  loadMaterials(model, doc, textures, scene);
-  SceneBuilder(model, doc, scene).build();
+  const Document d = readDocument(path, scene.notes);
+  const TextureTable textures = loadTextures(d.model, d.images, scene);
+  loadMaterials(d.model, d.doc, textures, scene);
+  SceneBuilder(d.model, d.doc, scene).build();
   if (scene.materials.empty()) scene.materials.push_back(defaultMaterial());
   return scene;
 }

@@ -2,6 +2,9 @@
 // READMEs), against small files written here, and against broken files made by mutating them.
 #include "scene/gltf_loader.h"
 
+#include "scene/gltf_accessors.h"
+#include "scene/gltf_document.h"
+
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -1020,6 +1023,107 @@ TEST(GltfFeatures, OptionalUnknownExtensionIsNoted) {
   const Scene s = loadGltf(writeJson(dir, "used.gltf", doc));
   EXPECT_EQ(countNotes(s, "KHR_materials_clearcoat"), 1);
   EXPECT_FALSE(hasNote(s, "LINEA_materials_phong"));
+}
+
+// ---------------------------------------------------------------------------------------------
+// Inputs whose cost a small file could make unbounded
+
+TEST(GltfBounds, NestingDepthIgnoresStringsAndEscapes) {
+  using gltf::jsonNestingDepth;
+  EXPECT_EQ(jsonNestingDepth("{}", 10), 1u);
+  EXPECT_EQ(jsonNestingDepth("{\"a\": [[1], {\"b\": []}]}", 10), 4u);
+  EXPECT_EQ(jsonNestingDepth("{\"a\": \"[[[[{{{{\"}", 10), 1u);
+  EXPECT_EQ(jsonNestingDepth("{\"a\": \"\\\"[[[[\"}", 10), 1u);  // escaped quote stays inside
+  EXPECT_EQ(jsonNestingDepth("{\"a\": \"\\\\\", \"b\": [[]]}", 10), 3u);  // escaped backslash
+  EXPECT_EQ(jsonNestingDepth(std::string(1000, '['), 10), 11u);           // stops past the limit
+  EXPECT_EQ(jsonNestingDepth("]]]}}}[", 10), 1u);                         // never below zero
+}
+
+// 200,000 nested arrays in "extras" overflowed the 8 MiB stack in tinygltf's recursive parse.
+TEST(GltfBounds, DeeplyNestedExtrasAreAnErrorNotACrash) {
+  TempDir dir;
+  const std::size_t depth = 200000;
+  std::string text = triangleJson().dump();
+  ASSERT_EQ(text.back(), '}');
+  text.pop_back();
+  text += ",\"extras\":" + std::string(depth, '[') + std::string(depth, ']') + "}";
+  writeText(dir.file("nested.gltf"), text);
+  expectError(dir.file("nested.gltf"), {"nested deeper than 128"});
+
+  // At the bound it loads.
+  std::string ok = triangleJson().dump();
+  ok.pop_back();
+  const std::size_t allowed = gltf::kMaxJsonDepth - 1;  // the root object is one level
+  ok += ",\"extras\":" + std::string(allowed, '[') + std::string(allowed, ']') + "}";
+  writeText(dir.file("deep-ok.gltf"), ok);
+  EXPECT_EQ(loadGltf(dir.file("deep-ok.gltf")).triangleCount(), 1u);
+}
+
+// A mesh instanced by many nodes is baked once per node: refused before any is baked.
+TEST(GltfBounds, InstancedTrianglesAreBoundedBeforeBaking) {
+  TempDir dir;
+  GltfBuilder g;
+  std::vector<glm::vec3> p(3 * 20000);
+  for (std::size_t i = 0; i < p.size(); ++i)
+    p[i] = glm::vec3(float(i % 3 == 1), float(i % 3 == 2), 0.0f);
+  const int mesh = g.addMesh(p, {}, {});
+  for (int i = 0; i < 1000; ++i)
+    g.addRoot({{"mesh", mesh}, {"translation", {0.0, 0.0, double(i)}}});
+  expectError(g.writeGltf(dir, "instanced"), {"more than 16777216 triangles"});
+}
+
+// An accessor without a bufferView is all zeros and free in the file: bounded by the decode
+// budget before anything is allocated.
+TEST(GltfBounds, HugeAccessorWithoutBufferViewIsAnError) {
+  TempDir dir;
+  GltfBuilder g;
+  g.doc["accessors"].push_back(
+      {{"componentType", 5126}, {"count", std::size_t(1) << 27}, {"type", "VEC3"}});
+  const int indices = g.addIndices({0, 1, 2});
+  g.doc["meshes"].push_back(
+      {{"primitives", json::array({{{"attributes", {{"POSITION", 0}}}, {"indices", indices}}})}});
+  g.addRoot({{"mesh", 0}});
+  expectError(g.writeGltf(dir, "zeros"), {"accessor 0", "exceed 134217728 values"});
+}
+
+// Primitives sharing one large accessor decode it each time, as nodes instancing a mesh do:
+// every use is counted (a file doing so is refused once the uses add up).
+TEST(GltfBounds, DecodeBudgetCountsEveryUse) {
+  gltf::DecodeBudget budget(100);
+  budget.spend(30, 3, "first");
+  EXPECT_NO_THROW(budget.spend(1, 10, "second"));
+  try {
+    budget.spend(1, 1, "third");
+    ADD_FAILURE() << "the budget of 100 was spent and it still gave";
+  } catch (const gltf::LoadError& e) {
+    EXPECT_NE(std::string(e.what()).find("third"), std::string::npos) << e.what();
+  }
+  // A count whose product with the components would wrap around is refused too.
+  gltf::DecodeBudget big;
+  EXPECT_THROW(big.spend(std::size_t(1) << 62, 4, "huge"), gltf::LoadError);
+}
+
+// A PNG's header can claim any size: its pixels are not decoded past the bound.
+TEST(GltfBounds, ImageClaimingHugeSizeIsSkippedWithANote) {
+  TempDir dir;
+  // Signature, IHDR (16000 x 16000, 8-bit RGBA: 1 GB decoded, which stb itself would still
+  // allocate), IEND; stb reads the size from IHDR alone.
+  std::vector<unsigned char> png = {0x89, 'P', 'N', 'G', 0x0D, 0x0A, 0x1A, 0x0A,
+                                    0,    0,   0,   13,  'I',  'H',  'D',  'R'};
+  for (std::uint32_t v : {16000u, 16000u})
+    for (int s = 24; s >= 0; s -= 8) png.push_back(static_cast<unsigned char>(v >> s));
+  png.insert(png.end(), {8, 6, 0, 0, 0, 0, 0, 0, 0});  // depth, colour, methods, CRC
+  png.insert(png.end(), {0, 0, 0, 0, 'I', 'E', 'N', 'D', 0xAE, 0x42, 0x60, 0x82});
+  writeBytes(dir.file("huge.png"), png.data(), png.size());
+  GltfBuilder g;
+  g.doc["images"] = json::array({{{"uri", "huge.png"}}});
+  g.doc["textures"] = json::array({{{"source", 0}}});
+  g.doc["materials"] =
+      json::array({{{"pbrMetallicRoughness", {{"baseColorTexture", {{"index", 0}}}}}}});
+  g.addRoot({{"mesh", addTriangleMesh(g, 0)}});
+  const Scene s = loadGltf(g.writeGltf(dir, "huge"));
+  EXPECT_TRUE(s.textures.empty());
+  EXPECT_TRUE(hasNote(s, "16000x16000 pixels, more than linea decodes")) << s.notes.size();
 }
 
 }  // namespace
