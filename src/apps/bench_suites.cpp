@@ -587,8 +587,9 @@ void benchCurves(BenchRun& run) {
     for (auto& [label, scene] : scenes) {
       run.progress("curves: light buffer build, " + label);
       const std::vector<GpuOccluder> occluders = gatherOccluders(scene);
-      const LinearLight light =
-          scene.linearLights.empty() ? defaultLinearLight(scene) : scene.linearLights[0];
+      const LinearLight light = scene.linearLights.empty()
+                                    ? defaultLinearLight(scene, scene.cameras.at(0))
+                                    : scene.linearLights[0];
       std::vector<double> times;
       LightBuffers buffers;
       for (int i = 0; i < 5; ++i) {

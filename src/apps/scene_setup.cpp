@@ -31,7 +31,7 @@ Scene prepareScene(const RenderOptions& o) {
     cam.name = "--look-from";
     scene.cameras.insert(scene.cameras.begin(), cam);
   }
-  completeScene(scene);
+  completeScene(scene, o.camera);
   if (o.camera >= static_cast<int>(scene.cameras.size()))
     throw SceneError(o.scene, "--camera " + std::to_string(o.camera) + ": the scene has " +
                                   std::to_string(scene.cameras.size()) + " camera(s)");

@@ -145,33 +145,91 @@ std::optional<double> ceilingAt(const Scene& s, const Bounds& b, double x, doubl
 
 }  // namespace
 
-LinearLight defaultLinearLight(const Bounds& bounds) {
-  const Bounds b = usable(bounds);
-  const glm::dvec3 e(b.extent());
-  double span = std::max(e.x, e.z);
-  if (!(span > 0.0)) span = e.y > 0.0 ? e.y : 1.0;
-  return horizontalLight(b, double(b.hi.y) + 0.5 * span, 0.8);  // > hi.y even when flat
-}
+namespace {
 
-LinearLight defaultLinearLight(const Scene& scene) {
-  const Bounds b = usable(scene.bounds());
-  const glm::dvec3 c(b.center()), e(b.extent());
-  if (!(e.y > 0.0)) return defaultLinearLight(b);
-  // A ceiling spans the room: look for it at the centre and at four points around it.
-  double ceiling = double(b.hi.y);
-  const double offsets[5][2] = {{0, 0}, {-0.3, -0.3}, {0.3, -0.3}, {-0.3, 0.3}, {0.3, 0.3}};
-  for (const auto& o : offsets) {
-    const auto y = ceilingAt(scene, b, c.x + o[0] * e.x, c.z + o[1] * e.z);
-    if (!y) return defaultLinearLight(b);
-    ceiling = std::min(ceiling, *y);
+// The bounds of the vertices inside the camera's frustum (no far plane), or nothing when none
+// is: what the camera sees, as far as a default light must care.
+std::optional<Bounds> visibleBounds(const Scene& s, const Camera& cam, double aspect) {
+  const glm::dmat4 viewFromWorld = glm::inverse(glm::dmat4(cam.worldFromView));
+  const double tanY = std::tan(0.5 * double(cam.yfov)), tanX = aspect * tanY;
+  Bounds b;
+  for (const Mesh& m : s.meshes)
+    for (const glm::vec3& p : m.positions) {
+      const glm::dvec3 v(viewFromWorld * glm::dvec4(glm::dvec3(p), 1.0));
+      const double depth = -v.z;
+      if (depth > 0.0 && std::abs(v.x) <= tanX * depth && std::abs(v.y) <= tanY * depth)
+        b.extend(p);
+    }
+  for (const SphereOccluder& sp : s.spheres) {
+    const glm::dvec3 v(viewFromWorld * glm::dvec4(glm::dvec3(sp.center), 1.0));
+    if (-v.z > 0.0) {
+      b.extend(sp.center - glm::vec3(sp.radius));
+      b.extend(sp.center + glm::vec3(sp.radius));
+    }
   }
-  return horizontalLight(b, ceiling - 0.08 * (ceiling - double(b.lo.y)), 0.5);
+  if (b.empty()) return std::nullopt;
+  return b;
 }
 
-void completeScene(Scene& s) {
-  const Bounds b = s.bounds();
+}  // namespace
+
+LinearLight defaultLinearLight(const Scene& scene, const Camera& cam) {
+  const Bounds all = usable(scene.bounds());
+  const glm::dvec3 e(all.extent());
+  // A closed room keeps its light under the ceiling: the camera is usually inside, and a light
+  // behind it would be outside the walls. A ceiling spans the room: look for it at the centre
+  // and at four points around it.
+  if (e.y > 0.0) {
+    const glm::dvec3 c(all.center());
+    double ceiling = double(all.hi.y);
+    bool closed = true;
+    const double offsets[5][2] = {{0, 0}, {-0.3, -0.3}, {0.3, -0.3}, {-0.3, 0.3}, {0.3, 0.3}};
+    for (const auto& o : offsets) {
+      const auto y = ceilingAt(scene, all, c.x + o[0] * e.x, c.z + o[1] * e.z);
+      if (!y) {
+        closed = false;
+        break;
+      }
+      ceiling = std::min(ceiling, *y);
+    }
+    if (closed) return horizontalLight(all, ceiling - 0.08 * (ceiling - double(all.lo.y)), 0.5);
+  }
+
+  // Open scene: above and behind the camera (its own up and back), across its view, so that
+  // every surface facing the camera faces the light too, whichever axis the model faces.
+  const double aspect =
+      cam.aspectRatio > 0.0f && std::isfinite(cam.aspectRatio) ? cam.aspectRatio : kDefaultAspect;
+  const Bounds seen = visibleBounds(scene, cam, aspect).value_or(all);
+  const glm::dvec3 eye(cam.worldFromView[3]);
+  const glm::dvec3 right = glm::normalize(glm::dvec3(cam.worldFromView[0]));
+  const glm::dvec3 up = glm::normalize(glm::dvec3(cam.worldFromView[1]));
+  const glm::dvec3 forward = -glm::normalize(glm::dvec3(cam.worldFromView[2]));
+  const glm::dvec3 target(seen.center());
+  double radius = 0.5 * glm::length(glm::dvec3(seen.extent()));
+  if (!(radius > 0.0)) radius = 0.5 * std::max(glm::length(e), 1.0);
+  // The distance to what is seen, at least a fraction of its size (a camera inside it).
+  const double distance = std::max(glm::dot(target - eye, forward), 0.25 * radius);
+  const double viewWidth = 2.0 * distance * aspect * std::tan(0.5 * double(cam.yfov));
+  const double length = 0.8 * std::min(viewWidth, 2.0 * radius);
+  const glm::dvec3 mid = eye + 0.3 * distance * (up - forward);
+  const glm::dvec3 a = mid - 0.5 * length * right, b = mid + 0.5 * length * right;
+
+  // Normalised at what is seen, for a surface facing the camera.
+  const glm::dvec3 towardsEye = eye - target;
+  const glm::dvec3 n = glm::length(towardsEye) > 0.0 ? glm::normalize(towardsEye) : -forward;
+  const double integral = diffuseIntegral(a, b, target, n, kIntegralSamples);
+  LinearLight light;
+  light.name = "default";
+  light.a = glm::vec3(a);
+  light.b = glm::vec3(b);
+  light.intensity =
+      glm::vec3(integral > 0.0 && std::isfinite(integral) ? float(1.0 / integral) : 1.0f);
+  return light;
+}
+
+void completeScene(Scene& s, int camera) {
   if (s.cameras.empty()) {
-    Camera cam = framingCamera(b, float(kDefaultAspect));
+    Camera cam = framingCamera(s.bounds(), float(kDefaultAspect));
     // The fit is limited by the vertical field of view for any aspect >= 1, so the image's own
     // aspect can be used.
     cam.aspectRatio = 0.0f;
@@ -179,12 +237,23 @@ void completeScene(Scene& s) {
     s.notes.push_back("no camera: added a framing camera");
   }
   if (s.linearLights.empty() && s.pointLights.empty()) {
-    const LinearLight light = defaultLinearLight(s);
-    const bool inside = light.a.y <= b.hi.y;
+    const std::size_t c =
+        camera >= 0 && std::size_t(camera) < s.cameras.size() ? std::size_t(camera) : 0;
+    const Camera& cam = s.cameras[c];
+    const LinearLight light = defaultLinearLight(s, cam);
+    const glm::vec3 mid = 0.5f * (light.a + light.b);
+    const bool behind =
+        glm::dot(mid - glm::vec3(cam.worldFromView[3]), glm::vec3(cam.worldFromView[2])) > 0.0f;
     std::ostringstream note;
     note << "no light: added a default linear light of length " << glm::length(light.b - light.a)
-         << " and intensity " << light.intensity.x
-         << (inside ? " under the ceiling" : " above the scene");
+         << " and intensity " << light.intensity.x;
+    if (behind)
+      note << " above and behind camera " << c << (cam.name.empty() ? "" : " '" + cam.name + "'")
+           << ", across its view";
+    else
+      note << " under the ceiling";
+    note << ", from (" << light.a.x << ", " << light.a.y << ", " << light.a.z << ") to ("
+         << light.b.x << ", " << light.b.y << ", " << light.b.z << ")";
     s.linearLights.push_back(light);
     s.notes.push_back(note.str());
   }

@@ -1,5 +1,6 @@
 // Defaults that make any loaded scene renderable (DESIGN.md section 4): a camera framing the
-// bounds when the file has none, a linear light above the bounds when it has no light.
+// bounds when the file has none, a linear light that lights what the camera sees when it has no
+// light.
 #pragma once
 
 #include "scene/scene.h"
@@ -17,21 +18,24 @@ Camera lookAtCamera(const glm::dvec3& eye, const glm::dvec3& target, const glm::
 // cube centred on the origin.
 Camera framingCamera(const Bounds& b, float aspect);
 
-// A white, horizontal linear light along the longer of the X and Z extents, through the centre,
-// 0.8 of that extent long, 0.5 of it above the top of the bounds; its intensity makes the
-// unshadowed diffuse integral, for normal +Y at the centre of the bounds' bottom face, equal 1.
-// Empty bounds are taken as the unit cube centred on the origin.
-LinearLight defaultLinearLight(const Bounds& b);
-
-// The default light for a scene: defaultLinearLight(bounds) for an open scene. A scene closed
+// The default light for a scene without lights, white, seen from `camera`. A scene closed
 // above (the first surface straight down through the centre of the bounds faces down, as a
-// ceiling seen from outside does) gets the light inside instead, 8% of the room's height below
-// that ceiling and half the extent long, so that the ceiling does not shadow it.
-LinearLight defaultLinearLight(const Scene& scene);
+// ceiling seen from outside does) gets a horizontal light along the longer of the X and Z
+// extents, 8% of the room's height below that ceiling and half the extent long, so that the
+// ceiling does not shadow it; its intensity makes the unshadowed diffuse integral at the centre
+// of the bounds' bottom face, normal +Y, equal 1. Any other scene gets a light above and behind
+// the camera (0.3 of the distance to what it sees along the camera's up and back), along the
+// camera's right axis (0.8 of the narrower of the view's width there and the seen bounds'
+// diameter), so that whatever faces the camera, along any axis, faces the light too; its
+// intensity makes the unshadowed diffuse integral at the centre of the seen bounds, normal
+// towards the eye, equal 1. "Seen": the vertices inside the camera's frustum (all of them when
+// none is). Empty bounds are taken as the unit cube centred on the origin.
+LinearLight defaultLinearLight(const Scene& scene, const Camera& camera);
 
 // Adds framingCamera(bounds, 4/3) (with aspectRatio 0, i.e. the image's) when the scene has no
-// camera, and defaultLinearLight(scene) when it has neither linear nor point lights; one note
-// each. A scene with a camera and a light is left unchanged.
-void completeScene(Scene& s);
+// camera, and defaultLinearLight(scene, cameras[camera]) (camera 0 when `camera` is out of
+// range) when it has neither linear nor point lights; one note each, the light's saying where
+// it went. A scene with a camera and a light is left unchanged.
+void completeScene(Scene& s, int camera = 0);
 
 }  // namespace linea

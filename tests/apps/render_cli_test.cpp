@@ -808,4 +808,69 @@ TEST_F(RenderCli, RealSceneHotelRoomWithAddedTube) {
                   {"--add-light", "7500,2000,-6130:12500,2000,-6130:1000"});
 }
 
+// Every Khronos sample renders lit with the default settings: the default light lights what
+// the camera sees (none of them has a light, most face +Z, a single one-sided triangle among
+// them). "Lit": not flat, i.e. some pixels clearly bright and a clear spread of values.
+class KhronosSample : public ::testing::TestWithParam<const char*> {};
+
+TEST_P(KhronosSample, RendersLitByDefault) {
+  const std::string file = kShared + "/gltf-samples/" + GetParam() + ".gltf";
+  ASSERT_TRUE(fs::exists(file)) << file;
+  TempDir tmp;
+  const RunResult r =
+      runLinea({"render", file, "-o", (tmp / "out.png").string(), "--size", "80x60"}, tmp.path(),
+               tmp.path());
+  ASSERT_EQ(r.status, 0) << describe(r);
+  const linea::ImageF png = linea::readImageF((tmp / "out.png").string());
+  const int pixels = png.width * png.height;
+  int bright = 0;
+  double lo = 1.0, hi = 0.0;
+  for (int i = 0; i < pixels; ++i) {
+    const double v = max3(rgbAt(png, i));
+    bright += v > 0.125;
+    lo = std::min(lo, v);
+    hi = std::max(hi, v);
+  }
+  EXPECT_GE(bright, pixels / 100) << "(nearly) black: " << r.err;
+  EXPECT_GT(hi - lo, 0.25) << "flat: " << r.err;
+}
+
+INSTANTIATE_TEST_SUITE_P(AllOfThem, KhronosSample,
+                         ::testing::Values("AnimatedTriangle", "Box", "BoxAnimated", "BoxTextured",
+                                           "BoxVertexColors", "Cameras", "MeshPrimitiveModes",
+                                           "MultipleScenes", "OrientationTest", "SimpleMeshes",
+                                           "SimpleMorph", "SimpleSkin", "SimpleSparseAccessor",
+                                           "TextureCoordinateTest", "Triangle",
+                                           "TriangleWithoutIndices"));
+
+// The whole set is the folder: a sample added to ../shared must be added above.
+TEST(KhronosSamples, TheListAboveIsTheFolder) {
+  int count = 0;
+  for (const auto& e : fs::directory_iterator(kShared + "/gltf-samples"))
+    count += e.path().extension() == ".gltf";
+  EXPECT_EQ(count, 16);
+}
+
+// A .gltf whose "extras" holds 200,000 nested arrays overflowed the stack in the recursive
+// JSON parse (a segmentation fault): one line and status 2, no output.
+TEST_F(RenderCli, DeeplyNestedJsonIsBadInputNotACrash) {
+  TempDir tmp;
+  std::ifstream in(kShared + "/gltf-samples/Triangle.gltf");
+  std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  const auto close = text.rfind('}');
+  ASSERT_NE(close, std::string::npos);
+  const std::size_t depth = 200000;
+  text = text.substr(0, close) + ",\"extras\": " + std::string(depth, '[') +
+         std::string(depth, ']') + "}\n";
+  const fs::path file = tmp / "nested.gltf";
+  std::ofstream(file) << text;
+  const RunResult r =
+      runLinea({"render", file.string(), "-o", (tmp / "out.png").string()}, tmp.path(), tmp.path());
+  EXPECT_EQ(r.status, 2) << describe(r);
+  ASSERT_EQ(lines(r.err).size(), 1u) << describe(r);
+  EXPECT_EQ(r.err.rfind("linea: error: " + file.string() + ": ", 0), 0u) << r.err;
+  EXPECT_NE(r.err.find("nested deeper than"), std::string::npos) << r.err;
+  EXPECT_FALSE(fs::exists(tmp / "out.png"));
+}
+
 }  // namespace

@@ -128,48 +128,113 @@ double closedFormDiffuse(const glm::dvec3& a, const glm::dvec3& b, const glm::dv
          (r0 * r1 + glm::dot(l0, l1));
 }
 
-TEST(DefaultLight, DiffuseIntegralAtBottomCentreIsOne) {
-  for (const NamedBounds& nb : testBounds()) {
-    SCOPED_TRACE(nb.name);
-    const LinearLight l = defaultLinearLight(nb.bounds);
-    const Bounds b = usableForTest(nb.bounds);
-    const glm::dvec3 a(l.a), bb(l.b);
-    const glm::dvec3 p(b.center().x, b.lo.y, b.center().z);
-    const glm::dvec3 up(0.0, 1.0, 0.0);
-    EXPECT_EQ(l.intensity.x, l.intensity.y);  // white
-    EXPECT_EQ(l.intensity.y, l.intensity.z);
-    ASSERT_TRUE(std::isfinite(l.intensity.x));
-    ASSERT_GT(l.intensity.x, 0.0f);
-    const double simpson = simpsonDiffuse(a, bb, p, up);
-    EXPECT_NEAR(l.intensity.x * simpson, 1.0, 1e-3);
-    EXPECT_NEAR(l.intensity.x * closedFormDiffuse(a, bb, p, up), 1.0, 1e-3);
-  }
+// A one-sided triangle (counter-clockwise, so facing `normal`) of size 1 around `centre`.
+Mesh triangleFacing(glm::vec3 centre, glm::vec3 normal) {
+  const glm::vec3 n = glm::normalize(normal);
+  const glm::vec3 u =
+      glm::normalize(glm::cross(std::abs(n.y) < 0.9f ? glm::vec3(0, 1, 0) : glm::vec3(1, 0, 0), n));
+  const glm::vec3 v = glm::cross(n, u);
+  Mesh m;
+  m.positions = {centre - 0.5f * u - 0.3f * v, centre + 0.5f * u - 0.3f * v, centre + 0.6f * v};
+  m.normals = {n, n, n};
+  m.indices = {0, 1, 2};
+  return m;
 }
 
-TEST(DefaultLight, HorizontalAlongTheLongerExtentAboveTheBounds) {
-  {
-    const LinearLight l = defaultLinearLight(box({0, 0, 0}, {4, 1, 2}));  // X is longer
-    EXPECT_FLOAT_EQ(l.a.y, l.b.y);
-    EXPECT_FLOAT_EQ(l.a.y, 1.0f + 0.5f * 4.0f);
-    EXPECT_FLOAT_EQ(l.a.z, 1.0f);
-    EXPECT_FLOAT_EQ(l.b.z, 1.0f);
-    EXPECT_NEAR(std::abs(l.b.x - l.a.x), 0.8f * 4.0f, 1e-5f);
-    EXPECT_NEAR(0.5f * (l.a.x + l.b.x), 2.0f, 1e-5f);
-  }
-  {
-    const Bounds hotel = box({6775, -66, -11129}, {13275, 2131, -1134});  // Z is longer
-    const LinearLight l = defaultLinearLight(hotel);
-    const float ez = hotel.extent().z;
-    EXPECT_FLOAT_EQ(l.a.y, l.b.y);
-    EXPECT_NEAR(l.a.y, 2131.0f + 0.5f * ez, 1e-2f);
-    EXPECT_FLOAT_EQ(l.a.x, hotel.center().x);
-    EXPECT_NEAR(std::abs(l.b.z - l.a.z), 0.8f * ez, 1e-2f);
-    EXPECT_NEAR(0.5f * (l.a.z + l.b.z), hotel.center().z, 1e-2f);
-  }
-  {
-    const LinearLight l = defaultLinearLight(box({-3, 0, -1}, {3, 0, 1}));  // flat
-    EXPECT_GT(l.a.y, 0.0f);
-    EXPECT_FLOAT_EQ(l.a.y, 3.0f);
+// A camera looking at `target` from `eye`, its up +Y unless the view is vertical.
+Camera cameraAt(glm::dvec3 eye, glm::dvec3 target) {
+  const glm::dvec3 view = glm::normalize(target - eye);
+  const glm::dvec3 up = std::abs(view.y) > 0.99 ? glm::dvec3(0, 0, 1) : glm::dvec3(0, 1, 0);
+  return lookAtCamera(eye, target, up, 0.8f);
+}
+
+// For a triangle facing each of the six axis directions, seen from its front by a camera
+// (straight on and from an angle), the default light lies above every corner's tangent plane
+// over its whole length, behind the camera and above it, across its view; its normalisation
+// (diffuse integral 1 at the centre of what is seen, facing the eye) is checked by Simpson's
+// rule, not the midpoint rule that defines it.
+TEST(DefaultLight, LightsAOneSidedTriangleFacingAnyAxisFromTheCameraSide) {
+  for (int axis = 0; axis < 3; ++axis)
+    for (float sign : {1.0f, -1.0f})
+      for (int view = 0; view < 2; ++view) {
+        glm::vec3 n(0.0f);
+        n[axis] = sign;
+        const glm::vec3 centre(2.0f, -1.0f, 0.5f);
+        SCOPED_TRACE("normal (" + std::to_string(n.x) + ", " + std::to_string(n.y) + ", " +
+                     std::to_string(n.z) + "), view " + std::to_string(view));
+        Scene s;
+        s.meshes.push_back(triangleFacing(centre, n));
+        glm::vec3 side(0.0f);
+        side[(axis + 1) % 3] = 1.0f;
+        const glm::dvec3 eye = glm::dvec3(centre) + 3.0 * glm::dvec3(n) +
+                               (view ? 2.0 * glm::dvec3(side) : glm::dvec3(0));
+        const Camera cam = cameraAt(eye, glm::dvec3(centre));
+        const LinearLight l = defaultLinearLight(s, cam);
+        ASSERT_TRUE(std::isfinite(l.intensity.x));
+        EXPECT_GT(l.intensity.x, 0.0f);
+        for (const glm::vec3& p : s.meshes[0].positions)
+          for (double t : {0.0, 0.5, 1.0}) {
+            const glm::dvec3 x = glm::mix(glm::dvec3(l.a), glm::dvec3(l.b), t);
+            EXPECT_GT(glm::dot(glm::dvec3(n), x - glm::dvec3(p)), 0.0) << "t " << t;
+          }
+        const glm::dvec3 mid = 0.5 * (glm::dvec3(l.a) + glm::dvec3(l.b));
+        const glm::dvec3 back(cam.worldFromView[2]), up(cam.worldFromView[1]),
+            right(cam.worldFromView[0]);
+        EXPECT_GT(glm::dot(mid - eye, back), 0.0);  // behind the camera
+        EXPECT_GT(glm::dot(mid - eye, up), 0.0);    // above it
+        EXPECT_NEAR(std::abs(glm::dot(glm::normalize(glm::dvec3(l.b - l.a)), right)), 1.0, 1e-5);
+        const glm::dvec3 seen(s.bounds().center());
+        const double simpson =
+            simpsonDiffuse(glm::dvec3(l.a), glm::dvec3(l.b), seen, glm::normalize(eye - seen));
+        EXPECT_NEAR(l.intensity.x * simpson, 1.0, 1e-3);
+        // The whole light is above that point's plane (it is behind the camera), so DESIGN.md's
+        // closed form of the unclipped integral applies too.
+        EXPECT_NEAR(l.intensity.x * closedFormDiffuse(glm::dvec3(l.a), glm::dvec3(l.b), seen,
+                                                      glm::normalize(eye - seen)),
+                    1.0, 1e-3);
+      }
+}
+
+// What the camera does not see does not place the light: a far-away object outside the view
+// leaves the light where it is for the seen object alone.
+TEST(DefaultLight, PlacedForWhatTheCameraSees) {
+  Scene near;
+  near.meshes.push_back(triangleFacing({0, 0, 0}, {0, 0, 1}));
+  Scene both = near;
+  both.meshes.push_back(triangleFacing({500, 0, -300}, {0, 0, 1}));  // far off to the side
+  const Camera cam = cameraAt({0, 0, 3}, {0, 0, 0});
+  const LinearLight a = defaultLinearLight(near, cam), b = defaultLinearLight(both, cam);
+  EXPECT_NEAR(glm::length(a.a - b.a), 0.0f, 1e-4f);
+  EXPECT_NEAR(glm::length(a.b - b.b), 0.0f, 1e-4f);
+  EXPECT_NEAR(a.intensity.x, b.intensity.x, 1e-4f * a.intensity.x);
+  // Its length is at most the seen triangle's diameter, not the scene's.
+  EXPECT_LT(glm::length(b.b - b.a), 2.0f);
+}
+
+// Every kind of bounds, a camera framing them: finite, positive, white, behind the camera.
+TEST(DefaultLight, FiniteForEveryKindOfBounds) {
+  for (const NamedBounds& nb : testBounds()) {
+    SCOPED_TRACE(nb.name);
+    Scene s;
+    if (!nb.bounds.empty()) {
+      Mesh m;
+      for (const glm::vec3& c : corners(nb.bounds)) {
+        m.positions.push_back(c);
+        m.normals.push_back({0, 1, 0});
+      }
+      m.indices = {0, 1, 2, 4, 5, 6};
+      s.meshes.push_back(m);
+    }
+    const Camera cam = framingCamera(nb.bounds, 4.0f / 3.0f);
+    const LinearLight l = defaultLinearLight(s, cam);
+    EXPECT_EQ(l.intensity.x, l.intensity.y);
+    EXPECT_EQ(l.intensity.y, l.intensity.z);
+    ASSERT_TRUE(std::isfinite(l.intensity.x) && std::isfinite(l.a.x) && std::isfinite(l.b.z));
+    EXPECT_GT(l.intensity.x, 0.0f);
+    EXPECT_GT(glm::length(l.b - l.a), 0.0f);
+    EXPECT_GT(glm::dot(0.5f * (l.a + l.b) - glm::vec3(cam.worldFromView[3]),
+                       glm::vec3(cam.worldFromView[2])),
+              0.0f);
   }
 }
 
@@ -198,7 +263,8 @@ Mesh boxMesh(glm::vec3 lo, glm::vec3 hi, bool facingIn) {
 TEST(DefaultLight, InsideAClosedRoomUnderItsCeiling) {
   Scene room;
   room.meshes.push_back(boxMesh({-3, 0, -2}, {3, 2.5f, 2}, true));
-  const LinearLight l = defaultLinearLight(room);
+  const Camera inside = cameraAt({2.5, 1.5, 1.5}, {-2, 1, -1});
+  const LinearLight l = defaultLinearLight(room, inside);
   EXPECT_FLOAT_EQ(l.a.y, l.b.y);
   EXPECT_NEAR(l.a.y, 2.5f - 0.08f * 2.5f, 1e-4f);  // under the ceiling, inside
   EXPECT_NEAR(std::abs(l.b.x - l.a.x), 0.5f * 6.0f, 1e-4f);
@@ -207,12 +273,13 @@ TEST(DefaultLight, InsideAClosedRoomUnderItsCeiling) {
   // A closed solid seen from outside is no room: the light goes above it.
   Scene solid;
   solid.meshes.push_back(boxMesh({-3, 0, -2}, {3, 2.5f, 2}, false));
-  EXPECT_GT(defaultLinearLight(solid).a.y, 2.5f);
+  const Camera outside = framingCamera(solid.bounds(), 4.0f / 3.0f);
+  EXPECT_GT(defaultLinearLight(solid, outside).a.y, 2.5f);
 
   // A room whose ceiling is a thick slab (Cornell box style): under the slab's underside.
   Scene slab = room;
   slab.meshes.push_back(boxMesh({-3.2f, 2.5f, -2.2f}, {3.2f, 2.7f, 2.2f}, false));
-  EXPECT_NEAR(defaultLinearLight(slab).a.y, 2.5f - 0.08f * 2.5f, 1e-3f);
+  EXPECT_NEAR(defaultLinearLight(slab, inside).a.y, 2.5f - 0.08f * 2.5f, 1e-3f);
 }
 
 TEST(CompleteScene, EmptySceneGetsCameraAndLightAroundTheUnitCube) {
@@ -220,12 +287,31 @@ TEST(CompleteScene, EmptySceneGetsCameraAndLightAroundTheUnitCube) {
   completeScene(s);
   ASSERT_EQ(s.cameras.size(), 1u);
   ASSERT_EQ(s.linearLights.size(), 1u);
-  EXPECT_EQ(s.cameras[0].aspectRatio, 0.0f);     // the image's
-  EXPECT_FLOAT_EQ(s.linearLights[0].a.y, 1.0f);  // 0.5 + 0.5 * 1
-  EXPECT_NEAR(glm::length(s.linearLights[0].b - s.linearLights[0].a), 0.8f, 1e-6f);
+  EXPECT_EQ(s.cameras[0].aspectRatio, 0.0f);  // the image's
+  const glm::vec3 eye(s.cameras[0].worldFromView[3]);
+  EXPECT_GT(glm::length(s.linearLights[0].a), glm::length(eye));  // behind the framing camera
   ASSERT_EQ(s.notes.size(), 2u);
   EXPECT_EQ(s.notes[0], "no camera: added a framing camera");
   EXPECT_EQ(s.notes[1].rfind("no light: added a default linear light", 0), 0u);
+  EXPECT_NE(s.notes[1].find("above and behind camera 0 'framing', across its view"),
+            std::string::npos)
+      << s.notes[1];
+}
+
+// The light follows the camera that will be rendered.
+TEST(CompleteScene, LightIsPlacedFromTheChosenCamera) {
+  Scene s;
+  s.meshes.push_back(triangleFacing({0, 0, 0}, {0, 0, 1}));
+  s.cameras.push_back(cameraAt({0, 0, 3}, {0, 0, 0}));
+  s.cameras.push_back(cameraAt({2, 0, 3}, {0, 0, 0}));
+  Scene t = s;
+  completeScene(s, 1);
+  completeScene(t, 7);  // out of range: camera 0
+  EXPECT_NEAR(glm::length(s.linearLights[0].a - defaultLinearLight(s, s.cameras[1]).a), 0.0f,
+              1e-6f);
+  EXPECT_NEAR(glm::length(t.linearLights[0].a - defaultLinearLight(t, t.cameras[0]).a), 0.0f,
+              1e-6f);
+  EXPECT_NE(s.notes.back().find("camera 1"), std::string::npos) << s.notes.back();
 }
 
 TEST(CompleteScene, SceneWithCameraAndLightIsUnchanged) {
