@@ -131,6 +131,14 @@ class Viewer {
     glfwSetScrollCallback(window_.handle(), [](GLFWwindow* w, double, double dy) {
       static_cast<Viewer*>(glfwGetWindowUserPointer(w))->onScroll(dy);
     });
+    // A drag turns the view from the events themselves, not from the state polled once a
+    // frame: on a slow frame (llvmpipe) a whole drag can begin and end between two polls.
+    glfwSetMouseButtonCallback(window_.handle(), [](GLFWwindow* w, int button, int action, int) {
+      static_cast<Viewer*>(glfwGetWindowUserPointer(w))->onMouseButton(button, action);
+    });
+    glfwSetCursorPosCallback(window_.handle(), [](GLFWwindow* w, double x, double y) {
+      static_cast<Viewer*>(glfwGetWindowUserPointer(w))->onCursor(x, y);
+    });
     renderer_.setCamera(currentCamera(0));
     if (animation_ != LightAnimation::off) moveLights(0.0);
     measure(o.scene.exposure);
@@ -424,16 +432,25 @@ class Viewer {
     if (down(GLFW_KEY_Q)) d.y -= 1.0f;
     const bool fast = down(GLFW_KEY_LEFT_SHIFT) || down(GLFW_KEY_RIGHT_SHIFT);
     fly_.move(d, float(dt) * speed_ * (fast ? 4.0f : 1.0f));
-    double x = 0.0, y = 0.0;
-    glfwGetCursorPos(w, &x, &y);
-    const bool dragging = glfwGetMouseButton(w, GLFW_MOUSE_BUTTON_LEFT) == GLFW_PRESS ||
-                          glfwGetMouseButton(w, GLFW_MOUSE_BUTTON_RIGHT) == GLFW_PRESS ||
-                          glfwGetMouseButton(w, GLFW_MOUSE_BUTTON_MIDDLE) == GLFW_PRESS;
-    if (dragging && wasDragging_) {
+  }
+
+  // Any button held drags; the drag starts where the button went down.
+  void onMouseButton(int button, int action) {
+    if (button < 0 || button >= 32) return;
+    const unsigned bit = 1u << unsigned(button);
+    if (action == GLFW_PRESS) {
+      if (buttonsHeld_ == 0) glfwGetCursorPos(window_.handle(), &cursor_.x, &cursor_.y);
+      buttonsHeld_ |= bit;
+    } else if (action == GLFW_RELEASE) {
+      buttonsHeld_ &= ~bit;
+    }
+  }
+
+  void onCursor(double x, double y) {
+    if (buttonsHeld_ != 0) {
       constexpr float kRadiansPerPixel = 0.003f;
       fly_.turn(float(x - cursor_.x) * kRadiansPerPixel, -float(y - cursor_.y) * kRadiansPerPixel);
     }
-    wasDragging_ = dragging;
     cursor_ = glm::dvec2(x, y);
   }
 
@@ -535,7 +552,7 @@ class Viewer {
   float heatMax_ = 64.0f;
   gpu::DebugView view_ = gpu::DebugView::picture;
   bool showOverlay_ = true, showHelp_ = false, screenshotRequested_ = false;
-  bool wasDragging_ = false;
+  unsigned buttonsHeld_ = 0;
   glm::dvec2 cursor_{0.0};
   double frameMs_ = 0.0;
   Clock::time_point lastTitle_ = Clock::now();
