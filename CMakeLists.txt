@@ -89,6 +89,7 @@ add_library(linea_scene STATIC
   src/scene/gltf_json.cpp
   src/scene/gltf_loader.cpp
   src/scene/gltf_writer.cpp
+  src/scene/lamps.cpp
   src/scene/nff_loader.cpp
   src/scene/occluders.cpp
   src/scene/scene_defaults.cpp

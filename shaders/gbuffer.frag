@@ -14,6 +14,7 @@ layout(binding = 0) uniform sampler2D baseColor;
 
 layout(location = 0) out vec4 gPosition;  // xyz world position, w = 1 where covered
 layout(location = 1) out vec4 gNormal;    // xyz unit world normal, w = shininess slot
+                                          // (-1: emission only, a light's tube)
 layout(location = 2) out vec4 gDiffuse;   // rgb kd
 layout(location = 3) out vec4 gSpecular;  // rgb ks
 layout(location = 4) out vec4 gEmission;  // rgb emitted radiance

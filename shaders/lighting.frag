@@ -69,6 +69,14 @@ void main() {
     return;
   }
   vec4 normalSlot = texelFetch(gNormal, px, 0);
+  // A light's tube (slot -1): emission only, nothing to shade.
+  if (normalSlot.w < 0.0) {
+    outDiffuse = vec4(0.0, 0.0, 0.0, 1.0);
+    outSpecular = vec4(0.0, 0.0, 0.0, 1.0);
+    outBeauty = vec4(texelFetch(gEmission, px, 0).rgb, 1.0);
+    outStats = vec4(0.0, 0.0, 0.0, 1.0);
+    return;
+  }
   vec3 P = position.xyz;
   vec3 N = normalSlot.xyz;
   vec3 kd = texelFetch(gDiffuse, px, 0).rgb;

@@ -52,13 +52,21 @@ AddedLight parseAddedLight(const std::string& text) {
   const std::string opt = "--add-light";
   const auto c1 = text.find(':');
   const auto c2 = c1 == std::string::npos ? c1 : text.find(':', c1 + 1);
-  if (c2 == std::string::npos || text.find(':', c2 + 1) != std::string::npos)
-    throw UsageError(opt + ": expected x0,y0,z0:x1,y1,z1:I, got '" + text + "'");
+  const auto c3 = c2 == std::string::npos ? c2 : text.find(':', c2 + 1);
+  if (c2 == std::string::npos ||
+      (c3 != std::string::npos && text.find(':', c3 + 1) != std::string::npos))
+    throw UsageError(opt + ": expected x0,y0,z0:x1,y1,z1:I[:RADIUS], got '" + text + "'");
   AddedLight l;
   l.a = parsePoint(opt, text.substr(0, c1));
   l.b = parsePoint(opt, text.substr(c1 + 1, c2 - c1 - 1));
-  l.intensity = static_cast<float>(parseNumber(opt, text.substr(c2 + 1)));
+  l.intensity = static_cast<float>(
+      parseNumber(opt, text.substr(c2 + 1, c3 == std::string::npos ? c3 : c3 - c2 - 1)));
   if (l.intensity < 0.0f) throw UsageError(opt + ": intensity must not be negative");
+  if (c3 != std::string::npos) {
+    l.radius = static_cast<float>(parseNumber(opt, text.substr(c3 + 1)));
+    if (!(l.radius > 0.0f) || !std::isfinite(l.radius))
+      throw UsageError(opt + ": the radius must be positive");
+  }
   if (glm::length(l.b - l.a) <= 0.0f) throw UsageError(opt + ": the two end points coincide");
   return l;
 }
@@ -89,8 +97,10 @@ options:
   --sectors S              angular sectors of each linear light buffer (default 72, 1..4096);
                            1 tests every occluder near the light's axis
   --no-shadows             no visibility: every light reaches every surface above its horizon
-  --add-light A:B:I        add a linear light from A=x,y,z to B=x,y,z with intensity I per
-                           unit length (repeatable)
+  --add-light A:B:I[:R]    add a linear light from A=x,y,z to B=x,y,z with intensity I per
+                           unit length (repeatable), drawn as a tube of radius R (default:
+                           a T8 tube's proportions, length / 115)
+  --hide-lights            do not draw the tubes (they light and shadow the same either way)
   --reference              shade on the CPU in double precision by adaptive quadrature, with
                            visibility from shadow rays (slow: minutes for large images)
   --backend B              osmesa (default: Mesa's llvmpipe, no GPU needed) or egl (headless
@@ -186,6 +196,8 @@ RenderOptions parseRenderOptions(const std::vector<std::string>& rawArgs,
       o.shadows = false;
     } else if (a == "--add-light") {
       o.addedLights.push_back(parseAddedLight(value(i)));
+    } else if (a == "--hide-lights") {
+      o.drawLights = false;
     } else if (a == "--reference") {
       o.reference = true;
     } else if (a == "--json") {
@@ -224,7 +236,7 @@ linea render does it, to fly through and change the quality while watching.
 options (as linea render's): --size WxH (window, default 960x600), --camera N, --look-from X,Y,Z
   --look-at X,Y,Z, --fov DEGREES, --exposure E (default: measured once at the start),
   --method analytic|points:N, --cheb-degree D, --cheb-eps E, --sectors S, --no-shadows,
-  --add-light A:B:I
+  --add-light A:B:I[:R], --hide-lights
 walkthrough options:
   --animate A              off (default), slide or swing: move the tubes, rebuilding their
                            light buffers every frame

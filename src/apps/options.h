@@ -18,6 +18,7 @@ class UsageError : public std::runtime_error {
 struct AddedLight {
   glm::vec3 a, b;
   float intensity;
+  float radius = 0.0f;  // of the drawn tube; 0: the default (scene/lamps.h)
 };
 
 struct RenderOptions {
@@ -36,6 +37,7 @@ struct RenderOptions {
   double chebEps = 0.0;  // 0: chebEpsForDegree(chebDegree)
   int sectors = 72;
   bool shadows = true;
+  bool drawLights = true;  // the linear lights' tubes (--hide-lights: off)
   std::vector<AddedLight> addedLights;
   bool reference = false;
   std::string backend = "osmesa";  // --backend: osmesa or egl

@@ -61,6 +61,7 @@ nlohmann::json frameJson(const Scene& scene, const gpu::Frame& f, const RenderOp
                    {"cheb_degree", o.chebDegree},
                    {"cheb_eps", o.chebEps > 0.0 ? o.chebEps : chebEpsForDegree(o.chebDegree)},
                    {"shadows", o.shadows},
+                   {"draw_lights", o.drawLights},
                    {"sectors", o.sectors},
                    {"reference", o.reference},
                    {"exposure", f.exposure}};

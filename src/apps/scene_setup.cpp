@@ -22,6 +22,7 @@ Scene prepareScene(const RenderOptions& o) {
     l.a = a.a;
     l.b = a.b;
     l.intensity = glm::vec3(a.intensity);
+    l.radius = a.radius;
     scene.linearLights.push_back(l);
   }
   if (o.lookFrom) {
@@ -47,6 +48,7 @@ gpu::RenderSettings renderSettingsOf(const RenderOptions& o) {
   rs.cheb.eps = o.chebEps > 0.0 ? o.chebEps : chebEpsForDegree(o.chebDegree);
   rs.pointsPerLight = o.pointsPerLight;
   rs.shadows = o.shadows;
+  rs.drawLights = o.drawLights;
   rs.sectors = o.sectors;
   rs.reference = o.reference;
   rs.exposure = o.exposure;

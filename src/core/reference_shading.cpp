@@ -37,7 +37,8 @@ void shadeGBuffer(const GBufferView& g, const dvec3& eye, const ShadingLights& l
     for (int y = nextRow++; y < g.height; y = nextRow++) {
       for (int x = 0; x < g.width; ++x) {
         const std::size_t i = static_cast<std::size_t>(y) * g.width + x;
-        if (g.position[i].w == 0.0f) continue;
+        // Background, and surfaces that only emit (a light's tube, slot -1): nothing to shade.
+        if (g.position[i].w == 0.0f || g.normal[i].w < 0.0f) continue;
         const dvec3 P(g.position[i]);
         const dvec3 N = glm::normalize(dvec3(g.normal[i]));
         const int slot = static_cast<int>(g.normal[i].w + 0.5f);

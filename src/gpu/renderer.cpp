@@ -11,6 +11,7 @@
 #include "core/reference_shading.h"
 #include "gpu/gpu_layouts.h"
 #include "gpu/shader.h"
+#include "scene/lamps.h"
 #include "scene/occluders.h"
 
 namespace linea::gpu {
@@ -23,6 +24,12 @@ double msSince(Clock::time_point t0) {
 }
 
 // Interleaved vertex as uploaded: position, normal, uv.
+// The G-buffer's shininess slot of a surface that only emits (a light's tube): the lighting
+// pass writes its emission and shades nothing there, and automatic exposure ignores it.
+constexpr float kEmissionOnlySlot = -1.0f;
+// The largest finite half float (the emission target's format).
+constexpr float kMaxHalfFloat = 65504.0f;
+
 struct Vertex {
   glm::vec3 position;
   glm::vec3 normal;
@@ -121,11 +128,12 @@ glm::mat4 clipFromWorld(const Camera& cam, const Bounds& bounds, float aspect) {
   return glm::perspective(cam.yfov, aspect, znear, zfar) * viewFromWorld;
 }
 
-float autoExposure(const std::vector<glm::vec4>& beauty, const std::vector<glm::vec4>& position) {
+float autoExposure(const std::vector<glm::vec4>& beauty, const std::vector<glm::vec4>& position,
+                   const std::vector<glm::vec4>& normal) {
   std::vector<float> lum;
   lum.reserve(beauty.size());
   for (std::size_t i = 0; i < beauty.size(); ++i) {
-    if (position[i].w == 0.0f) continue;
+    if (position[i].w == 0.0f || normal[i].w == kEmissionOnlySlot) continue;
     const glm::vec3 c(beauty[i]);
     const float y = 0.2126f * c.r + 0.7152f * c.g + 0.0722f * c.b;
     if (std::isfinite(y) && y > 0.0f) lum.push_back(y);
@@ -152,6 +160,15 @@ struct Renderer::Impl {
 
   Program gbufferProgram, lightingProgram, tonemapProgram;
   Buffer vertexBuffer, indexBuffer, linearLightBuffer, pointLightBuffer;
+  // The linear lights' tubes (scene/lamps.h): emission only, moved with the lights.
+  struct LampDraw {
+    std::size_t firstIndex = 0;
+    GLsizei count = 0;
+    glm::vec3 radiance{0.0f};
+  };
+  Buffer lampVertexBuffer, lampIndexBuffer;
+  VertexArray lampVao;
+  std::vector<LampDraw> lampDraws;
   Buffer occluderBuffer, cellBuffer, entryBuffer;
   VertexArray meshVao, emptyVao;
   std::vector<Draw> draws;
@@ -176,6 +193,7 @@ struct Renderer::Impl {
     gatherShadowOccluders();
     buildChebTable();
     uploadGeometry();
+    uploadLamps();
     uploadTextures();
     uploadLights();
     createTargets();
@@ -303,18 +321,57 @@ struct Renderer::Impl {
     gl::NamedBufferStorage(indexBuffer.get(),
                            static_cast<GLsizeiptr>(std::max<std::size_t>(1, indices.size()) * 4),
                            indices.empty() ? nullptr : indices.data(), 0);
-    meshVao = VertexArray::create();
-    const GLuint vao = meshVao.get();
-    gl::VertexArrayVertexBuffer(vao, 0, vertexBuffer.get(), 0, sizeof(Vertex));
-    gl::VertexArrayElementBuffer(vao, indexBuffer.get());
+    meshVao = vertexArrayOf(vertexBuffer, indexBuffer);
+  }
+
+  // The same vertex layout as the scene's meshes (the G-buffer program draws both).
+  static VertexArray vertexArrayOf(const Buffer& vertices, const Buffer& indices) {
+    VertexArray vao = VertexArray::create();
+    gl::VertexArrayVertexBuffer(vao.get(), 0, vertices.get(), 0, sizeof(Vertex));
+    gl::VertexArrayElementBuffer(vao.get(), indices.get());
     const GLuint offsets[3] = {offsetof(Vertex, position), offsetof(Vertex, normal),
                                offsetof(Vertex, uv)};
     const GLint sizes[3] = {3, 3, 2};
     for (GLuint a = 0; a < 3; ++a) {
-      gl::EnableVertexArrayAttrib(vao, a);
-      gl::VertexArrayAttribFormat(vao, a, sizes[a], GL_FLOAT, GL_FALSE, offsets[a]);
-      gl::VertexArrayAttribBinding(vao, a, 0);
+      gl::EnableVertexArrayAttrib(vao.get(), a);
+      gl::VertexArrayAttribFormat(vao.get(), a, sizes[a], GL_FLOAT, GL_FALSE, offsets[a]);
+      gl::VertexArrayAttribBinding(vao.get(), a, 0);
     }
+    return vao;
+  }
+
+  // Tubes of the lights where they are now. The mesh's size depends only on the number of
+  // lights, so a move (setLinearLights) rewrites the buffers in place.
+  void uploadLamps() {
+    std::vector<Vertex> vertices;
+    std::vector<std::uint32_t> indices;
+    lampDraws.clear();
+    for (const LinearLight& l : sceneLinear) {
+      const LampMesh m = lampMesh(l);
+      const auto base = static_cast<std::uint32_t>(vertices.size());
+      for (std::size_t i = 0; i < m.positions.size(); ++i)
+        vertices.push_back({m.positions[i], m.normals[i], glm::vec2(0.0f)});
+      LampDraw d;
+      d.firstIndex = indices.size();
+      d.count = static_cast<GLsizei>(m.indices.size());
+      // The emission target is half float: beyond its largest value it would hold Inf.
+      d.radiance = glm::min(lampRadiance(l), glm::vec3(kMaxHalfFloat));
+      for (std::uint32_t idx : m.indices) indices.push_back(base + idx);
+      if (d.count > 0) lampDraws.push_back(d);
+    }
+    const auto vertexBytes = static_cast<GLsizeiptr>(vertices.size() * sizeof(Vertex));
+    const auto indexBytes = static_cast<GLsizeiptr>(indices.size() * sizeof(std::uint32_t));
+    if (vertices.empty()) return;
+    if (lampVao.get() != 0) {
+      gl::NamedBufferSubData(lampVertexBuffer.get(), 0, vertexBytes, vertices.data());
+      return;  // indices depend on the light count alone
+    }
+    lampVertexBuffer = Buffer::create();
+    lampIndexBuffer = Buffer::create();
+    gl::NamedBufferStorage(lampVertexBuffer.get(), vertexBytes, vertices.data(),
+                           GL_DYNAMIC_STORAGE_BIT);
+    gl::NamedBufferStorage(lampIndexBuffer.get(), indexBytes, indices.data(), 0);
+    lampVao = vertexArrayOf(lampVertexBuffer, lampIndexBuffer);
   }
 
   void uploadTextures() {
@@ -403,6 +460,7 @@ struct Renderer::Impl {
     sceneLinear = moved;
     lights = lightsForMethod(sceneLinear, scene.pointLights, settings.pointsPerLight);
     uploadLights();
+    uploadLamps();
   }
 
   void createTargets() {
@@ -497,6 +555,24 @@ struct Renderer::Impl {
       }
       gl::DrawElements(GL_TRIANGLES, d.count, GL_UNSIGNED_INT,
                        reinterpret_cast<const void*>(d.firstIndex * sizeof(std::uint32_t)));
+    }
+    if (settings.drawLights && !lampDraws.empty()) {
+      // Emission only: no material (the lighting pass skips slot -1), closed, culled from behind.
+      const glm::vec3 none(0.0f);
+      gl::ProgramUniform3fv(prog, locKd, 1, glm::value_ptr(none));
+      gl::ProgramUniform3fv(prog, locKs, 1, glm::value_ptr(none));
+      gl::ProgramUniform1f(prog, locSlot, kEmissionOnlySlot);
+      gl::ProgramUniform1i(prog, locTex, 0);
+      gl::ProgramUniform1i(prog, locTwo, 0);
+      gl::Enable(GL_CULL_FACE);
+      gl::CullFace(GL_BACK);
+      gl::FrontFace(GL_CCW);
+      gl::BindVertexArray(lampVao.get());
+      for (const LampDraw& d : lampDraws) {
+        gl::ProgramUniform3fv(prog, locEm, 1, glm::value_ptr(d.radiance));
+        gl::DrawElements(GL_TRIANGLES, d.count, GL_UNSIGNED_INT,
+                         reinterpret_cast<const void*>(d.firstIndex * sizeof(std::uint32_t)));
+      }
     }
     gl::Disable(GL_CULL_FACE);
     gl::Disable(GL_DEPTH_TEST);
@@ -607,11 +683,12 @@ struct Renderer::Impl {
       }
       f.meanOccludersTested = covered ? sum / double(covered) : 0.0;
     }
+    f.exposure =
+        settings.exposure ? *settings.exposure : autoExposure(f.beauty, f.position, f.normal);
     // The shading normal AOV is 0 on the background; strip the slot index from w.
     for (std::size_t i = 0; i < f.normal.size(); ++i)
       f.normal[i] =
           f.position[i].w == 0.0f ? glm::vec4(0.0f) : glm::vec4(glm::vec3(f.normal[i]), 1.0f);
-    f.exposure = settings.exposure ? *settings.exposure : autoExposure(f.beauty, f.position);
     gl::QueryCounter(stamps[3].get(), GL_TIMESTAMP);
     tonemapPass(lBeauty.get(), f.exposure);
     gl::QueryCounter(stamps[4].get(), GL_TIMESTAMP);

@@ -23,6 +23,7 @@ struct RenderSettings {
   ChebSettings cheb;
   int pointsPerLight = 0;         // 0: analytic; N: each linear light as N point lights
   bool shadows = true;            // visibility against every occluder (--no-shadows: off)
+  bool drawLights = true;         // the linear lights' tubes, emission only (scene/lamps.h)
   int sectors = 72;               // S, angular sectors of each linear light buffer
   bool reference = false;         // shade the G-buffer on the CPU by adaptive quadrature
   bool visibleFraction = false;   // stats.w: the first light's visible fraction (an extra
@@ -96,8 +97,10 @@ Texture makeChebTexture(const std::vector<float>& table);
 glm::mat4 clipFromWorld(const Camera& cam, const Bounds& bounds, float aspect);
 
 // The exposure that maps the 99th percentile of covered pixels' luminance to 0.8 (before the
-// filmic curve), 1 if the image is black.
-float autoExposure(const std::vector<glm::vec4>& beauty, const std::vector<glm::vec4>& position);
+// filmic curve), 1 if the image is black. Pixels that only emit (the lights' tubes: G-buffer
+// normal.w, the shininess slot, is -1) do not count: drawing the lamps leaves it unchanged.
+float autoExposure(const std::vector<glm::vec4>& beauty, const std::vector<glm::vec4>& position,
+                   const std::vector<glm::vec4>& normal);
 
 class Renderer {
  public:

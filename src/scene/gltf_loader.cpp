@@ -399,6 +399,7 @@ struct LinearLightDef {
   std::string name;
   glm::dvec3 intensity;  // colour * intensity, per unit length
   double length;
+  double radius;  // of the drawn tube; 0: not given (the default, lamps.h)
 };
 
 struct PunctualLightDef {
@@ -440,7 +441,10 @@ std::vector<LinearLightDef> loadLinearLightDefs(const json& doc) {
     if (!member(l, "length")) fail(where + ": missing length");
     const double length = numberOr(l, "length", 0.0, where);
     if (!(length > 0.0)) fail(where + ": length " + str(length) + " must be positive");
-    defs.push_back({nameOf(l), lightIntensity(l, where), length});
+    const double radius = numberOr(l, "radius", 0.0, where);
+    if (member(l, "radius") && !(radius > 0.0))
+      fail(where + ": radius " + str(radius) + " must be positive");
+    defs.push_back({nameOf(l), lightIntensity(l, where), length, radius});
   }
   return defs;
 }
@@ -735,8 +739,14 @@ class SceneBuilder {
     const glm::dvec3 b = glm::dvec3(world * glm::dvec4(0.5 * def.length, 0.0, 0.0, 1.0));
     if (!isFinite(a) || !isFinite(b) || !(glm::length(glm::vec3(b) - glm::vec3(a)) > 0.0f))
       fail(w + ": the light's segment is degenerate after the node's transform");
+    // The radius lies across the light's local X axis: scaled as the node's Y and Z axes are.
+    const double across =
+        0.5 * (glm::length(glm::dvec3(world[1])) + glm::length(glm::dvec3(world[2])));
+    const float radius = float(def.radius * across);
+    if (def.radius > 0.0 && !(radius > 0.0 && std::isfinite(radius)))
+      fail(w + ": the light's radius is degenerate after the node's transform");
     scene_.linearLights.push_back(
-        {def.name, glm::vec3(a), glm::vec3(b), glm::vec3(def.intensity)});
+        {def.name, glm::vec3(a), glm::vec3(b), glm::vec3(def.intensity), radius});
   }
 
   void addPunctualLight(const json& e, const glm::dmat4& world, const std::string& where) {

@@ -72,6 +72,7 @@ struct LinearLight {
   glm::vec3 a{0.0f};
   glm::vec3 b{1.0f, 0.0f, 0.0f};
   glm::vec3 intensity{1.0f};  // colour * intensity, per unit world length
+  float radius = 0.0f;  // of the tube drawn around the segment (lamps.h); 0: the default
 };
 
 // An isotropic point light with I / r^2 falloff.

@@ -873,4 +873,91 @@ TEST_F(RenderCli, DeeplyNestedJsonIsBadInputNotACrash) {
   EXPECT_FALSE(fs::exists(tmp / "out.png"));
 }
 
+// The tubes: an added light in front of a box, drawn with its radius. On the tube's pixels the
+// beauty is I / (2 radius), diffuse and specular are zero, position and normal are the
+// cylinder's surface, and the picture is white; every other pixel is what it is with
+// --hide-lights (the tube lights and shadows nothing, and the exposure does not change).
+TEST(RenderCliLamps, TubesAreDrawnAsEmissionOnly) {
+  TempDir tmp;
+  const std::string box = kShared + "/gltf-samples/Box.gltf";
+  const glm::dvec3 a(-0.8, 0.55, 0.9), b(0.8, 0.55, 0.9);
+  const double radius = 0.05, intensity = 2.0;
+  auto render = [&](const std::string& name, bool hide) {
+    std::vector<std::string> args = {"render",
+                                     box,
+                                     "-o",
+                                     (tmp / (name + ".png")).string(),
+                                     "--size",
+                                     "160x120",
+                                     "--aov",
+                                     (tmp / name).string(),
+                                     "--json",
+                                     "--look-from",
+                                     "0,0.3,3",
+                                     "--look-at",
+                                     "0,0.3,0",
+                                     "--add-light",
+                                     "-0.8,0.55,0.9:0.8,0.55,0.9:2:0.05",
+                                     "--add-light",
+                                     "-1,2,2:1,2,2:3"};
+    if (hide) args.push_back("--hide-lights");
+    const RunResult r = runLinea(args, tmp.path(), tmp.path());
+    EXPECT_EQ(r.status, 0) << describe(r);
+    return json::parse(r.out);
+  };
+  const json drawn = render("drawn", false), hidden = render("hidden", true);
+  EXPECT_EQ(drawn["settings"]["exposure"], hidden["settings"]["exposure"]);
+  EXPECT_TRUE(drawn["settings"]["draw_lights"].get<bool>());
+  EXPECT_FALSE(hidden["settings"]["draw_lights"].get<bool>());
+  const Aovs d = readAovs(tmp / "drawn"), h = readAovs(tmp / "hidden");
+  const linea::ImageF pd = linea::readImageF((tmp / "drawn.png").string());
+  const linea::ImageF ph = linea::readImageF((tmp / "hidden.png").string());
+  const glm::dvec3 axis = glm::normalize(b - a);
+  auto offAxis = [&](const glm::dvec3& p) {
+    const glm::dvec3 v = p - a;
+    return v - glm::dot(v, axis) * axis;
+  };
+  int tube = 0, hiddenNearLine = 0, changed = 0;
+  for (int i = 0; i < d.beauty.width * d.beauty.height; ++i) {
+    const glm::dvec3 p = rgbAt(d.position, i), q = rgbAt(h.position, i);
+    if (d.position.pixels[std::size_t(i) * d.position.channels + 3] > 0.0f &&
+        glm::length(offAxis(p)) < 1.01 * radius) {
+      ++tube;
+      const double expected = intensity / (2.0 * radius);
+      const glm::dvec3 e = rgbAt(d.beauty, i);
+      EXPECT_NEAR(e.x, expected, 2e-3 * expected) << "pixel " << i;
+      EXPECT_EQ(max3(rgbAt(d.diffuse, i)), 0.0) << "pixel " << i;
+      EXPECT_EQ(max3(rgbAt(d.specular, i)), 0.0) << "pixel " << i;
+      const glm::dvec3 n = rgbAt(d.normal, i);
+      const double along = std::abs(glm::dot(n, axis));
+      // The side's normal points away from the axis; a cap's along it.
+      if (along < 0.5) {
+        EXPECT_GT(glm::dot(n, glm::normalize(offAxis(p))), 0.99) << "pixel " << i;
+      }
+      EXPECT_GE(max3(rgbAt(pd, i)), 250.0 / 255.0) << "not white at pixel " << i;
+    }
+    if (h.position.pixels[std::size_t(i) * h.position.channels + 3] > 0.0f &&
+        glm::length(offAxis(q)) < 1.01 * radius)
+      ++hiddenNearLine;
+    if (p == q && rgbAt(d.beauty, i) != rgbAt(h.beauty, i)) ++changed;
+    if (p == q && rgbAt(pd, i) != rgbAt(ph, i)) ++changed;
+  }
+  EXPECT_GT(tube, 40) << "the tube covers too few pixels";
+  EXPECT_EQ(hiddenNearLine, 0) << "--hide-lights still draws the tube";
+  EXPECT_EQ(changed, 0) << "pixels off the tube that changed when it was drawn";
+}
+
+TEST(RenderCliLamps, BadRadiusIsAUsageError) {
+  TempDir tmp;
+  for (const char* light :
+       {"0,0,0:1,0,0:1:0", "0,0,0:1,0,0:1:-2", "0,0,0:1,0,0:1:x", "0,0,0:1,0,0:1:1:2"}) {
+    const RunResult r = runLinea({"render", kShared + "/gltf-samples/Box.gltf", "-o",
+                                  (tmp / "out.png").string(), "--add-light", light},
+                                 tmp.path(), tmp.path());
+    EXPECT_EQ(r.status, 2) << light << ": " << describe(r);
+    EXPECT_EQ(lines(r.err).size(), 1u) << describe(r);
+    EXPECT_FALSE(fs::exists(tmp / "out.png"));
+  }
+}
+
 }  // namespace

@@ -46,13 +46,20 @@ TEST(LightsForMethod, PointsKeepTheTotalPowerAndSitAtMidpoints) {
   EXPECT_EQ(lightsForMethod(s, 0).linear.size(), 1u);
 }
 
-TEST(AutoExposure, MapsThePercentileAndIgnoresBackground) {
-  std::vector<glm::vec4> beauty(100, glm::vec4(2.0f)), pos(100, glm::vec4(1.0f));
+TEST(AutoExposure, MapsThePercentileAndIgnoresBackgroundAndLamps) {
+  std::vector<glm::vec4> beauty(100, glm::vec4(2.0f)), pos(100, glm::vec4(1.0f)),
+      normal(100, glm::vec4(0.0f, 1.0f, 0.0f, 0.0f));
   beauty[0] = glm::vec4(1e6f);
   pos[0].w = 0.0f;  // background, ignored
-  EXPECT_NEAR(autoExposure(beauty, pos), 0.4f, 1e-6f);
+  EXPECT_NEAR(autoExposure(beauty, pos, normal), 0.4f, 1e-6f);
+  // Ten bright tube pixels (slot -1) would move the 99th percentile; they do not count.
+  for (int i = 1; i <= 10; ++i) {
+    beauty[std::size_t(i)] = glm::vec4(1e4f);
+    normal[std::size_t(i)].w = -1.0f;
+  }
+  EXPECT_NEAR(autoExposure(beauty, pos, normal), 0.4f, 1e-6f);
   std::vector<glm::vec4> black(10, glm::vec4(0.0f));
-  EXPECT_EQ(autoExposure(black, pos), 1.0f);
+  EXPECT_EQ(autoExposure(black, pos, normal), 1.0f);
 }
 
 TEST(Renderer, FrameAgainstReferenceAndFinite) {

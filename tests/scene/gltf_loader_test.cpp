@@ -661,6 +661,12 @@ TEST(GltfBadInput, BadLinearLights) {
   doc = linearLightDoc({{"length", 1}});
   doc["nodes"][1]["scale"] = {0, 0, 0};
   expectError(writeJson(dir, "zeroscale.gltf", doc), {"degenerate"});
+  expectError(writeJson(dir, "radius0.gltf", linearLightDoc({{"length", 1}, {"radius", 0}})),
+              {"light 0", "radius 0 must be positive"});
+  expectError(writeJson(dir, "radiusneg.gltf", linearLightDoc({{"length", 1}, {"radius", -1}})),
+              {"radius -1 must be positive"});
+  expectError(writeJson(dir, "radiusstr.gltf", linearLightDoc({{"length", 1}, {"radius", "x"}})),
+              {"'radius' must be a number"});
 }
 
 TEST(GltfBadInput, ShininessOutOfRange) {
@@ -728,6 +734,12 @@ TEST(GltfFeatures, LinearLightFollowsNodeTransformWithScale) {
   expectVec3Near(l.b, {1.0f, 2.0f, 1.8f});
   EXPECT_NEAR(glm::length(l.b - l.a), 2.4f, 1e-5f);
   expectVec3Near(l.intensity, {4.0f, 2.0f, 1.0f});
+  EXPECT_EQ(l.radius, 0.0f);  // none given: drawn with the default (lamps.h)
+
+  // A radius scales with the node, as the length does.
+  doc["extensions"]["LINEA_lights_linear"]["lights"][0]["radius"] = 0.02;
+  const Scene r = loadGltf(writeJson(dir, "radius.gltf", doc));
+  EXPECT_NEAR(r.linearLights[0].radius, 0.04f, 1e-6f);
 }
 
 TEST(GltfFeatures, LinearLightUnderTranslatedParentAsRequiredExtension) {
