@@ -213,17 +213,19 @@ class RenderCli : public ::testing::Test {
   }
 
   // Renders the test scene analytically and with --reference (once); returns what went wrong,
-  // empty on success.
+  // empty on success. The tubes are not drawn: these tests check the shading and the G-buffer
+  // against a ray cast of the scene's surfaces (RenderCliLamps tests the drawn tubes).
   static const std::string& renderOnce() {
     if (renderError_) return *renderError_;
     renderError_ = new std::string();
     const std::string size = std::to_string(kWidth) + "x" + std::to_string(kHeight);
-    const RunResult a = runLinea({"render", scenePath_, "-o", (*dir_ / "analytic.png").string(),
-                                  "--size", size, "--aov", (*dir_ / "analytic").string()},
-                                 dir_->path());
+    const RunResult a =
+        runLinea({"render", scenePath_, "-o", (*dir_ / "analytic.png").string(), "--size", size,
+                  "--aov", (*dir_ / "analytic").string(), "--hide-lights"},
+                 dir_->path());
     const RunResult r =
         runLinea({"render", scenePath_, "-o", (*dir_ / "reference.png").string(), "--size", size,
-                  "--reference", "--aov", (*dir_ / "reference").string()},
+                  "--reference", "--aov", (*dir_ / "reference").string(), "--hide-lights"},
                  dir_->path());
     if (a.status != 0) *renderError_ += "analytic render failed\n" + describe(a);
     if (r.status != 0) *renderError_ += "reference render failed\n" + describe(r);
