@@ -56,7 +56,12 @@ layout(location = 3) out vec4 outStats;  // x: occluders tested, y: 1 if a visib
                                          //    1 where it is unlit or not asked for)
 
 
-vec3 finiteOrZero(vec3 v) { return any(isnan(v)) || any(isinf(v)) ? vec3(0.0) : v; }
+// No NaN or Inf reaches a pixel, nor a denormal: llvmpipe's threads differ in whether they
+// flush denormals, so the same pixel came out as 1.3e-39 or 0 from one run to the next.
+vec3 finiteOrZero(vec3 v) {
+  if (any(isnan(v)) || any(isinf(v))) return vec3(0.0);
+  return mix(v, vec3(0.0), lessThan(abs(v), vec3(1.17549435e-38)));
+}
 
 void main() {
   ivec2 px = ivec2(gl_FragCoord.xy);
