@@ -13,6 +13,7 @@ option(LINEA_WERROR "Treat warnings in project code as errors" ON)
 option(LINEA_BUILD_TESTS "Build the test suite" ON)
 option(LINEA_FUZZ "Build the libFuzzer targets (clang; ASan and UBSan everywhere): tools/fuzz.sh" OFF)
 option(LINEA_SANITIZE "Build everything with ASan and UBSan (tools/sanitize.sh)" OFF)
+option(LINEA_OSMESA "Build the OSMesa backend where OSMesa is installed (OFF: build as if it were absent; headless EGL then renders)" ON)
 
 if(LINEA_FUZZ)
   if(NOT CMAKE_CXX_COMPILER_ID MATCHES "Clang")
@@ -35,7 +36,21 @@ find_package(nlohmann_json CONFIG REQUIRED)
 find_package(glfw3 CONFIG REQUIRED)
 find_package(Threads REQUIRED)
 find_package(PkgConfig REQUIRED)
-pkg_check_modules(OSMESA REQUIRED IMPORTED_TARGET osmesa)
+# OSMesa where it is installed (Mesa 25 no longer ships it); without it, headless rendering goes
+# through EGL (a GPU's device, or Mesa's surfaceless llvmpipe).
+set(LINEA_HAVE_OSMESA OFF)
+if(LINEA_OSMESA)
+  pkg_check_modules(OSMESA QUIET IMPORTED_TARGET osmesa)
+  if(OSMESA_FOUND)
+    set(LINEA_HAVE_OSMESA ON)
+  endif()
+endif()
+if(LINEA_HAVE_OSMESA)
+  message(STATUS "linea: headless backends OSMesa (the default) and EGL")
+else()
+  message(STATUS "linea: OSMesa not used (LINEA_OSMESA=${LINEA_OSMESA}, found: ${OSMESA_FOUND}); "
+                 "headless rendering through EGL only")
+endif()
 pkg_check_modules(EGL REQUIRED IMPORTED_TARGET egl)
 # OpenImageIO through pkg-config: Debian 12's CMake config for it fails unless the optional
 # openimageio-tools and python3-imath are installed (it names their files), and it adds a
@@ -100,16 +115,24 @@ target_link_libraries(linea_io PUBLIC linea_core PRIVATE PkgConfig::OIIO linea_w
 # gpu: the only code that includes GL.
 add_library(linea_gpu STATIC
   src/gpu/gl.cpp
-  src/gpu/osmesa_context.cpp
+  src/gpu/context.cpp
   src/gpu/egl_context.cpp
+  src/gpu/egl_device_choice.cpp
   src/gpu/shader.cpp
   src/gpu/renderer.cpp
   src/gpu/window_context.cpp
   src/gpu/display.cpp
   ${LINEA_EMBEDDED_SHADERS})
 target_include_directories(linea_gpu SYSTEM PRIVATE ${STB_INCLUDE_DIR})
-target_link_libraries(linea_gpu PUBLIC linea_scene linea_core PRIVATE PkgConfig::OSMESA PkgConfig::EGL
-                      glfw linea_warnings)
+target_link_libraries(linea_gpu PUBLIC linea_scene linea_core PRIVATE PkgConfig::EGL glfw
+                      linea_warnings)
+if(LINEA_HAVE_OSMESA)
+  target_sources(linea_gpu PRIVATE src/gpu/osmesa_context.cpp)
+  target_compile_definitions(linea_gpu PRIVATE LINEA_HAVE_OSMESA)
+  target_link_libraries(linea_gpu PRIVATE PkgConfig::OSMESA)
+endif()
+# KHR_debug output by default in Debug builds (LINEA_GL_DEBUG=0/1 overrides at run time).
+target_compile_definitions(linea_gpu PRIVATE $<$<CONFIG:Debug>:LINEA_GL_DEBUG_DEFAULT>)
 
 # ---- the program ----
 add_executable(linea

@@ -4,7 +4,8 @@ get_filename_component(LINEA_SHARED_DIR ${CMAKE_SOURCE_DIR}/../shared ABSOLUTE)
 set(LINEA_TEST_DEFS LINEA_SHARED_DIR="${LINEA_SHARED_DIR}"
                     LINEA_SOURCE_DIR="${CMAKE_SOURCE_DIR}"
                     LINEA_BINARY_DIR="${CMAKE_BINARY_DIR}"
-                    LINEA_BINARY="$<TARGET_FILE:linea>")
+                    LINEA_BINARY="$<TARGET_FILE:linea>"
+                    LINEA_TEST_HAVE_OSMESA=$<BOOL:${LINEA_HAVE_OSMESA}>)
 
 include(GoogleTest)
 
@@ -40,6 +41,7 @@ linea_test(io_tests
 
 linea_test(gpu_tests
   SOURCES gpu/shared_math_gpu_test.cpp gpu/renderer_test.cpp gpu/display_test.cpp
+          gpu/context_test.cpp
   LIBS linea_gpu linea_io LABELS gpu)
 
 linea_test(apps_tests

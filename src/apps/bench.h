@@ -4,6 +4,7 @@
 #pragma once
 
 #include <map>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -22,7 +23,8 @@ struct BenchOptions {
   int height = 240;
   int frames = 5;  // measured frames per configuration, after one warm-up frame
   std::string hotelRoom = "../shared/models-real/hotel-room/hotel-room.gltf";
-  std::string backend = "osmesa";
+  std::string backend;        // "": gpu::defaultBackend()
+  std::optional<int> device;  // --device N: that EGL device
   bool help = false;
 };
 

@@ -121,7 +121,9 @@ options:
   --size WxH           image size (default 320x240)
   --frames N           measured frames per configuration after one warm-up (default 5, >= 5
                        recommended; the median is reported)
-  --backend B          osmesa (default) or egl (headless EGL: the GPU where there is one)
+  --backend B          osmesa (default; $LINEA_BACKEND where set, egl without OSMesa) or egl
+                       (headless EGL: the GPU where there is one)
+  --device N           EGL device N (implies --backend egl; linea render --list-devices)
   --hotel-room PATH    the hotel room glTF for the build-time curve (default
                        ../shared/models-real/hotel-room/hotel-room.gltf)
   -h, --help           show this help
@@ -162,12 +164,16 @@ BenchOptions parseBenchOptions(const std::vector<std::string>& rawArgs) {
       o.frames = parseInt("--frames", value(), 1, 1000);
     } else if (a == "--backend") {
       o.backend = parseBackend(value());
+    } else if (a == "--device") {
+      o.device = parseInt("--device", value(), 0, 1023);
     } else if (a == "--hotel-room") {
       o.hotelRoom = value();
     } else {
       throw UsageError("unknown argument '" + a + "' (see linea bench --help)");
     }
   }
+  if (o.device && o.backend == "osmesa")
+    throw UsageError("--device: chooses an EGL device, not with --backend osmesa");
   return o;
 }
 
@@ -193,6 +199,7 @@ nlohmann::json machineJson(const gpu::Context& ctx, const BenchOptions& o) {
           {"gl_platform", ctx.platform()},
           {"gl_renderer", ctx.renderer()},
           {"gl_version", ctx.glVersion()},
+          {"gl_reset_notification", ctx.resetNotification()},
           {"resolution", std::to_string(o.width) + "x" + std::to_string(o.height)},
           {"frames_per_configuration", o.frames},
           {"mode", o.full ? "full" : "quick"},
@@ -243,10 +250,10 @@ int benchCommand(const std::vector<std::string>& args) {
     fs::create_directories(fs::path(o.outDir) / "plots");
     run.sceneDir = (fs::path(o.outDir) / "scenes").string();
     fs::create_directories(run.sceneDir);
-    auto ctx = gpu::createHeadlessContext(o.backend);
+    auto ctx = gpu::createHeadlessContext(o.backend, o.device);
     const nlohmann::json machine = machineJson(*ctx, o);
     std::fprintf(stderr, "linea bench: %s mode, %dx%d, %s\n", o.full ? "full" : "quick", o.width,
-                 o.height, ctx->platform().c_str());
+                 o.height, ctx->description().c_str());
     // Settle the machine first (driver caches, clocks), so the first configuration measured is
     // not the odd one out.
     {
@@ -331,6 +338,9 @@ int benchCommand(const std::vector<std::string>& args) {
     std::fprintf(stderr, "linea bench: wrote %s/report.md, results.json, results.csv (%.0f s)\n",
                  o.outDir.c_str(), seconds);
   } catch (const SceneError& e) {
+    std::fprintf(stderr, "linea: error: %s\n", e.what());
+    return 2;
+  } catch (const gpu::BackendChoiceError& e) {
     std::fprintf(stderr, "linea: error: %s\n", e.what());
     return 2;
   } catch (const std::exception& e) {

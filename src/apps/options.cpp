@@ -94,7 +94,12 @@ options:
   --reference              shade on the CPU in double precision by adaptive quadrature, with
                            visibility from shadow rays (slow: minutes for large images)
   --backend B              osmesa (default: Mesa's llvmpipe, no GPU needed) or egl (headless
-                           EGL: the GPU where there is one, else Mesa's surfaceless llvmpipe)
+                           EGL: the GPU where there is one, else Mesa's surfaceless llvmpipe);
+                           the default is $LINEA_BACKEND where set, and egl in a linea built
+                           without OSMesa
+  --device N               render on EGL device N (implies --backend egl; default: the first
+                           GPU that gives OpenGL 4.5, Mesa's software device last)
+  --list-devices           list the EGL devices, what each gives and linea's choice; exit
   --json                   print timings and counts as one JSON object on stdout
   -h, --help               show this help
 
@@ -180,6 +185,10 @@ RenderOptions parseRenderOptions(const std::vector<std::string>& rawArgs,
       if (!(o.chebEps > 0.0 && o.chebEps < 1.0)) throw UsageError("--cheb-eps: must be in (0, 1)");
     } else if (a == "--backend") {
       o.backend = parseBackend(value(i));
+    } else if (a == "--device") {
+      o.device = parseInt("--device", value(i), 0, 1023);
+    } else if (a == "--list-devices") {
+      o.listDevices = true;
     } else if (a == "--sectors") {
       o.sectors = parseInt("--sectors", value(i), 1, 4096);
     } else if (a == "--no-shadows") {
@@ -198,8 +207,10 @@ RenderOptions parseRenderOptions(const std::vector<std::string>& rawArgs,
       throw UsageError("unexpected argument '" + a + "' (one scene per run)");
     }
   }
-  if (!o.help && o.scene.empty())
+  if (!o.help && !o.listDevices && o.scene.empty())
     throw UsageError("no scene given (see linea " + command + " --help)");
+  if (o.device && o.backend == "osmesa")
+    throw UsageError("--device: chooses an EGL device, not with --backend osmesa");
   if (o.lookFrom.has_value() != o.lookAt.has_value())
     throw UsageError("--look-from and --look-at go together");
   if (o.fovDegrees > 0.0f && !o.lookFrom)
@@ -345,7 +356,7 @@ ViewOptions parseViewOptions(const std::vector<std::string>& rawArgs) {
       if (v.animate != "off" && v.animate != "slide" && v.animate != "swing")
         throw UsageError("--animate: expected off, slide or swing, got '" + v.animate + "'");
     } else if (a == "-o" || a == "--output" || a == "--aov" || a == "--reference" ||
-               a == "--backend") {
+               a == "--backend" || a == "--device" || a == "--list-devices") {
       throw UsageError(a +
                        " is an option of linea render, not of linea view (see linea view "
                        "--help)");

@@ -38,7 +38,9 @@ struct RenderOptions {
   bool shadows = true;
   std::vector<AddedLight> addedLights;
   bool reference = false;
-  std::string backend = "osmesa";  // --backend: osmesa or egl
+  std::string backend;        // --backend: osmesa or egl; "": gpu::defaultBackend()
+  std::optional<int> device;  // --device N: that EGL device (implies egl)
+  bool listDevices = false;   // --list-devices: list the EGL devices and exit
   bool json = false;
   bool help = false;
 };

@@ -84,6 +84,7 @@ nlohmann::json frameJson(const Scene& scene, const gpu::Frame& f, const RenderOp
   j["renderer"] = ctx.renderer();
   j["gl_version"] = ctx.glVersion();
   j["platform"] = ctx.platform();
+  j["gl_reset_notification"] = ctx.resetNotification();
   return j;
 }
 
@@ -101,6 +102,11 @@ int renderCommand(const std::vector<std::string>& args) {
     std::fputs(renderUsage().c_str(), stdout);
     return 0;
   }
+  if (o.listDevices)
+    return runOnGpu([] {
+      std::fputs(gpu::eglDeviceListing(gpu::probeEglDevices()).c_str(), stdout);
+      return 0;
+    });
   if (o.output.empty()) o.output = defaultOutput(o.scene);
   if (!endsWith(o.output, ".png")) {
     std::fprintf(stderr, "linea: error: %s: the output must be a .png (EXR AOVs: --aov DIR)\n",
@@ -123,7 +129,7 @@ int renderCommand(const std::vector<std::string>& args) {
   const gpu::RenderSettings rs = renderSettingsOf(o);
 
   return runOnGpu([&] {
-    auto ctx = gpu::createHeadlessContext(o.backend);
+    auto ctx = gpu::createHeadlessContext(o.backend, o.device);
     gpu::Renderer renderer(scene, rs);
     if (o.reference)
       std::fprintf(stderr, "linea: shading %dx%d pixels on the CPU by adaptive quadrature...\n",
@@ -160,9 +166,10 @@ int renderCommand(const std::vector<std::string>& args) {
       batch.addExr((dir / "normal.exr").string(), toImage(f.normal, f.width, f.height));
     }
     batch.commit();
-    std::fprintf(stderr, "linea: wrote %s (%dx%d, %s, %.1f ms)%s%s\n", o.output.c_str(), f.width,
-                 f.height, o.reference ? "reference" : "analytic", f.times.total,
-                 o.aovDir.empty() ? "" : " and AOVs in ", o.aovDir.c_str());
+    std::fprintf(stderr, "linea: wrote %s (%dx%d, %s, %.1f ms, %s)%s%s\n", o.output.c_str(),
+                 f.width, f.height, o.reference ? "reference" : "analytic", f.times.total,
+                 ctx->description().c_str(), o.aovDir.empty() ? "" : " and AOVs in ",
+                 o.aovDir.c_str());
     if (o.json) std::printf("%s\n", frameJson(scene, f, o, *ctx, loadMs, renderer).dump(2).c_str());
     return 0;
   });

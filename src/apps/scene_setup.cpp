@@ -61,6 +61,9 @@ void printNotes(const Scene& scene, const std::string& file) {
 int runOnGpu(const std::function<int()>& body) {
   try {
     return body();
+  } catch (const gpu::BackendChoiceError& e) {
+    std::fprintf(stderr, "linea: error: %s\n", e.what());
+    return 2;
   } catch (const gpu::GpuError& e) {
     std::fprintf(stderr, "linea: error: %s\n", e.what());
   } catch (const ImageError& e) {

@@ -25,7 +25,8 @@ gpu::RenderSettings renderSettingsOf(const RenderOptions& o);
 void printNotes(const Scene& scene, const std::string& file);
 
 // Runs the GPU part of a command: a GpuError or an ImageError becomes one line on stderr and
-// exit status 1 (DESIGN.md section 4); otherwise the body's status.
+// exit status 1 (DESIGN.md section 4), a BackendChoiceError (a backend or device this machine
+// lacks) status 2; otherwise the body's status.
 int runOnGpu(const std::function<int()>& body);
 
 }  // namespace linea::app

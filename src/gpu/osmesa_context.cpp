@@ -1,5 +1,8 @@
 // OSMesa as just another platform: a GL 4.5 core profile context rendering into a tiny client
-// buffer that is never read (every pass draws into framebuffer objects).
+// buffer that is never read (every pass draws into framebuffer objects). Built only where OSMesa
+// is installed (LINEA_HAVE_OSMESA); context.cpp stands in for it elsewhere. OSMesa has no
+// robustness or debug attributes: llvmpipe runs on the CPU and is never reset, and KHR_debug
+// output works without a debug context in Mesa.
 #include "gpu/context.h"  // glcorearb.h first: Mesa's GL/gl.h would hide its 1.1 typedefs
 
 // osmesa.h pulls in the legacy GL/gl.h; glcorearb.h already declared everything it needs.
@@ -12,16 +15,6 @@
 #include <vector>
 
 namespace linea::gpu {
-
-std::string Context::renderer() const {
-  const GLubyte* s = gl::GetString(GL_RENDERER);
-  return s ? reinterpret_cast<const char*>(s) : "unknown";
-}
-
-std::string Context::glVersion() const {
-  const GLubyte* s = gl::GetString(GL_VERSION);
-  return s ? reinterpret_cast<const char*>(s) : "unknown";
-}
 
 namespace {
 

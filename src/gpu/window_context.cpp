@@ -43,8 +43,15 @@ WindowContext::WindowContext(const WindowSettings& s) {
   glfwWindowHint(GLFW_RESIZABLE, GLFW_TRUE);
   glfwWindowHint(GLFW_DEPTH_BITS, 0);  // the renderer has its own depth buffer
   glfwWindowHint(GLFW_STENCIL_BITS, 0);
-  lastGlfwError.clear();
-  window_ = glfwCreateWindow(s.width, s.height, s.title.c_str(), nullptr, nullptr);
+  glfwWindowHint(GLFW_OPENGL_DEBUG_CONTEXT, glDebugWanted() ? GLFW_TRUE : GLFW_FALSE);
+  // Reset notification first (checkGlError then reports a GPU reset as a lost device); a
+  // driver without ARB/KHR_robustness gets the plain context.
+  for (const int robustness : {GLFW_LOSE_CONTEXT_ON_RESET, GLFW_NO_ROBUSTNESS}) {
+    glfwWindowHint(GLFW_CONTEXT_ROBUSTNESS, robustness);
+    lastGlfwError.clear();
+    window_ = glfwCreateWindow(s.width, s.height, s.title.c_str(), nullptr, nullptr);
+    if (window_) break;
+  }
   if (!window_)
     throw GpuError("cannot create a window with an OpenGL 4.5 core context: " +
                    (lastGlfwError.empty() ? std::string("no reason given") : lastGlfwError));

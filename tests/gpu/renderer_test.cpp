@@ -7,6 +7,7 @@
 #include <gtest/gtest.h>
 
 #include "gpu/context.h"
+#include "gpu/test_context.h"
 #include "scene/scene_defaults.h"
 
 namespace linea::gpu {
@@ -56,7 +57,7 @@ TEST(AutoExposure, MapsThePercentileAndIgnoresBackground) {
 }
 
 TEST(Renderer, FrameAgainstReferenceAndFinite) {
-  auto ctx = createOsmesaContext();
+  auto ctx = createTestContext();
   const Scene s = floorUnderTube();
   RenderSettings rs;
   rs.width = 96;
@@ -91,7 +92,7 @@ TEST(Renderer, FrameAgainstReferenceAndFinite) {
 // linea view changes the settings of one renderer while it runs; each change must give the
 // frame a renderer made with those settings gives (same GL, so the same pixels).
 TEST(Renderer, SettingsChangedInPlaceMatchAFreshRenderer) {
-  auto ctx = createOsmesaContext();
+  auto ctx = createTestContext();
   Scene s = floorUnderTube();
   Mesh card;  // a card between the tube and the floor: a penumbra to get right
   card.positions = {{-0.4f, 0.5f, -0.4f}, {0.4f, 0.5f, -0.4f}, {0.4f, 0.5f, 0.4f}};
@@ -148,7 +149,7 @@ TEST(Renderer, SettingsChangedInPlaceMatchAFreshRenderer) {
 
 // A camera set on the renderer renders as the same camera given in the scene.
 TEST(Renderer, SetCameraMatchesASceneCamera) {
-  auto ctx = createOsmesaContext();
+  auto ctx = createTestContext();
   Scene s = floorUnderTube();
   const Camera other =
       lookAtCamera(glm::dvec3(1.5, 2.0, 2.5), glm::dvec3(0.0), glm::dvec3(0, 1, 0), 0.9f);

@@ -9,6 +9,7 @@
 #include "gpu/context.h"
 #include "gpu/renderer.h"
 #include "gpu/shader.h"
+#include "gpu/test_context.h"
 
 namespace linea::gpu {
 namespace {
@@ -27,7 +28,7 @@ vec3 randomUnit(std::mt19937& rng) {
 }
 
 TEST(SharedMathGpu, LinearAndPointLightMatchTheCppBuild) {
-  auto ctx = createOsmesaContext();
+  auto ctx = createTestContext();
   const std::vector<float> shininess = {0.0f, 1.0f, 8.0f, 64.0f, 1000.0f, 10000.0f};
   std::vector<ChebFit> fits;
   for (float n : shininess) fits.push_back(fitSpecularLobe(n, ChebSettings{}));
@@ -101,7 +102,7 @@ TEST(SharedMathGpu, LinearAndPointLightMatchTheCppBuild) {
 }
 
 TEST(ShaderLoading, CompileErrorsNameTheFileAndLine) {
-  auto ctx = createOsmesaContext();
+  auto ctx = createTestContext();
   std::vector<std::string> files;
   const std::string src = expandShaderSource("lighting.frag", {{"LINEA_TEST", "1"}}, files);
   EXPECT_EQ(src.rfind("#version 450 core", 0), 0u);
