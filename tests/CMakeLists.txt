@@ -4,8 +4,7 @@ get_filename_component(LINEA_SHARED_DIR ${CMAKE_SOURCE_DIR}/../shared ABSOLUTE)
 set(LINEA_TEST_DEFS LINEA_SHARED_DIR="${LINEA_SHARED_DIR}"
                     LINEA_SOURCE_DIR="${CMAKE_SOURCE_DIR}"
                     LINEA_BINARY_DIR="${CMAKE_BINARY_DIR}"
-                    LINEA_BINARY="$<TARGET_FILE:linea>"
-                    LINEA_TEST_HAVE_OSMESA=$<BOOL:${LINEA_HAVE_OSMESA}>)
+                    LINEA_BINARY="$<TARGET_FILE:linea>")
 
 include(GoogleTest)
 
@@ -49,6 +48,8 @@ linea_test(apps_tests
            apps/backend_cli_test.cpp apps/bench_cli_test.cpp apps/bad_content_cli_test.cpp
   LIBS linea_io linea_scene PkgConfig::OIIO LABELS apps)
 add_dependencies(apps_tests linea)
+# Whether the linea under test has OSMesa (a build with -DLINEA_OSMESA=OFF has only EGL).
+target_compile_definitions(apps_tests PRIVATE LINEA_TEST_HAVE_OSMESA=$<BOOL:${LINEA_HAVE_OSMESA}>)
 
 # linea view in a virtual display (xvfb-run): one at a time, as xvfb-run -a can pick the same
 # display number for two runs started together.

@@ -52,6 +52,17 @@ std::string defaultBackend() {
   return haveOsmesa() ? "osmesa" : "egl";
 }
 
+std::optional<int> defaultEglDevice() {
+  const char* env = std::getenv("LINEA_EGL_DEVICE");
+  if (!env || !*env) return std::nullopt;
+  char* end = nullptr;
+  const long n = std::strtol(env, &end, 10);
+  if (*end != '\0' || n < 0 || n > 1023)
+    throw BackendChoiceError("LINEA_EGL_DEVICE: expected a device number, got '" +
+                             std::string(env) + "'");
+  return static_cast<int>(n);
+}
+
 #ifndef LINEA_HAVE_OSMESA
 std::unique_ptr<Context> createOsmesaContext() {
   throw BackendChoiceError(
@@ -62,7 +73,7 @@ std::unique_ptr<Context> createOsmesaContext() {
 std::unique_ptr<Context> createHeadlessContext(const std::string& backend,
                                                std::optional<int> device) {
   const std::string b = backend.empty() ? (device ? "egl" : defaultBackend()) : backend;
-  if (b == "egl") return createEglContext(device);
+  if (b == "egl") return createEglContext(device ? device : defaultEglDevice());
   if (b == "osmesa") {
     if (device) throw BackendChoiceError("--device chooses an EGL device: it needs --backend egl");
     return createOsmesaContext();

@@ -34,11 +34,12 @@ class Context {
 bool haveOsmesa();
 
 // The backend used where --backend is not given: $LINEA_BACKEND where it is set (osmesa or egl;
-// GpuError for anything else), else osmesa where this linea has it, else egl.
+// BackendChoiceError for anything else), else osmesa where this linea has it, else egl.
 std::string defaultBackend();
 
 // Headless OpenGL 4.5 core through OSMesa (Mesa's llvmpipe on the CPU); loads the gl:: table.
-// Throws GpuError when OSMesa cannot give a 4.5 core context, or when linea was built without it.
+// Throws GpuError when OSMesa cannot give a 4.5 core context, BackendChoiceError when linea
+// was built without it.
 std::unique_ptr<Context> createOsmesaContext();
 
 // Headless OpenGL 4.5 core through EGL with no surface. Without `device`: the EGL devices in
@@ -47,7 +48,12 @@ std::unique_ptr<Context> createOsmesaContext();
 // EGL offers it. Throws GpuError saying what each candidate answered when none gives 4.5 core.
 std::unique_ptr<Context> createEglContext(std::optional<int> device = {});
 
-// "osmesa", "egl" or "" (defaultBackend()). A device implies egl (GpuError with osmesa).
+// The EGL device where --device is not given: $LINEA_EGL_DEVICE where set (a number;
+// BackendChoiceError otherwise), else none (eglDeviceOrder's choice).
+std::optional<int> defaultEglDevice();
+
+// "osmesa", "egl" or "" (defaultBackend()). A device implies egl (BackendChoiceError with
+// osmesa); egl without one takes defaultEglDevice().
 std::unique_ptr<Context> createHeadlessContext(const std::string& backend,
                                                std::optional<int> device = {});
 

@@ -159,6 +159,30 @@ TEST(Backend, LineaBackendChoosesItAndOsmesaIsTheDefaultWhereBuilt) {
   }
 }
 
+TEST(Backend, LineaEglDeviceChoosesTheDeviceWhereNoneIsNamed) {
+  {
+    ScopedEnv env("LINEA_EGL_DEVICE", nullptr);
+    EXPECT_EQ(defaultEglDevice(), std::nullopt);
+  }
+  {
+    ScopedEnv env("LINEA_EGL_DEVICE", "0");
+    EXPECT_EQ(defaultEglDevice(), 0);
+    std::unique_ptr<Context> ctx;
+    try {
+      ctx = createHeadlessContext("egl");
+    } catch (const BackendChoiceError&) {
+      throw;
+    } catch (const GpuError& e) {
+      GTEST_SKIP() << "EGL device 0 gives no context here: " << e.what();
+    }
+    EXPECT_EQ(ctx->platform().rfind("EGL device 0 ", 0), 0u) << ctx->platform();
+  }
+  for (const char* bad : {"gpu", "-1", "1x"}) {
+    ScopedEnv env("LINEA_EGL_DEVICE", bad);
+    EXPECT_THROW(defaultEglDevice(), BackendChoiceError) << bad;
+  }
+}
+
 TEST(Backend, TheTestContextIsTheOneLineaBackendNames) {
   auto ctx = createTestContext();
   const std::string platform = ctx->platform();
