@@ -40,6 +40,7 @@ linea_test(io_tests
 
 linea_test(gpu_tests
   SOURCES gpu/shared_math_gpu_test.cpp gpu/renderer_test.cpp gpu/display_test.cpp
+          gpu/context_test.cpp
   LIBS linea_gpu linea_io LABELS gpu)
 
 linea_test(apps_tests
@@ -47,6 +48,8 @@ linea_test(apps_tests
            apps/backend_cli_test.cpp apps/bench_cli_test.cpp apps/bad_content_cli_test.cpp
   LIBS linea_io linea_scene PkgConfig::OIIO LABELS apps)
 add_dependencies(apps_tests linea)
+# Whether the linea under test has OSMesa (a build with -DLINEA_OSMESA=OFF has only EGL).
+target_compile_definitions(apps_tests PRIVATE LINEA_TEST_HAVE_OSMESA=$<BOOL:${LINEA_HAVE_OSMESA}>)
 
 # linea view in a virtual display (xvfb-run): one at a time, as xvfb-run -a can pick the same
 # display number for two runs started together.
