@@ -43,6 +43,7 @@ GpuCellEntry cellEntryAt(int i) { return cellEntries[i]; }
 uniform vec3 eyeWorld;
 uniform int linearLightCount;
 uniform int pointLightCount;
+uniform int cylinderFitOffset;  // table slot of the n + 1 fits (0: no cylinder light)
 uniform bool shadows;
 uniform bool visibleFraction;  // compute outStats.w (otherwise 1)
 
@@ -74,6 +75,10 @@ void main() {
   vec3 kd = texelFetch(gDiffuse, px, 0).rgb;
   vec3 ks = texelFetch(gSpecular, px, 0).rgb;
   ChebFit fit = fetchChebFit(chebTable, int(normalSlot.w + 0.5));
+  // Cylinder lights integrate cos^(n + 1) (linear_light.glsl).
+  ChebFit fitCylinder =
+      cylinderFitOffset > 0 ? fetchChebFit(chebTable, int(normalSlot.w + 0.5) + cylinderFitOffset)
+                            : fit;
   vec3 V = safeNormalize(eyeWorld - P);
   vec3 R = safeNormalize(reflectView(N, V));
 
@@ -88,11 +93,12 @@ void main() {
   float firstUnshadowed = 0.0;
   for (int i = 0; i < linearLightCount; ++i) {
     GpuLinearLight light = linearLights[i];
-    vec4 terms = linearLightShadowed(P, N, R, light, fit, shadows);
+    ChebFit lightFit = emissionOf(light) == LINEA_EMISSION_CYLINDER ? fitCylinder : fit;
+    vec4 terms = linearLightShadowed(P, N, R, light, lightFit, shadows);
     if (i == 0) {
       firstVisible = terms.x;
       firstUnshadowed = shadows && visibleFraction
-                            ? linearLightShadowed(P, N, R, light, fit, false).x
+                            ? linearLightShadowed(P, N, R, light, lightFit, false).x
                             : terms.x;
     }
     diffuse += terms.x * light.intensity.rgb;
@@ -104,6 +110,10 @@ void main() {
   for (int i = 0; i < pointLightCount; ++i) {
     GpuPointLight light = pointLights[i];
     vec2 terms = pointLightTerms(P, N, R, light.position.xyz, fit.shininess);
+    if (light.intensity.w > 0.5) {  // a points:N stand-in of a cylinder light
+      GpuLinearLight tube = linearLights[light.shadow.x];
+      terms *= cylinderWeight(P, light.position.xyz, normalize(tube.b.xyz - tube.a.xyz));
+    }
     bool first = visibleFraction && linearLightCount == 0 && light.shadow.x == 0;
     if (first) firstUnshadowed += terms.x;
     // A shadow ray only where the light is above the horizon.

@@ -170,8 +170,9 @@ vec4 linearLightShadowed(vec3 P, vec3 N, vec3 R, GpuLinearLight light, ChebFit f
     }
   }
   vec2 sum = vec2(0.0f);
+  LinearLightFrame frame = linearLightFrameOf(P, N, R, A, B, emissionOf(light), fit);
   for (int i = 0; i < vs.count; ++i)
-    sum += linearLightSegment(P, N, R, A, B, vs.lo[i], vs.hi[i], vs.lo[i] == t0 && t0 > 0.0f,
+    sum += linearLightSegment(frame, vs.lo[i], vs.hi[i], vs.lo[i] == t0 && t0 > 0.0f,
                               vs.hi[i] == t1 && t1 < 1.0f, fit);
   return vec4(sum, float(tested), (vs.overflowed ? 1.0f : 0.0f) + (truncated ? 2.0f : 0.0f));
 }

@@ -81,74 +81,168 @@ bool tangentPlaneCut(vec3 P, vec3 N, vec3 A, vec3 B, OUT(float) t0, OUT(float) t
   return t1 > t0;
 }
 
-// Diffuse and specular integrals over the sub-segment [ta, tb], all of it above the tangent
-// plane (the caller cuts, at liftOffLightLine's point). P is the shaded point itself: closer
-// than the clearance to the segment, it is lifted here as liftOffLightLine lifts it, but the
-// light plane stays P's own, w scaled out to the clearance. Re-deriving it from the moved point
-// in float would turn it by ulp(|P|) / clearance (3e-4 rad at |P| = L / 2), a jump across the
-// clearance edge of several percent of a narrow lobe (n = 10^4). R must be unit length.
+// What the integrals over any sub-interval of the segment share for one shaded point and one
+// light: the perpendicular from P to the line (compensated, perpendicularFromLine) and the
+// clearance lift. Computed once per light per fragment (linearLightFrameOf), not once per
+// visible piece.
+struct LinearLightFrame {
+  vec3 P, N, R;   // the shaded point (unlifted), its normal, the reflected view (unit)
+  vec3 A, ab;     // the segment's start and B - A
+  float L;        // |B - A|
+  vec3 u;         // (B - A) / L
+  vec3 lift;      // where the clearance lift moves P (0 outside the clearance)
+  vec3 e2;        // unit, from the (lifted) P towards the line, in the light plane
+  float d;        // the (lifted) P's distance from the line, at least 1e-30
+  float n;        // Phong exponent
+  bool nearLine;  // closer than 0.99 of the clearance (beyond an end): Simpson's wider range
+  int emission;   // LINEA_EMISSION_ISOTROPIC or LINEA_EMISSION_CYLINDER
+};
+
+// The frame of P (normal N, unit reflected view R) and the light A-B (|B - A| > 0) for the
+// emission model. fit is the Chebyshev fit the integrals use: of cos^n for the isotropic model,
+// of cos^(n + 1) for the cylinder model (its shininess is then n + 1; see
+// linearLightSegment).
+// P is the shaded point itself: closer than the clearance to the segment, it is lifted here as
+// liftOffLightLine lifts it, but the light plane stays P's own, w scaled out to the clearance.
+// Re-deriving it from the moved point in float would turn it by ulp(|P|) / clearance (3e-4 rad
+// at |P| = L / 2), a jump across the clearance edge of several percent of a narrow lobe
+// (n = 10^4).
+LinearLightFrame linearLightFrameOf(vec3 P, vec3 N, vec3 R, vec3 A, vec3 B, int emission,
+                                    ChebFit fit) {
+  LinearLightFrame f;
+  f.P = P;
+  f.N = N;
+  f.R = R;
+  f.A = A;
+  f.ab = B - A;
+  f.L = length(f.ab);
+  f.u = f.ab / f.L;
+  f.emission = emission;
+  f.n = emission == LINEA_EMISSION_CYLINDER ? fit.shininess - 1.0f : fit.shininess;
+
+  // The perpendicular from P to the line, and P's distance d from it.
+  vec3 w = perpendicularFromLine(P, A, B, f.u, f.L);
+  float d = length(w);
+  float clearance = LINEA_LINE_CLEARANCE * f.L;
+  float foot = dot(P - A, f.u);
+  f.lift = vec3(0.0f);
+  if (d < clearance && foot >= 0.0f && foot <= f.L) {
+    vec3 wLifted = d > 0.01f * clearance ? w * (clearance / d)
+                                         : -clearance * liftDirection(N, f.u, -w, d, clearance);
+    f.lift = w - wLifted;
+    w = wLifted;
+  }
+  f.d = max(length(w), 1e-30f);
+  f.e2 = w / f.d;
+  f.nearLine = f.d < 0.99f * clearance;
+  return f;
+}
+
+// (Delta - sin Delta) / Delta for Delta in [0, pi], without the cancellation of the plain form
+// for a small Delta (Taylor series below 0.5: 4 terms, truncation 2e-11).
+float oneMinusSinc(float x) {
+  if (x >= 0.5f) return (x - sin(x)) / x;
+  float x2 = x * x;
+  return x2 / 6.0f * (1.0f - x2 / 20.0f * (1.0f - x2 / 42.0f * (1.0f - x2 / 72.0f)));
+}
+
+// max(0, cos x)^p for an angle x (|x| < 3 pi / 2), p >= 0. 1 - cos x is taken as
+// 2 sin^2(x / 2), which keeps its relative precision near the peak (p = 10^4).
+float cosPowerOfAngle(float x, float p) {
+  if (!(abs(x) < LINEA_HALF_PI)) return 0.0f;
+  float s = sin(0.5f * x);
+  return powOneMinus(2.0f * s * s, p);
+}
+
+// Diffuse and specular integrals over the sub-segment [ta, tb] of the frame's light, all of it
+// above the tangent plane (the caller cuts, at liftOffLightLine's point).
 // horizonA (horizonB) says that ta (tb) is where the tangent plane cuts the segment: the
 // specular integral then takes that end's angle from N in the light plane instead of from the
 // float t, which resolves it only to ulp(t) L / d (6e-4 rad at d = 1e-4 L near the foot).
-vec2 linearLightSegment(vec3 P, vec3 N, vec3 R, vec3 A, vec3 B, float ta, float tb,
-                        bool horizonA, bool horizonB, ChebFit fit) {
-  vec3 ab = B - A;
-  float L = length(ab);
-  float subLength = (tb - ta) * L;
+//
+// The cylinder model (DESIGN.md section 2) weights both integrands by sin(phi), phi the angle
+// of omega from the light's axis; in the light plane sin(phi) = cos(theta), theta measured from
+// the perpendicular e2 dropped from P onto the line. With N.omega = ne cos(theta) + nu
+// sin(theta) (ne = N.e2, nu = N.u) and dl / r^2 = dtheta / d:
+//   diffuse  = 1/d integral (ne cos + nu sin) cos dtheta
+//            = [ne (Delta - sin Delta) + 2 sin(Delta) cos(thetaM) N.omegaM] / (2 d),
+// Delta = theta1 - theta0, thetaM = (theta0 + theta1) / 2 (product to sum: cos^2 = (1 + cos
+// 2theta) / 2, sin cos = sin 2theta / 2, then sum to product). sin(Delta) / d = subLength /
+// (r0 r1) and the bisector omegaM of the two ends' directions are algebraic in d, s0, s1, so
+// nothing divides by a vanishing d: on the line's extension (sin(phi) -> 0) the value goes to
+// 0 like d, as it must.
+//   specular = |R_p|^n / d integral max(0, cos(theta - thetaR))^n cos(theta) dtheta; with
+//   x = theta - thetaR, cos(theta) = cos(x) cos(thetaR) - sin(x) sin(thetaR), so
+//            = |R_p|^n / d [cos(thetaR) (G_{n+1}(x1) - G_{n+1}(x0))
+//                           + sin(thetaR) (c(x1)^(n+1) - c(x0)^(n+1)) / (n + 1)],
+//   c = max(0, cos): the Chebyshev antiderivative at shininess n + 1 (fit) and a closed form.
+vec2 linearLightSegment(LinearLightFrame f, float ta, float tb, bool horizonA, bool horizonB,
+                        ChebFit fit) {
+  float subLength = (tb - ta) * f.L;
   if (!(subLength > 0.0f)) return vec2(0.0f);
-  vec3 u = ab / L;
+  vec3 P = f.P;
+  vec3 N = f.N;
+  vec3 R = f.R;
+  vec3 u = f.u;
+  vec3 e2 = f.e2;
+  float d = f.d;
+  bool cylinder = f.emission == LINEA_EMISSION_CYLINDER;
 
-  // The perpendicular from P to the line, and P's distance d from it.
-  vec3 w = perpendicularFromLine(P, A, B, u, L);
-  float d = length(w);
-  float clearance = LINEA_LINE_CLEARANCE * L;
-  float foot = dot(P - A, u);
-  vec3 lift = vec3(0.0f);  // where the lift moves P
-  if (d < clearance && foot >= 0.0f && foot <= L) {
-    vec3 wLifted = d > 0.01f * clearance ? w * (clearance / d)
-                                         : -clearance * liftDirection(N, u, -w, d, clearance);
-    lift = w - wLifted;
-    w = wLifted;
-  }
-  d = max(length(w), 1e-30f);
-  vec3 e2 = w / d;  // unit, from P towards the line, in the light plane
-
-  vec3 l0 = A + ta * ab - P - lift;
-  vec3 l1 = A + tb * ab - P - lift;
+  vec3 l0 = f.A + ta * f.ab - P - f.lift;
+  vec3 l1 = f.A + tb * f.ab - P - f.lift;
   float r0 = length(l0);
   float r1 = length(l1);
   // |l0 x l1| = d * subLength.
   float s0 = dot(l0, u);
   float s1 = s0 + subLength;
 
-  // Diffuse, closed vector form (DESIGN.md section 2):
-  //   L (N.l0/|l0| + N.l1/|l1|) / (|l0||l1| + l0.l1).
-  // The denominator cancels when l0 and l1 point apart (P beside the segment); there it equals
-  // |l0 x l1|^2 / (|l0||l1| - l0.l1), which does not.
   float c = d * subLength;
-  float l01 = dot(l0, l1);
-  float denom = l01 >= 0.0f ? r0 * r1 + l01 : c * c / (r0 * r1 - l01);
-  float diffuse = subLength * (max(dot(N, l0), 0.0f) / r0 + max(dot(N, l1), 0.0f) / r1) / denom;
+  float dTheta = atan(c, d * d + s0 * s1);  // theta1 - theta0, without cancellation
+  // dTheta / d, also where d -> 0 (P on the line's extension, beyond an end): there
+  // atan(c, x) / d -> subLength / x, x = d^2 + s0 s1 > 0.
+  float x = d * d + s0 * s1;
+  float perD = dTheta > 1e-3f || !(x > 0.0f) ? dTheta / d : subLength / x;
+  // The bisector of the ends' directions l0 / r0, l1 / r1 in the light plane's (e2, u) frame:
+  // cos and sin of thetaM times |l0 / r0 + l1 / r1| (nonzero: dTheta < pi off the segment).
+  float bisE = d / r0 + d / r1;
+  float bisU = s0 / r0 + s1 / r1;
+  float bis2 = max(bisE * bisE + bisU * bisU, 1e-30f);
+
+  float diffuse;
+  if (cylinder) {
+    float ne = dot(N, e2);
+    float nu = dot(N, u);
+    diffuse = 0.5f * ne * perD * oneMinusSinc(dTheta) +
+              subLength * bisE * (ne * bisE + nu * bisU) / (r0 * r1 * bis2);
+  } else {
+    // Diffuse, closed vector form (DESIGN.md section 2):
+    //   L (N.l0/|l0| + N.l1/|l1|) / (|l0||l1| + l0.l1).
+    // The denominator cancels when l0 and l1 point apart (P beside the segment); there it
+    // equals |l0 x l1|^2 / (|l0||l1| - l0.l1), which does not.
+    float l01 = dot(l0, l1);
+    float denom = l01 >= 0.0f ? r0 * r1 + l01 : c * c / (r0 * r1 - l01);
+    diffuse = subLength * (max(dot(N, l0), 0.0f) / r0 + max(dot(N, l1), 0.0f) / r1) / denom;
+  }
   diffuse = max(diffuse, 0.0f);
 
-  // Specular: |R_p|^n / d * [G(theta1 - thetaR) - G(theta0 - thetaR)].
-  float n = fit.shininess;
-  float dTheta = atan(c, d * d + s0 * s1);  // theta1 - theta0, without cancellation
+  // Specular: |R_p|^n / d * [G(theta1 - thetaR) - G(theta0 - thetaR)] (isotropic).
+  float n = f.n;
   float specular;
-  float simpsonMax = d < 0.99f * clearance ? LINEA_SIMPSON_NEAR_MAX_WIDTH : LINEA_SIMPSON_MAX_WIDTH;
+  float simpsonMax = f.nearLine ? LINEA_SIMPSON_NEAR_MAX_WIDTH : LINEA_SIMPSON_MAX_WIDTH;
   if (dTheta * sqrt(n + 1.0f) < simpsonMax) {
     // dl / r^2 = dtheta / d; the integrand (R.omega)^n sampled at both ends and at the angular
-    // midpoint (the bisector of l0 and l1).
+    // midpoint (the bisector of l0 and l1); for the cylinder model times cos(theta) there.
     vec3 w0 = l0 / r0;
     vec3 w1 = l1 / r1;
     vec3 wm = safeNormalize(w0 + w1);
     float f0 = cosPower(R, w0, n);
     float f1 = cosPower(R, w1, n);
     float fm = cosPower(R, wm, n);
-    // dTheta / d, also where d -> 0 (P on the line's extension, beyond an end): there
-    // atan(c, x) / d -> subLength / x, x = d^2 + s0 s1 > 0.
-    float x = d * d + s0 * s1;
-    float perD = dTheta > 1e-3f || !(x > 0.0f) ? dTheta / d : subLength / x;
+    if (cylinder) {
+      f0 *= d / r0;
+      f1 *= d / r1;
+      fm *= bisE * inversesqrt(bis2);
+    }
     specular = perD * (f0 + 4.0f * fm + f1) / 6.0f;
   } else {
     float ru = dot(R, u);
@@ -173,19 +267,56 @@ vec2 linearLightSegment(vec3 P, vec3 N, vec3 R, vec3 A, vec3 B, float ta, float 
       if (horizonB) theta1 = thetaH;
     }
     float g = chebAntiderivative(fit, theta1 - thetaR) - chebAntiderivative(fit, theta0 - thetaR);
+    if (cylinder) {
+      // cos(thetaR), sin(thetaR) of R_p's direction (rw, ru) / |R_p|; |R_p| = 0 sees nothing.
+      float rp = sqrt(rp2);
+      float m = n + 1.0f;
+      g = rp > 0.0f ? (rw * g + ru * (cosPowerOfAngle(theta1 - thetaR, m) -
+                                      cosPowerOfAngle(theta0 - thetaR, m)) /
+                                     m) /
+                          rp
+                    : 0.0f;
+    }
     specular = rpPowN / d * max(g, 0.0f);
   }
   return vec2(diffuse, specular);
 }
 
-// The unshadowed linear light: tangent-plane cut, then the integrals over what is left.
-vec2 linearLightUnshadowed(vec3 P, vec3 N, vec3 R, vec3 A, vec3 B, ChebFit fit) {
+// One piece of the isotropic model, its frame computed for it alone (a caller with several
+// pieces computes the frame once: linearLightFrameOf).
+vec2 linearLightSegment(vec3 P, vec3 N, vec3 R, vec3 A, vec3 B, float ta, float tb,
+                        bool horizonA, bool horizonB, ChebFit fit) {
+  LinearLightFrame frame = linearLightFrameOf(P, N, R, A, B, LINEA_EMISSION_ISOTROPIC, fit);
+  return linearLightSegment(frame, ta, tb, horizonA, horizonB, fit);
+}
+
+// The unshadowed linear light: tangent-plane cut, then the integrals over what is left, for the
+// emission model (fit as linearLightFrameOf takes it).
+vec2 linearLightUnshadowedModel(vec3 P, vec3 N, vec3 R, vec3 A, vec3 B, int emission,
+                                ChebFit fit) {
   if (!(length(B - A) > 0.0f)) return vec2(0.0f);
   vec3 Q = liftOffLightLine(P, N, A, B);
   float t0;
   float t1;
   if (!tangentPlaneCut(Q, N, A, B, t0, t1)) return vec2(0.0f);
-  return linearLightSegment(P, N, R, A, B, t0, t1, t0 > 0.0f, t1 < 1.0f, fit);
+  LinearLightFrame frame = linearLightFrameOf(P, N, R, A, B, emission, fit);
+  return linearLightSegment(frame, t0, t1, t0 > 0.0f, t1 < 1.0f, fit);
+}
+
+// The same for the paper's isotropic model.
+vec2 linearLightUnshadowed(vec3 P, vec3 N, vec3 R, vec3 A, vec3 B, ChebFit fit) {
+  return linearLightUnshadowedModel(P, N, R, A, B, LINEA_EMISSION_ISOTROPIC, fit);
+}
+
+// The emission model of a light record (its intensity.w, types.glsl).
+int emissionOf(GpuLinearLight light) {
+  return light.intensity.w > 0.5f ? LINEA_EMISSION_CYLINDER : LINEA_EMISSION_ISOTROPIC;
+}
+
+// The cylinder model's weight sin(phi) = |omega x axis| of a point at X seen from P, axis the
+// unit direction of the tube it belongs to (points:N stand-ins, DESIGN.md section 2).
+float cylinderWeight(vec3 P, vec3 X, vec3 axis) {
+  return min(length(cross(safeNormalize(X - P), axis)), 1.0f);
 }
 
 // A point light at X: (max(0, N.omega), [N.omega > 0] max(0, R.omega)^n) / r^2.

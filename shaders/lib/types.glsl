@@ -12,12 +12,17 @@ struct ChebFit {
 };
 
 
+// Emission models of a linear light (DESIGN.md section 2): every element an isotropic emitter
+// (the paper's), or a Lambertian tube, each element emitting I sin(phi) about the axis.
+const int LINEA_EMISSION_ISOTROPIC = 0;
+const int LINEA_EMISSION_CYLINDER = 1;
+
 // GPU buffer layouts (std430), one definition for both languages: the C++ side checks the
 // sizes and offsets with static_assert in src/gpu/gpu_layouts.h.
 struct GpuLinearLight {
   vec4 a;          // xyz: end point A
   vec4 b;          // xyz: end point B
-  vec4 intensity;  // rgb: intensity per unit length
+  vec4 intensity;  // rgb: intensity per unit length; w: emission model (LINEA_EMISSION_*)
   vec4 e1;         // xyz: unit, perpendicular to B - A: angle 0 of the sectors around the axis
   vec4 e2;         // xyz: unit, (B - A) / L x e1: angle pi/2
   ivec4 cells;     // x: index of the light's first cell (GpuCell), y: sector count S
@@ -25,7 +30,8 @@ struct GpuLinearLight {
 
 struct GpuPointLight {
   vec4 position;   // xyz
-  vec4 intensity;  // rgb
+  vec4 intensity;  // rgb; w: emission model of the linear light a points:N light stands for
+                   // (cylinder: weighted by sin(phi) about that light's axis, shadow.x)
   ivec4 shadow;    // x: the linear light record whose cells shadow rays walk: the light a
                    // points:N light stands for, or the point light's own virtual segment
 };

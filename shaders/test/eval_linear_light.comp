@@ -11,8 +11,8 @@
 layout(local_size_x = 64) in;
 
 struct EvalInput {
-  vec4 P;  // w: index of the fit
-  vec4 N;
+  vec4 P;  // w: index of the fit (for the cylinder model, of the n + 1 fit)
+  vec4 N;  // w: emission model (LINEA_EMISSION_*)
   vec4 R;
   vec4 A;
   vec4 B;
@@ -29,7 +29,11 @@ void main() {
   if (i >= count) return;
   EvalInput e = inputs[i];
   ChebFit fit = fetchChebFit(chebTable, int(e.P.w));
-  vec2 lin = linearLightUnshadowed(e.P.xyz, e.N.xyz, e.R.xyz, e.A.xyz, e.B.xyz, fit);
+  int emission = int(e.N.w);
+  vec2 lin = linearLightUnshadowedModel(e.P.xyz, e.N.xyz, e.R.xyz, e.A.xyz, e.B.xyz, emission, fit);
   vec2 pt = pointLightTerms(e.P.xyz, e.N.xyz, e.R.xyz, e.A.xyz, fit.shininess);
+  // A cylinder light's points:N stand-in at A, weighted about the tube's axis.
+  if (emission == LINEA_EMISSION_CYLINDER)
+    pt *= cylinderWeight(e.P.xyz, e.A.xyz, normalize(e.B.xyz - e.A.xyz));
   outputs[i] = vec4(lin, pt);
 }

@@ -91,6 +91,9 @@ options:
   --no-shadows             no visibility: every light reaches every surface above its horizon
   --add-light A:B:I        add a linear light from A=x,y,z to B=x,y,z with intensity I per
                            unit length (repeatable)
+  --emission E             isotropic or cylinder: every linear light's emission model, the
+                           --add-light ones included (default: each light's own, isotropic
+                           where the scene does not say)
   --reference              shade on the CPU in double precision by adaptive quadrature, with
                            visibility from shadow rays (slow: minutes for large images)
   --backend B              osmesa (default: Mesa's llvmpipe, no GPU needed) or egl (headless
@@ -186,6 +189,11 @@ RenderOptions parseRenderOptions(const std::vector<std::string>& rawArgs,
       o.shadows = false;
     } else if (a == "--add-light") {
       o.addedLights.push_back(parseAddedLight(value(i)));
+    } else if (a == "--emission") {
+      const std::string& v = value(i);
+      o.emission = parseEmission(v);
+      if (!o.emission)
+        throw UsageError("--emission: expected isotropic or cylinder, got '" + v + "'");
     } else if (a == "--reference") {
       o.reference = true;
     } else if (a == "--json") {
@@ -224,7 +232,7 @@ linea render does it, to fly through and change the quality while watching.
 options (as linea render's): --size WxH (window, default 960x600), --camera N, --look-from X,Y,Z
   --look-at X,Y,Z, --fov DEGREES, --exposure E (default: measured once at the start),
   --method analytic|points:N, --cheb-degree D, --cheb-eps E, --sectors S, --no-shadows,
-  --add-light A:B:I
+  --add-light A:B:I, --emission isotropic|cylinder
 walkthrough options:
   --animate A              off (default), slide or swing: move the tubes, rebuilding their
                            light buffers every frame
@@ -242,7 +250,7 @@ scripted runs (tests, timing; the window closes by itself):
                            %d or %0Nd in its name gets every frame, numbered from 0
   --screenshot-overlay     screenshots show the overlay too
   --keys "K K ..."         press these keys, one per frame from the second frame on (toggles
-                           only: O M + - [ ] , . V shift+V L X Z C R H F1 P)
+                           only: O T M + - [ ] , . V shift+V L X Z C R H F1 P)
   --json                   print per-frame times as one JSON object on stdout
 
 keys:
@@ -251,6 +259,7 @@ keys:
   Shift                    fly four times faster
   C / R                    next scene camera / back to the current one
   O                        shadows on / off
+  T                        emission of every tube: as in the scene, isotropic, cylinder
   M                        method: analytic / points:N;  + / -  N
   [ / ]                    Chebyshev degree down / up
   , / .                    sectors halved / doubled
@@ -271,6 +280,7 @@ no OpenGL 4.5, GL error).
 const ViewKey* findViewKey(const std::string& name) {
   static const ViewKey keys[] = {
       {"O", GLFW_KEY_O, 0},
+      {"T", GLFW_KEY_T, 0},
       {"M", GLFW_KEY_M, 0},
       {"+", GLFW_KEY_EQUAL, 0},
       {"-", GLFW_KEY_MINUS, 0},

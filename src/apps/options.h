@@ -8,6 +8,8 @@
 
 #include <glm/glm.hpp>
 
+#include "core/emission.h"
+
 namespace linea::app {
 
 class UsageError : public std::runtime_error {
@@ -36,6 +38,7 @@ struct RenderOptions {
   double chebEps = 0.0;  // 0: chebEpsForDegree(chebDegree)
   int sectors = 72;
   bool shadows = true;
+  std::optional<Emission> emission;  // --emission: every linear light's model
   std::vector<AddedLight> addedLights;
   bool reference = false;
   std::string backend = "osmesa";  // --backend: osmesa or egl

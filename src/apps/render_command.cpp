@@ -62,6 +62,7 @@ nlohmann::json frameJson(const Scene& scene, const gpu::Frame& f, const RenderOp
                    {"cheb_eps", o.chebEps > 0.0 ? o.chebEps : chebEpsForDegree(o.chebDegree)},
                    {"shadows", o.shadows},
                    {"sectors", o.sectors},
+                   {"emission", o.emission ? emissionName(*o.emission) : "scene"},
                    {"reference", o.reference},
                    {"exposure", f.exposure}};
   j["times_ms"] = {{"load", loadMs},

@@ -48,6 +48,7 @@ gpu::RenderSettings renderSettingsOf(const RenderOptions& o) {
   rs.pointsPerLight = o.pointsPerLight;
   rs.shadows = o.shadows;
   rs.sectors = o.sectors;
+  rs.emission = o.emission;
   rs.reference = o.reference;
   rs.exposure = o.exposure;
   return rs;

@@ -247,6 +247,7 @@ class Viewer {
             {"cheb_degree", s.cheb.degree},
             {"shadows", s.shadows},
             {"sectors", s.sectors},
+            {"emission", s.emission ? emissionName(*s.emission) : "scene"},
             {"exposure", exposure_},
             {"view", gpu::debugViewName(view_)},
             {"animate", lightAnimationName(animation_)},
@@ -388,7 +389,9 @@ class Viewer {
                      : std::string()));
     l.push_back("method " + methodName() + "   shadows " + (s.shadows ? "on" : "off") +
                 "   Chebyshev degree " + std::to_string(s.cheb.degree) + "   sectors " +
-                std::to_string(s.sectors) + "   exposure " + fixed(exposure_, 3));
+                std::to_string(s.sectors) + "   emission " +
+                (s.emission ? emissionName(*s.emission) : "scene") + "   exposure " +
+                fixed(exposure_, 3));
     std::string view = std::string("view: ") + gpu::debugViewName(view_);
     if (view_ == gpu::DebugView::occluderHeat)
       view += " (0 black .. " + fixed(heatMax_, 0) + " white)";
@@ -401,7 +404,7 @@ class Viewer {
         "   speed " + fixed(speed_, 2) + "/s");
     if (showHelp_) {
       for (const char* k : {"W A S D fly  Q E down/up  drag: look  wheel: speed  Shift: fast",
-                            "C next camera  R reset camera  O shadows  M method  + - N of points",
+                            "C next camera  R reset camera  O shadows  T emission  M method  + - N",
                             "[ ] Chebyshev degree  , . sectors  V / Shift+V debug view",
                             "L animate lights  X measure exposure  Z render scale  P screenshot",
                             "H hide keys  F1 overlay  Esc quit"})
@@ -457,6 +460,11 @@ class Viewer {
         return;
       case GLFW_KEY_O:
         s.shadows = !s.shadows;
+        break;
+      case GLFW_KEY_T:  // emission: as in the scene, every tube isotropic, every tube cylinder
+        s.emission = !s.emission                          ? std::optional(Emission::isotropic)
+                     : *s.emission == Emission::isotropic ? std::optional(Emission::cylinder)
+                                                          : std::nullopt;
         break;
       case GLFW_KEY_M:
         s.pointsPerLight = s.pointsPerLight > 0 ? 0 : points_;

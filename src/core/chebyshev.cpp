@@ -63,6 +63,10 @@ ChebFit fitSpecularLobe(double shininess, const ChebSettings& settings) {
   return fit;
 }
 
+ChebFit fitSpecularLobe(double shininess, Emission emission, const ChebSettings& settings) {
+  return fitSpecularLobe(emission == Emission::cylinder ? shininess + 1.0 : shininess, settings);
+}
+
 double cosPowerIntegral(double n, double x) {
   return cosPowerIntegral(n, 0.0, x);
 }

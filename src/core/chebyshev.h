@@ -4,6 +4,7 @@
 
 #include <vector>
 
+#include "core/emission.h"
 #include "core/shared_math.h"
 
 namespace linea {
@@ -26,6 +27,11 @@ double chebCutoffAngle(double n, double eps);
 // Fit of cos^n on [0, thetaC] by interpolation at the Chebyshev nodes, returned as the
 // coefficients of its antiderivative (with G(0) = 0), ready for chebAntiderivative().
 ChebFit fitSpecularLobe(double shininess, const ChebSettings& settings);
+
+// The fit that linear_light.glsl's integrals take for a light of the emission model: of cos^n
+// (isotropic), of cos^(n + 1) (cylinder: its specular integrand is cos^n times cos(theta),
+// integrated as cos(thetaR) G_{n+1} plus a closed form).
+ChebFit fitSpecularLobe(double shininess, Emission emission, const ChebSettings& settings);
 
 // Exact G(x) = integral_0^x cos^n for 0 <= x <= pi/2, by composite Gauss-Legendre quadrature in
 // double; used to measure the fit, not by the renderer.

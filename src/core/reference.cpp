@@ -84,17 +84,26 @@ double integrateOver(const F& f, const std::vector<double>& cuts, const std::vec
 }  // namespace
 
 Integrals linearLight(const dvec3& P, const dvec3& N, const dvec3& R, double n, const dvec3& A,
-                      const dvec3& B, const std::vector<Interval>& visible, double relTol) {
+                      const dvec3& B, const std::vector<Interval>& visible, double relTol,
+                      Emission emission) {
   Integrals out;
   const dvec3 ab = B - A;
   const double L = glm::length(ab);
   if (!(L > 0.0)) return out;
   const auto cuts = breakpoints(P, N, R, n, A, B);
+  const dvec3 axis = ab / L;
+  const bool cylinder = emission == Emission::cylinder;
+  // The emitted intensity towards P per unit of I: 1, or sin(phi) = |l x axis| / r (l from P to
+  // the element, so -l is the emitted direction; the sine is the same).
+  auto weight = [&](const dvec3& l, double r) {
+    return cylinder ? glm::length(glm::cross(l, axis)) / r : 1.0;
+  };
   auto diffuse = [&](double t) {
     const dvec3 l = A + t * ab - P;
     const double r2 = glm::dot(l, l);
-    const double c = glm::dot(N, l) / std::sqrt(r2);
-    return c > 0.0 ? L * c / r2 : 0.0;
+    const double r = std::sqrt(r2);
+    const double c = glm::dot(N, l) / r;
+    return c > 0.0 ? L * c * weight(l, r) / r2 : 0.0;
   };
   auto specular = [&](double t) {
     const dvec3 l = A + t * ab - P;
@@ -102,7 +111,7 @@ Integrals linearLight(const dvec3& P, const dvec3& N, const dvec3& R, double n, 
     const double r = std::sqrt(r2);
     if (!(glm::dot(N, l) > 0.0)) return 0.0;
     const double c = glm::dot(R, l) / r;
-    return c > 0.0 ? L * std::pow(c, n) / r2 : 0.0;
+    return c > 0.0 ? L * std::pow(c, n) * weight(l, r) / r2 : 0.0;
   };
   out.diffuse = integrateOver(diffuse, cuts, visible, relTol);
   out.specular = integrateOver(specular, cuts, visible, relTol);

@@ -8,6 +8,8 @@
 
 #include <glm/glm.hpp>
 
+#include "core/emission.h"
+
 namespace linea::reference {
 
 struct Integrals {
@@ -19,10 +21,12 @@ using Interval = std::pair<double, double>;  // a range of t in [0, 1] along A->
 
 // Integrals of the linear light A->B seen from P (unit normal N, unit reflected view R, Phong
 // exponent n), over the given visible parameter intervals (all of the segment by default).
-// relTol is the requested relative accuracy of each integral.
+// relTol is the requested relative accuracy of each integral. For the cylinder model both
+// integrands are weighted by sin(phi) = |omega x (B - A)| / L, evaluated as such at every node.
 Integrals linearLight(const glm::dvec3& P, const glm::dvec3& N, const glm::dvec3& R, double n,
                       const glm::dvec3& A, const glm::dvec3& B,
-                      const std::vector<Interval>& visible = {{0.0, 1.0}}, double relTol = 1e-9);
+                      const std::vector<Interval>& visible = {{0.0, 1.0}}, double relTol = 1e-9,
+                      Emission emission = Emission::isotropic);
 
 // A point light at X (no quadrature needed): max(0, N.omega) / r^2 and its specular term.
 Integrals pointLight(const glm::dvec3& P, const glm::dvec3& N, const glm::dvec3& R, double n,

@@ -46,13 +46,20 @@ void shadeGBuffer(const GBufferView& g, const dvec3& eye, const ShadingLights& l
         const dvec3 R = glm::normalize(2.0 * glm::dot(N, V) * N - V);
         dvec3 d(0.0), s(0.0);
         for (const auto& l : lights.linear) {
-          const Integrals t = linearLight(P, N, R, n, l.a, l.b,
-                                          visibleParts(P, N, l.a, l.b, lights.occluders), relTol);
+          const Integrals t =
+              linearLight(P, N, R, n, l.a, l.b, visibleParts(P, N, l.a, l.b, lights.occluders),
+                          relTol, l.emission);
           d += t.diffuse * l.intensity;
           s += t.specular * l.intensity;
         }
         for (const auto& l : lights.points) {
           Integrals t = pointLight(P, N, R, n, l.position);
+          if (l.cylinderAxis != dvec3(0.0)) {
+            const dvec3 omega = glm::normalize(l.position - P);
+            const double sinPhi = glm::length(glm::cross(omega, l.cylinderAxis));
+            t.diffuse *= sinPhi;
+            t.specular *= sinPhi;
+          }
           if (t.diffuse > 0.0 && !lights.occluders.empty()) {
             const dvec3 O = shadowOrigin(P, N, l.position, l.position);
             if (segmentBlocked(O, l.position,

@@ -6,6 +6,7 @@
 
 #include <glm/glm.hpp>
 
+#include "core/emission.h"
 #include "core/reference_visibility.h"
 
 namespace linea::reference {
@@ -13,9 +14,13 @@ namespace linea::reference {
 struct ShadingLights {
   struct Linear {
     glm::dvec3 a, b, intensity;
+    Emission emission = Emission::isotropic;
   };
   struct Point {
     glm::dvec3 position, intensity;
+    // A points:N stand-in of a cylinder light: the tube's unit axis, the emission weighted by
+    // sin(phi) about it. Zero: isotropic.
+    glm::dvec3 cylinderAxis{0.0};
   };
   std::vector<Linear> linear;
   std::vector<Point> points;

@@ -64,6 +64,23 @@ std::vector<glm::vec4> readFloat(const Framebuffer& fb, int attachment, int w, i
   return out;
 }
 
+// The lights with every emission model set to `override`, or, without one, each its own as in
+// `scene` (matched by index; `lights` may have moved since) or as it already is.
+std::vector<LinearLight> withEmission(std::vector<LinearLight> lights,
+                                      const std::optional<Emission>& override,
+                                      const Scene* scene = nullptr) {
+  for (std::size_t i = 0; i < lights.size(); ++i) {
+    if (override)
+      lights[i].emission = *override;
+    else if (scene && i < scene->linearLights.size())
+      lights[i].emission = scene->linearLights[i].emission;
+  }
+  return lights;
+}
+
+static_assert(int(Emission::isotropic) == shared::LINEA_EMISSION_ISOTROPIC &&
+              int(Emission::cylinder) == shared::LINEA_EMISSION_CYLINDER);
+
 }  // namespace
 
 Texture makeChebTexture(const std::vector<float>& table) {
@@ -149,6 +166,7 @@ struct Renderer::Impl {
   double warmUpMs = 0.0;
   std::vector<float> shininessOfSlot;
   std::vector<int> slotOfMaterial;
+  int cylinderFitOffset = 0;  // slot of the first n + 1 fit in the table (0: none)
 
   Program gbufferProgram, lightingProgram, tonemapProgram;
   Buffer vertexBuffer, indexBuffer, linearLightBuffer, pointLightBuffer;
@@ -170,7 +188,7 @@ struct Renderer::Impl {
 
   Impl(const Scene& s, const RenderSettings& rs) : scene(s), settings(rs) {
     validate(settings);
-    sceneLinear = scene.linearLights;
+    sceneLinear = withEmission(scene.linearLights, settings.emission);
     lights = lightsForMethod(sceneLinear, scene.pointLights, settings.pointsPerLight);
     bounds = scene.bounds();
     gatherShadowOccluders();
@@ -223,10 +241,13 @@ struct Renderer::Impl {
     const RenderSettings prev = settings;
     settings = next;
     if (next.width != prev.width || next.height != prev.height) createTargets();
-    if (next.cheb.degree != prev.cheb.degree || next.cheb.eps != prev.cheb.eps) buildChebTable();
+    const bool emissionChanged = next.emission != prev.emission;
+    if (emissionChanged) sceneLinear = withEmission(sceneLinear, settings.emission, &scene);
+    if (next.cheb.degree != prev.cheb.degree || next.cheb.eps != prev.cheb.eps || emissionChanged)
+      buildChebTable();
     const bool shadowsChanged = next.shadows != prev.shadows;
     if (shadowsChanged) gatherShadowOccluders();
-    if (shadowsChanged || next.pointsPerLight != prev.pointsPerLight ||
+    if (shadowsChanged || emissionChanged || next.pointsPerLight != prev.pointsPerLight ||
         next.sectors != prev.sectors) {
       lights = lightsForMethod(sceneLinear, scene.pointLights, settings.pointsPerLight);
       uploadLights();
@@ -278,6 +299,15 @@ struct Renderer::Impl {
     }
     std::vector<ChebFit> fits;
     for (float n : shininessOfSlot) fits.push_back(fitSpecularLobe(n, settings.cheb));
+    // The cylinder model's specular integrates cos^(n + 1) (linear_light.glsl): fits at n + 1
+    // after the others, only where a light needs them.
+    cylinderFitOffset = 0;
+    const auto cylinder = [](const LinearLight& l) { return l.emission == Emission::cylinder; };
+    if (std::any_of(sceneLinear.begin(), sceneLinear.end(), cylinder)) {
+      cylinderFitOffset = int(shininessOfSlot.size());
+      for (float n : shininessOfSlot)
+        fits.push_back(fitSpecularLobe(n, Emission::cylinder, settings.cheb));
+    }
     chebTable = makeChebTexture(packChebTable(fits));
   }
   void uploadGeometry() {
@@ -377,16 +407,22 @@ struct Renderer::Impl {
         shadowsActive ? appendLinearLightCells(shadowData, segments, settings.sectors)
                       : std::vector<int>(segments.size(), 0);
     std::vector<GpuLinearLight> lin;
-    for (std::size_t i = 0; i < segments.size(); ++i)
+    for (std::size_t i = 0; i < segments.size(); ++i) {
       lin.push_back(
           gpuLinearLight(segments[i].a, segments[i].b,
                          i < sceneLinear.size() ? sceneLinear[i].intensity : glm::vec3(0.0f),
                          first[i], settings.sectors));
+      if (i < sceneLinear.size()) lin.back().intensity.w = float(sceneLinear[i].emission);
+    }
     std::vector<GpuPointLight> pts;
-    for (std::size_t k = 0; k < lights.points.size(); ++k)
+    for (std::size_t k = 0; k < lights.points.size(); ++k) {
+      // A points:N stand-in emits as the light it stands for (shadow.x names it).
+      const int j = lights.pointSource[k];
+      const float emission = j >= 0 ? float(sceneLinear[std::size_t(j)].emission) : 0.0f;
       pts.push_back({glm::vec4(lights.points[k].position, 1.0f),
-                     glm::vec4(lights.points[k].intensity, 0.0f),
+                     glm::vec4(lights.points[k].intensity, emission),
                      glm::ivec4(std::max(source[k], 0), 0, 0, 0)});
+    }
     bufferInfo.buildMs = msSince(t0);
     bufferInfo.cells = shadowData.cells.size();
     bufferInfo.entries = shadowData.entries.size();
@@ -400,7 +436,7 @@ struct Renderer::Impl {
   void setLinearLights(const std::vector<LinearLight>& moved) {
     if (moved.size() != sceneLinear.size())
       throw GpuError("setLinearLights: the number of linear lights cannot change");
-    sceneLinear = moved;
+    sceneLinear = withEmission(moved, settings.emission, &scene);
     lights = lightsForMethod(sceneLinear, scene.pointLights, settings.pointsPerLight);
     uploadLights();
   }
@@ -528,6 +564,8 @@ struct Renderer::Impl {
                          int(lights.linear.size()));
     gl::ProgramUniform1i(prog, gl::GetUniformLocation(prog, "pointLightCount"),
                          int(lights.points.size()));
+    gl::ProgramUniform1i(prog, gl::GetUniformLocation(prog, "cylinderFitOffset"),
+                         cylinderFitOffset);
     gl::BindVertexArray(emptyVao.get());
     gl::DrawArrays(GL_TRIANGLES, 0, 3);
   }
@@ -548,9 +586,16 @@ struct Renderer::Impl {
   void shadeOnCpu(Frame& f) {
     reference::ShadingLights rl;
     for (const LinearLight& l : lights.linear)
-      rl.linear.push_back({glm::dvec3(l.a), glm::dvec3(l.b), glm::dvec3(l.intensity)});
-    for (const PointLight& p : lights.points)
-      rl.points.push_back({glm::dvec3(p.position), glm::dvec3(p.intensity)});
+      rl.linear.push_back({glm::dvec3(l.a), glm::dvec3(l.b), glm::dvec3(l.intensity), l.emission});
+    for (std::size_t k = 0; k < lights.points.size(); ++k) {
+      const PointLight& p = lights.points[k];
+      const int j = lights.pointSource[k];
+      glm::dvec3 axis(0.0);
+      if (j >= 0 && sceneLinear[std::size_t(j)].emission == Emission::cylinder)
+        axis = glm::normalize(glm::dvec3(sceneLinear[std::size_t(j)].b) -
+                              glm::dvec3(sceneLinear[std::size_t(j)].a));
+      rl.points.push_back({glm::dvec3(p.position), glm::dvec3(p.intensity), axis});
+    }
     if (shadowsActive) rl.occluders = referenceOccluders(scene);
     reference::GBufferView g{f.width,     f.height,    f.position.data(), f.normal.data(),
                              f.kd.data(), f.ks.data(), &shininessOfSlot};

@@ -21,13 +21,15 @@ struct RenderSettings {
   int height = 480;
   int camera = 0;
   ChebSettings cheb;
-  int pointsPerLight = 0;         // 0: analytic; N: each linear light as N point lights
-  bool shadows = true;            // visibility against every occluder (--no-shadows: off)
-  int sectors = 72;               // S, angular sectors of each linear light buffer
-  bool reference = false;         // shade the G-buffer on the CPU by adaptive quadrature
-  bool visibleFraction = false;   // stats.w: the first light's visible fraction (an extra
-                                  // unshadowed evaluation per fragment; linea view's debug view)
-  std::optional<float> exposure;  // linear multiplier; automatic when empty
+  int pointsPerLight = 0;            // 0: analytic; N: each linear light as N point lights
+  bool shadows = true;               // visibility against every occluder (--no-shadows: off)
+  int sectors = 72;                  // S, angular sectors of each linear light buffer
+  bool reference = false;            // shade the G-buffer on the CPU by adaptive quadrature
+  bool visibleFraction = false;      // stats.w: the first light's visible fraction (an extra
+                                     // unshadowed evaluation per fragment; linea view's debug view)
+  std::optional<float> exposure;     // linear multiplier; automatic when empty
+  std::optional<Emission> emission;  // --emission: every linear light's model (empty: each its
+                                     // own, as the scene says)
 };
 
 // GPU times of each pass from GL timer queries, and wall-clock times, in milliseconds.

@@ -1023,6 +1023,7 @@ struct LinearLightDef {
   std::string name;
   glm::dvec3 intensity;  // colour * intensity, per unit length
   double length;
+  Emission emission = Emission::isotropic;
 };
 
 struct PunctualLightDef {
@@ -1052,6 +1053,15 @@ std::string nameOf(const json& object) {
   return n && n->is_string() ? n->get<std::string>() : std::string();
 }
 
+// A linear light's optional "emission": "isotropic" (the default) or "cylinder".
+Emission linearLightEmission(const json& light, const std::string& where) {
+  const json* e = member(light, "emission");
+  if (!e) return Emission::isotropic;
+  const auto parsed = e->is_string() ? parseEmission(e->get<std::string>()) : std::nullopt;
+  if (!parsed) fail(where + ": emission must be \"isotropic\" or \"cylinder\"");
+  return *parsed;
+}
+
 // All declared lights are validated, used or not: a bad definition is a bad file.
 std::vector<LinearLightDef> loadLinearLightDefs(const json& doc) {
   std::vector<LinearLightDef> defs;
@@ -1064,7 +1074,7 @@ std::vector<LinearLightDef> loadLinearLightDefs(const json& doc) {
     if (!member(l, "length")) fail(where + ": missing length");
     const double length = numberOr(l, "length", 0.0, where);
     if (!(length > 0.0)) fail(where + ": length " + str(length) + " must be positive");
-    defs.push_back({nameOf(l), lightIntensity(l, where), length});
+    defs.push_back({nameOf(l), lightIntensity(l, where), length, linearLightEmission(l, where)});
   }
   return defs;
 }
@@ -1320,7 +1330,8 @@ class SceneBuilder {
     const glm::dvec3 b = glm::dvec3(world * glm::dvec4(0.5 * def.length, 0.0, 0.0, 1.0));
     if (!isFinite(a) || !isFinite(b) || !(glm::length(glm::vec3(b) - glm::vec3(a)) > 0.0f))
       fail(w + ": the light's segment is degenerate after the node's transform");
-    scene_.linearLights.push_back({def.name, glm::vec3(a), glm::vec3(b), glm::vec3(def.intensity)});
+    scene_.linearLights.push_back(
+        {def.name, glm::vec3(a), glm::vec3(b), glm::vec3(def.intensity), def.emission});
   }
 
   void addPunctualLight(const json& e, const glm::dmat4& world, const std::string& where) {

@@ -148,12 +148,13 @@ int GltfWriter::addNode(const NodeDef& n) {
 }
 
 void GltfWriter::addLinearLight(const std::string& name, const glm::vec3& a, const glm::vec3& b,
-                                const glm::vec3& color, float intensity) {
+                                const glm::vec3& color, float intensity, Emission emission) {
   json& lights = doc_->doc["extensions"]["LINEA_lights_linear"]["lights"];
   if (lights.is_null()) lights = json::array();
   const float length = glm::length(b - a);
   lights.push_back(
       {{"name", name}, {"color", vec(color)}, {"intensity", intensity}, {"length", length}});
+  if (emission != Emission::isotropic) lights.back()["emission"] = emissionName(emission);
   doc_->use("LINEA_lights_linear");
   // The node's local X axis along a -> b: the shortest rotation from +X.
   const glm::vec3 dir = (b - a) / length;

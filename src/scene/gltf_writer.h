@@ -13,6 +13,7 @@
 #include <glm/glm.hpp>
 #include <glm/gtc/quaternion.hpp>
 
+#include "core/emission.h"
 #include "scene/shapes.h"
 
 namespace linea {
@@ -44,9 +45,11 @@ class GltfWriter {
   int addMaterial(const PhongDef& m);
   int addMesh(const std::string& name, const shapes::MeshData& mesh, int material);
   int addNode(const NodeDef& n);
-  // A linear light from a to b (a node on its local X axis), intensity per unit length.
+  // A linear light from a to b (a node on its local X axis), intensity per unit length
+  // ("emission" written only when it is not the default).
   void addLinearLight(const std::string& name, const glm::vec3& a, const glm::vec3& b,
-                      const glm::vec3& color, float intensity);
+                      const glm::vec3& color, float intensity,
+                      Emission emission = Emission::isotropic);
   void addPointLight(const std::string& name, const glm::vec3& position, const glm::vec3& color,
                      float intensity);
   // A camera at eye looking at target, with `up` as close to its up as possible.

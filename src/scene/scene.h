@@ -9,6 +9,8 @@
 
 #include <glm/glm.hpp>
 
+#include "core/emission.h"
+
 namespace linea {
 
 // A load or validation failure of an input file: the CLI prints
@@ -71,7 +73,8 @@ struct LinearLight {
   std::string name;
   glm::vec3 a{0.0f};
   glm::vec3 b{1.0f, 0.0f, 0.0f};
-  glm::vec3 intensity{1.0f};  // colour * intensity, per unit world length
+  glm::vec3 intensity{1.0f};                // colour * intensity, per unit world length
+  Emission emission = Emission::isotropic;  // glTF "emission"; I is the broadside intensity
 };
 
 // An isotropic point light with I / r^2 falloff.

@@ -342,6 +342,31 @@ GltfWriter deskScene() {
   return std::move(b.w);
 }
 
+// ---- The two emission models side by side ---------------------------------------------------
+// Two identical bays, split by a wall: in each a tube along the depth axis above a sphere, its
+// far end pointing at the back wall. The left tube is isotropic (the paper's model), the right
+// one a Lambertian cylinder (DESIGN.md section 2): same broadside intensity, so the floor right
+// below them matches, while the back wall, which sees the tubes end-on, is lit by the left one
+// and dark behind the right one.
+GltfWriter emissionScene() {
+  Builder b;
+  const int floorM = b.material(phong("floor", {0.7f, 0.7f, 0.68f}, {0.25f, 0.25f, 0.25f}, 24));
+  const int wallM = b.material(phong("wall", {0.75f, 0.74f, 0.72f}, {0.05f, 0.05f, 0.05f}, 8));
+  const int ballM = b.material(phong("ball", {0.3f, 0.45f, 0.75f}, {0.6f, 0.6f, 0.6f}, 80));
+  b.floor("floor", floorM, 4.0f, 3.0f);
+  b.box("back wall", wallM, {0.0f, 1.2f, -3.05f}, {4.0f, 1.2f, 0.05f});
+  b.box("divider", wallM, {0.0f, 1.2f, -1.0f}, {0.03f, 1.2f, 2.0f});
+  for (int side = 0; side < 2; ++side) {
+    const float x = side == 0 ? -2.0f : 2.0f;
+    b.sphere(side == 0 ? "ball isotropic" : "ball cylinder", ballM, {x, 0.35f, -0.4f}, 0.35f);
+    b.w.addLinearLight(side == 0 ? "tube isotropic" : "tube cylinder", {x, 1.6f, 0.2f},
+                       {x, 1.6f, -1.2f}, vec3(1.0f, 0.97f, 0.92f), 1.5f,
+                       side == 0 ? Emission::isotropic : Emission::cylinder);
+  }
+  b.w.addCamera("camera", {0.0f, 2.6f, 5.5f}, {0.0f, 0.8f, -1.2f}, {0, 1, 0}, 0.75f, 4.0f / 3.0f);
+  return std::move(b.w);
+}
+
 }  // namespace
 
 const std::vector<SceneGenerator>& sceneGenerators() {
@@ -358,6 +383,7 @@ const std::vector<SceneGenerator>& sceneGenerators() {
       {"sphereflake", "Haines' sphereflake over a square, 91 spheres at level 3 (Tables II-III)",
        true, 3, 5},
       {"tetrahedron", "Haines' tetrahedral pyramid, 4^level triangles (4096 at 6)", true, 6, 8},
+      {"emission", "two tubes side by side: isotropic emission (left), cylinder (right)"},
   };
   return list;
 }
@@ -382,6 +408,7 @@ std::optional<GltfWriter> generateScene(const std::string& name, int level) {
   if (name == "desk") return deskScene();
   if (name == "sphereflake") return sphereflakeScene(level);
   if (name == "tetrahedron") return tetrahedronScene(level);
+  if (name == "emission") return emissionScene();
   return std::nullopt;
 }
 

@@ -7,6 +7,8 @@
 
 #include <gtest/gtest.h>
 
+#include "core/reference.h"
+
 namespace linea {
 namespace {
 
@@ -104,6 +106,45 @@ TEST(Chebyshev, BalancedEpsKeepsTheTotalErrorFalling) {
       previous = e;
     }
     EXPECT_LT(previous, 0.01) << n;
+  }
+}
+
+// The cylinder model's specular goes through the fit at n + 1 (linear_light.glsl): its error
+// against the quadrature of the cylinder integrand (src/core/reference) falls with the degree
+// too, knobs as for the isotropic model. A long light at distance 1 from P, the lobe at thetaR
+// from the perpendicular (0.5: mostly the G_{n+1} term; 1.3: the closed-form term weighs as
+// much), in units of 1/256 of the whole lobe 2 G_n(pi/2) / d.
+TEST(Chebyshev, CylinderErrorFallsWithDegree) {
+  const glm::vec3 A(-50.0f, 1.0f, 0.0f), B(50.0f, 1.0f, 0.0f), N(0.0f, 1.0f, 0.0f);
+  for (double thetaR : {0.5, 1.3}) {
+    const glm::vec3 R(float(std::sin(thetaR)), float(std::cos(thetaR)), 0.0f);
+    for (double n : {1.0, 64.0, 10000.0}) {
+      const reference::Integrals ref =
+          reference::linearLight(glm::dvec3(0.0), glm::dvec3(N), glm::dvec3(R), n, glm::dvec3(A),
+                                 glm::dvec3(B), {{0.0, 1.0}}, 1e-11, Emission::cylinder);
+      const double scale = 2.0 * cosPowerIntegral(n, kHalfPi);
+      double previous = 1e30;
+      for (int deg = 2; deg <= 12; deg += 2) {
+        ChebSettings s;
+        s.degree = deg;
+        s.eps = chebEpsForDegree(deg);
+        const ChebFit fit = fitSpecularLobe(n, Emission::cylinder, s);
+        const float got = shared::linearLightUnshadowedModel(glm::vec3(0.0f), N, R, A, B,
+                                                             shared::LINEA_EMISSION_CYLINDER, fit)
+                              .y;
+        const double e = std::abs(got - ref.specular) / scale * 256.0;
+        std::printf("cylinder thetaR %.1f n %6g degree %2d: error %.5f/256\n", thetaR, n, deg, e);
+        // Falling down to the rounding floor of the whole float evaluation (the lobe's angles,
+        // |R_p|^n, 1 - cos; measured 0.006-0.011/256 at n = 10^4, degrees 10-12, where the fit
+        // alone errs by ~1e-4/256).
+        EXPECT_LT(e, std::max(previous, 0.02)) << "thetaR " << thetaR << " n " << n << " " << deg;
+        if (deg == 6) {
+          EXPECT_LT(e, 1.0) << "the paper's setting, n " << n;
+        }
+        previous = e;
+      }
+      EXPECT_LT(previous, 0.02) << n;
+    }
   }
 }
 

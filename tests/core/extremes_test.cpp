@@ -61,13 +61,15 @@ const char* const kFamilyNames[kFamilies] = {"random, any scale",
 // sub-lobe interval; Simpson up to 0.5 lobe widths there; 1 -> 0 of 330000 at 3e6). Where the
 // reference looked wrong it was checked by brute force (reference_test.cpp).
 
+// The shininess values and their fits for one emission model (the cylinder model's are of
+// cos^(n + 1), fitSpecularLobe(n, Emission::cylinder, ...)).
 struct Shininess {
   std::vector<double> n;
   std::vector<ChebFit> fits;
-  Shininess() {
+  explicit Shininess(Emission emission) {
     for (int j = 0; j <= 16; ++j) {
       n.push_back(std::pow(10.0, 4.0 * j / 16.0));  // 1 .. 10^4
-      fits.push_back(fitSpecularLobe(n.back(), ChebSettings{}));
+      fits.push_back(fitSpecularLobe(n.back(), emission, ChebSettings{}));
     }
   }
 };
@@ -107,14 +109,16 @@ dvec3 asFloat(const dvec3& v) {
 }
 
 Result check(const dvec3& P0, const dvec3& N0, const dvec3& V0, const dvec3& A0, const dvec3& B0,
-             double n, const ChebFit& fit) {
+             double n, const ChebFit& fit, Emission emission) {
   const dvec3 P = asFloat(P0), N = asFloat(N0), V = asFloat(V0), A = asFloat(A0), B = asFloat(B0);
   const dvec3 R = asFloat(2.0 * glm::dot(N, V) * N - V);
-  const vec2 gpu = shared::linearLightUnshadowed(vec3(P), vec3(N), vec3(R), vec3(A), vec3(B), fit);
+  const vec2 gpu = shared::linearLightUnshadowedModel(vec3(P), vec3(N), vec3(R), vec3(A), vec3(B),
+                                                      int(emission), fit);
   Result r;
   r.finite = std::isfinite(gpu.x) && std::isfinite(gpu.y);
   r.nonNegative = gpu.x >= 0.0f && gpu.y >= 0.0f;
-  const reference::Integrals ref = reference::linearLight(P, N, R, n, A, B, {{0.0, 1.0}}, 1e-7);
+  const reference::Integrals ref =
+      reference::linearLight(P, N, R, n, A, B, {{0.0, 1.0}}, 1e-7, emission);
   double dp, sp;
   peaks(P, R, n, A, B, dp, sp);
   r.diffuse = std::abs(gpu.x - ref.diffuse) / dp;
@@ -160,8 +164,10 @@ std::string describe(const dvec3& P, const dvec3& N, const dvec3& V, const dvec3
   return buf;
 }
 
-// One configuration of `family` from rng, checked; the occluder family also checks shadows.
-void runOne(int family, std::mt19937& rng, const Shininess& sh, Tally& tally) {
+// One configuration of `family` from rng for the emission model, checked; the occluder family
+// also checks shadows. The peaks are the isotropic model's (the cylinder's values are those
+// weighted by sin(phi) <= 1): "within the same bounds".
+void runOne(int family, std::mt19937& rng, const Shininess& sh, Emission emission, Tally& tally) {
   std::uniform_real_distribution<double> U(0.0, 1.0);
   auto logU = [&](double lo, double hi) { return std::pow(10.0, lo + (hi - lo) * U(rng)); };
   const int k = int(U(rng) * 17.0) % 17;
@@ -212,10 +218,10 @@ void runOne(int family, std::mt19937& rng, const Shininess& sh, Tally& tally) {
       V = asFloat(V);
       const dvec3 R = asFloat(2.0 * glm::dot(N, V) * N - V);
       const dvec3 Pb = asFloat(base + w * c * 0.999), Pa = asFloat(base + w * c * 1.001);
-      const vec2 below =
-          shared::linearLightUnshadowed(vec3(Pb), vec3(N), vec3(R), vec3(A), vec3(B), *fit);
-      const vec2 above =
-          shared::linearLightUnshadowed(vec3(Pa), vec3(N), vec3(R), vec3(A), vec3(B), *fit);
+      const vec2 below = shared::linearLightUnshadowedModel(vec3(Pb), vec3(N), vec3(R), vec3(A),
+                                                            vec3(B), int(emission), *fit);
+      const vec2 above = shared::linearLightUnshadowedModel(vec3(Pa), vec3(N), vec3(R), vec3(A),
+                                                            vec3(B), int(emission), *fit);
       // The exact values on either side: above at Pa itself, below at Pb moved straight out
       // from the line to the clearance (README, "P on the light"). The two float points lie
       // 2e-7 L apart, and the rounding that put them there turns the light plane by up to
@@ -226,9 +232,9 @@ void runOne(int family, std::mt19937& rng, const Shininess& sh, Tally& tally) {
       const double cf = double(shared::LINEA_LINE_CLEARANCE) * glm::length(B - A);
       const dvec3 lifted = foot + (Pb - foot) * (cf / glm::length(Pb - foot));
       const reference::Integrals refB =
-          reference::linearLight(lifted, N, R, n, A, B, {{0.0, 1.0}}, 1e-7);
+          reference::linearLight(lifted, N, R, n, A, B, {{0.0, 1.0}}, 1e-7, emission);
       const reference::Integrals refA =
-          reference::linearLight(Pa, N, R, n, A, B, {{0.0, 1.0}}, 1e-7);
+          reference::linearLight(Pa, N, R, n, A, B, {{0.0, 1.0}}, 1e-7, emission);
       double dp, sp;
       peaks(base + w * c, R, n, A, B, dp, sp);
       Result r;
@@ -278,7 +284,7 @@ void runOne(int family, std::mt19937& rng, const Shininess& sh, Tally& tally) {
         break;
     }
     if (glm::dot(N, V) < 0.0) V = -V;  // the viewer sees the front
-    tally.add(family, check(P, N, V, A, B, n, *fit), describe(P, N, V, A, B, n));
+    tally.add(family, check(P, N, V, A, B, n, *fit, emission), describe(P, N, V, A, B, n));
     return;
   }
 
@@ -302,14 +308,16 @@ void runOne(int family, std::mt19937& rng, const Shininess& sh, Tally& tally) {
     buffers.occluders.push_back(sphereOccluder(vec3(c), float(r)));
   }
   const int first = appendLinearLightCells(buffers, vec3(A), vec3(B), 1);
-  const GpuLinearLight light = gpuLinearLight(vec3(A), vec3(B), vec3(1.0f), first, 1);
+  GpuLinearLight light = gpuLinearLight(vec3(A), vec3(B), vec3(1.0f), first, 1);
+  light.intensity.w = float(emission);
   const shared::ShadowBufferBinding bind(
       {&light, buffers.occluders.data(), buffers.cells.data(), buffers.entries.data()});
   const dvec3 R = 2.0 * glm::dot(N, V) * N - V;
   const glm::vec4 got = shared::linearLightShadowed(vec3(P), vec3(N), vec3(R), light, *fit, true);
   const dvec3 O = reference::shadowOrigin(P, N, A, B);
   const auto visible = reference::sampledVisibleIntervals(O, A, B, 0.0, 1.0, occ, 1024, 30);
-  const reference::Integrals ref = reference::linearLight(P, N, R, n, A, B, visible, 1e-7);
+  const reference::Integrals ref =
+      reference::linearLight(P, N, R, n, A, B, visible, 1e-7, emission);
   double dp, sp;
   peaks(P, R, n, A, B, dp, sp);
   Result res;
@@ -320,11 +328,13 @@ void runOne(int family, std::mt19937& rng, const Shininess& sh, Tally& tally) {
   tally.add(9, res, describe(P, N, V, A, B, n) + (occ.spheres.empty() ? " triangle" : " sphere"));
 }
 
-// Runs the 10^6 configurations (LINEA_EXTREMES_COUNT) and prints each family's worst errors.
-void sweep(Tally& tally, long& total) {
+// Runs the 10^6 configurations (LINEA_EXTREMES_COUNT) and prints each family's worst errors, per
+// emission model: configuration i is of the cylinder model when i / 100 is odd (every family
+// and both occluder kinds get half of each model).
+void sweep(Tally (&tallies)[2], long& total) {
   total = 1000000;
   if (const char* e = std::getenv("LINEA_EXTREMES_COUNT")) total = std::max(1000L, std::atol(e));
-  const Shininess sh;
+  const Shininess shIsotropic(Emission::isotropic), shCylinder(Emission::cylinder);
   std::atomic<long> next{0};
   const long chunk = 1000;
   auto work = [&] {
@@ -340,7 +350,9 @@ void sweep(Tally& tally, long& total) {
         z ^= z >> 31;
         std::seed_seq seed{std::uint32_t(z), std::uint32_t(z >> 32)};
         std::mt19937 rng(seed);
-        runOne(family, rng, sh, tally);
+        const bool cylinder = (i / 100) % 2 == 1;
+        runOne(family, rng, cylinder ? shCylinder : shIsotropic,
+               cylinder ? Emission::cylinder : Emission::isotropic, tallies[cylinder ? 1 : 0]);
       }
     }
   };
@@ -349,22 +361,33 @@ void sweep(Tally& tally, long& total) {
   for (unsigned t = 1; t < workers; ++t) threads.emplace_back(work);
   work();
   for (std::thread& t : threads) t.join();
-  std::printf("worst errors in 1/256 of the configuration's peak:\n");
-  for (int f = 0; f < kFamilies; ++f)
-    std::printf("  %-38s %8ld  diffuse %.4f  specular %.4f  beyond 1/256: %ld\n", kFamilyNames[f],
-                tally.count[f], 256 * tally.worstD[f], 256 * tally.worstS[f], tally.failuresOf[f]);
+  for (int m = 0; m < 2; ++m) {
+    const Tally& tally = tallies[m];
+    std::printf("worst errors in 1/256 of the configuration's peak, %s model:\n",
+                m ? "cylinder" : "isotropic");
+    for (int f = 0; f < kFamilies; ++f)
+      std::printf("  %-38s %8ld  diffuse %.4f  specular %.4f  beyond 1/256: %ld\n", kFamilyNames[f],
+                  tally.count[f], 256 * tally.worstD[f], 256 * tally.worstS[f],
+                  tally.failuresOf[f]);
+  }
 }
 
 TEST(Extremes, MillionConfigurationsAgainstQuadrature) {
   long total = 0;
-  Tally tally;
-  sweep(tally, total);
-  EXPECT_EQ(tally.unsafe, 0) << "the first: " << tally.firstUnsafe;  // never NaN, Inf, < 0
+  Tally tallies[2];
+  sweep(tallies, total);
   long sum = 0;
-  for (int f = 0; f < kFamilies; ++f) {
-    sum += tally.count[f];
-    EXPECT_EQ(tally.failuresOf[f], 0)
-        << kFamilyNames[f] << ", the first: " << tally.firstFailure[f];
+  for (int m = 0; m < 2; ++m) {
+    const Tally& tally = tallies[m];
+    const char* model = m ? "cylinder: " : "isotropic: ";
+    EXPECT_EQ(tally.unsafe, 0) << model
+                               << "the first: " << tally.firstUnsafe;  // never NaN, Inf, < 0
+    for (int f = 0; f < kFamilies; ++f) {
+      sum += tally.count[f];
+      EXPECT_GT(tally.count[f], 0) << model << kFamilyNames[f];
+      EXPECT_EQ(tally.failuresOf[f], 0)
+          << model << kFamilyNames[f] << ", the first: " << tally.firstFailure[f];
+    }
   }
   EXPECT_EQ(sum, total);  // every configuration ran and was checked
 }
@@ -375,8 +398,11 @@ TEST(Extremes, MillionConfigurationsAgainstQuadrature) {
 TEST(Extremes, InsideTheClearanceTheValueIsTheClearancesOne) {
   std::mt19937 rng(4);
   std::uniform_real_distribution<double> U(0.0, 1.0);
-  const ChebFit fit = fitSpecularLobe(32.0, ChebSettings{});
+  const ChebFit fits[2] = {fitSpecularLobe(32.0, ChebSettings{}),
+                           fitSpecularLobe(32.0, Emission::cylinder, ChebSettings{})};
   for (int i = 0; i < 20000; ++i) {
+    const int model = (i / 4) % 2;  // both emission models, P on the segment in each
+    const ChebFit& fit = fits[model];
     const dvec3 u = randomUnit(rng);
     const dvec3 w = glm::normalize(glm::cross(u, randomUnit(rng)));
     const double L = std::pow(10.0, -3.0 + 6.0 * U(rng));
@@ -392,10 +418,10 @@ TEST(Extremes, InsideTheClearanceTheValueIsTheClearancesOne) {
     const double inside = onIt ? c * 0.009 * U(rng) : c * (0.02 + 0.88 * U(rng));
     const dvec3 nPerp = glm::normalize(N - glm::dot(N, u) * u);
     const dvec3 out = onIt ? nPerp : w;
-    const vec2 in =
-        shared::linearLightUnshadowed(vec3(onLine + w * inside), vec3(N), R, vec3(A), vec3(B), fit);
-    const vec2 at =
-        shared::linearLightUnshadowed(vec3(onLine + out * c), vec3(N), R, vec3(A), vec3(B), fit);
+    const vec2 in = shared::linearLightUnshadowedModel(vec3(onLine + w * inside), vec3(N), R,
+                                                       vec3(A), vec3(B), model, fit);
+    const vec2 at = shared::linearLightUnshadowedModel(vec3(onLine + out * c), vec3(N), R, vec3(A),
+                                                       vec3(B), model, fit);
     // The lifted point lies 0.99 to 1 clearance from the line, within 0.01 rad of the direction
     // taken here, in float positions that resolve 1e-4 L coarsely: the values agree to a few
     // percent (of the value, or of 1% of the peak 2/c where the value is small).

@@ -54,6 +54,27 @@ TEST(Reference, DiffuseMatchesPaperClosedForm) {
   EXPECT_GT(tested, 200);
 }
 
+// The cylinder model (DESIGN.md section 2) for P facing the middle of a segment of half-length
+// h at distance d, N towards the line: integral cos^2(theta) dtheta / d over |theta| < alpha =
+// atan(h / d), that is alpha / d + h / (d^2 + h^2) (worked by hand, not the shader's form). On
+// the line's extension the weight sin(phi) vanishes: the integrals are 0.
+TEST(Reference, CylinderKnownValues) {
+  for (double d : {1e-3, 0.1, 1.0, 30.0}) {
+    for (double h : {1e-2, 0.5, 4.0}) {
+      const Integrals r =
+          linearLight(dvec3(0.0), dvec3(0, 1, 0), dvec3(0, 1, 0), 1.0, dvec3(-h, d, 0),
+                      dvec3(h, d, 0), {{0.0, 1.0}}, 1e-11, Emission::cylinder);
+      const double exact = std::atan(h / d) / d + h / (d * d + h * h);
+      EXPECT_NEAR(r.diffuse, exact, 1e-9 * exact) << d << " " << h;
+    }
+  }
+  const Integrals end =
+      linearLight(dvec3(-1, 0, 0), glm::normalize(dvec3(1, 1, 0)), dvec3(1, 0, 0), 8.0, dvec3(0.0),
+                  dvec3(1, 0, 0), {{0.0, 1.0}}, 1e-9, Emission::cylinder);
+  EXPECT_EQ(end.diffuse, 0.0);
+  EXPECT_EQ(end.specular, 0.0);
+}
+
 TEST(Reference, LimitOfManyPointLights) {
   // DESIGN.md: the linear light is the limit of N point lights of intensity L/N.
   const dvec3 P(0.1, 0.0, 0.2), N = glm::normalize(dvec3(0.2, 1.0, 0.1));

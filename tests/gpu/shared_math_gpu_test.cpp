@@ -26,11 +26,15 @@ vec3 randomUnit(std::mt19937& rng) {
   return glm::normalize(vec3(g(rng), g(rng), g(rng)));
 }
 
+// Both emission models: every other configuration is a cylinder light (with its n + 1 fits,
+// which follow the isotropic ones in the table, as the renderer lays them out).
 TEST(SharedMathGpu, LinearAndPointLightMatchTheCppBuild) {
   auto ctx = createOsmesaContext();
   const std::vector<float> shininess = {0.0f, 1.0f, 8.0f, 64.0f, 1000.0f, 10000.0f};
   std::vector<ChebFit> fits;
   for (float n : shininess) fits.push_back(fitSpecularLobe(n, ChebSettings{}));
+  for (float n : shininess) fits.push_back(fitSpecularLobe(n, Emission::cylinder, ChebSettings{}));
+  const int cylinderOffset = int(shininess.size());
   Texture table = makeChebTexture(packChebTable(fits));
 
   std::mt19937 rng(99);
@@ -47,8 +51,9 @@ TEST(SharedMathGpu, LinearAndPointLightMatchTheCppBuild) {
     if (i % 3 == 0) R = randomUnit(rng);
     // Every 17th point lies on the light's line (on the segment or beyond an end).
     e.P = i % 17 == 0 ? vec4(mid + 0.5f * L * u * (U(rng) - 0.5f) * 3.0f, 0.0f) : vec4(0.0f);
-    e.P.w = float(i % int(shininess.size()));
-    e.N = vec4(N, 0.0f);
+    const bool cylinder = (i / 2) % 2 == 1;
+    e.P.w = float(i % int(shininess.size()) + (cylinder ? cylinderOffset : 0));
+    e.N = vec4(N, cylinder ? float(shared::LINEA_EMISSION_CYLINDER) : 0.0f);
     e.R = vec4(R, 0.0f);
     e.A = vec4(mid - 0.5f * L * u, 0.0f);
     e.B = vec4(mid + 0.5f * L * u, 0.0f);
@@ -74,10 +79,13 @@ TEST(SharedMathGpu, LinearAndPointLightMatchTheCppBuild) {
   for (int i = 0; i < count; ++i) {
     const EvalInput& e = in[std::size_t(i)];
     const ChebFit& fit = fits[std::size_t(e.P.w)];
-    const glm::vec2 lin =
-        shared::linearLightUnshadowed(vec3(e.P), vec3(e.N), vec3(e.R), vec3(e.A), vec3(e.B), fit);
-    const glm::vec2 pt =
+    const int emission = int(e.N.w);
+    const glm::vec2 lin = shared::linearLightUnshadowedModel(vec3(e.P), vec3(e.N), vec3(e.R),
+                                                             vec3(e.A), vec3(e.B), emission, fit);
+    glm::vec2 pt =
         shared::pointLightTerms(vec3(e.P), vec3(e.N), vec3(e.R), vec3(e.A), fit.shininess);
+    if (emission == shared::LINEA_EMISSION_CYLINDER)
+      pt *= shared::cylinderWeight(vec3(e.P), vec3(e.A), glm::normalize(vec3(e.B) - vec3(e.A)));
     const vec4 cpu(lin, pt);
     for (int c = 0; c < 4; ++c) {
       ASSERT_TRUE(std::isfinite(out[std::size_t(i)][c])) << i;
