@@ -120,6 +120,7 @@ add_executable(linea
   src/apps/scene_command.cpp
   src/apps/bench_command.cpp
   src/apps/bench_suites.cpp
+  src/apps/bench_emission.cpp
   src/apps/options.cpp)
 target_link_libraries(linea PRIVATE linea_gpu linea_scene linea_io linea_core
                       nlohmann_json::nlohmann_json glfw linea_warnings)

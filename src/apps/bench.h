@@ -94,5 +94,6 @@ void benchTable2(BenchRun& run);
 void benchTable3(BenchRun& run);
 void benchCurves(BenchRun& run);
 void benchCafeteria(BenchRun& run);
+void benchEmission(BenchRun& run);  // bench_emission.cpp
 
 }  // namespace linea::app

@@ -101,7 +101,7 @@ void BenchRun::progress(const std::string& line) const {
 
 namespace {
 
-const char* const kSuites[] = {"table1", "table2", "table3", "curves", "cafeteria"};
+const char* const kSuites[] = {"table1", "table2", "table3", "curves", "cafeteria", "emission"};
 
 std::string benchUsage() {
   return R"(usage: linea bench [options]
@@ -115,8 +115,8 @@ options:
   --quick              the quick mode (default): k = 1, 2, 4, ..., 64 point lights, fewer
                        curve points; under 2 minutes at 320x240 on 2 cores (llvmpipe)
   --full               every k = 1..64, every degree, larger levels and sizes
-  --suites LIST        comma-separated, from: table1, table2, table3, curves, cafeteria
-                       (default: all)
+  --suites LIST        comma-separated, from: table1, table2, table3, curves, cafeteria,
+                       emission (default: all)
   -o, --output DIR     where the results go (default bench-results)
   --size WxH           image size (default 320x240)
   --frames N           measured frames per configuration after one warm-up (default 5, >= 5
@@ -151,7 +151,7 @@ BenchOptions parseBenchOptions(const std::vector<std::string>& rawArgs) {
       for (std::string s; std::getline(ss, s, ',');) {
         if (std::find(std::begin(kSuites), std::end(kSuites), s) == std::end(kSuites))
           throw UsageError("--suites: unknown suite '" + s +
-                           "' (table1, table2, table3, curves, cafeteria)");
+                           "' (table1, table2, table3, curves, cafeteria, emission)");
         o.suites.push_back(s);
       }
     } else if (a == "-o" || a == "--output") {
@@ -259,6 +259,7 @@ int benchCommand(const std::vector<std::string>& args) {
       if (s == "table3") benchTable3(run);
       if (s == "curves") benchCurves(run);
       if (s == "cafeteria") benchCafeteria(run);
+      if (s == "emission") benchEmission(run);
     }
     const double seconds = std::chrono::duration<double>(Clock::now() - t0).count();
     BenchResults& r = run.results;

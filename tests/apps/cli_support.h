@@ -469,6 +469,12 @@ class GltfBuilder {
              {"extensions", {{"LINEA_lights_linear", {{"light", index}}}}}});
   }
 
+  // Sets "emission" ("isotropic" or "cylinder", or anything a test wants the loader to reject)
+  // on every linear light added so far.
+  void setLinearLightEmission(const std::string& emission) {
+    for (json& l : doc_["extensions"]["LINEA_lights_linear"]["lights"]) l["emission"] = emission;
+  }
+
   // A perspective camera at `eye` looking at `target` (world up +Y), given as a node matrix.
   PinholeCamera addCamera(const glm::dvec3& eye, const glm::dvec3& target, double yfov,
                           double aspect) {
