@@ -8,6 +8,8 @@
 
 #include <glm/glm.hpp>
 
+#include "core/emission.h"
+
 namespace linea::app {
 
 class UsageError : public std::runtime_error {
@@ -38,6 +40,7 @@ struct RenderOptions {
   int sectors = 72;
   bool shadows = true;
   bool drawLights = true;  // the linear lights' tubes (--hide-lights: off)
+  std::optional<Emission> emission;  // --emission: every linear light's model
   std::vector<AddedLight> addedLights;
   bool reference = false;
   std::string backend;        // --backend: osmesa or egl; "": gpu::defaultBackend()

@@ -63,6 +63,7 @@ nlohmann::json frameJson(const Scene& scene, const gpu::Frame& f, const RenderOp
                    {"shadows", o.shadows},
                    {"draw_lights", o.drawLights},
                    {"sectors", o.sectors},
+                   {"emission", o.emission ? emissionName(*o.emission) : "scene"},
                    {"reference", o.reference},
                    {"exposure", f.exposure}};
   j["times_ms"] = {{"load", loadMs},

@@ -50,6 +50,7 @@ gpu::RenderSettings renderSettingsOf(const RenderOptions& o) {
   rs.shadows = o.shadows;
   rs.drawLights = o.drawLights;
   rs.sectors = o.sectors;
+  rs.emission = o.emission;
   rs.reference = o.reference;
   rs.exposure = o.exposure;
   return rs;
