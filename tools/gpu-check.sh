@@ -111,6 +111,9 @@ linea_device_args=()
   if command -v lspci >/dev/null 2>&1; then lspci 2>/dev/null | grep -Ei 'vga|3d|display'; fi
   ls -l /dev/dri 2>&1 | sed 's/^/dri: /'
   echo "git: $(git -C "$root" rev-parse --short HEAD 2>/dev/null || echo unknown)"
+  # The tests read the real models and the paper's data from ../shared beside the checkout.
+  if [ -d "$root/../shared" ]; then echo "shared inputs: $(cd "$root/../shared" && pwd)"
+  else echo "shared inputs: MISSING ($root/../shared): the tests that read them fail"; fi
 } >"$out/logs/machine.log" 2>&1
 
 # ---- build ----
@@ -217,12 +220,13 @@ fi
       echo "$failures"
       echo '```'
     fi
-    skipped=$(grep -cE '^[0-9]+: \[  SKIPPED \] [A-Za-z]' "$out/logs/tests.log")
+    skipped=$(grep -oE '\[  SKIPPED \] [A-Za-z][^ ]* \([0-9]+ ms\)' "$out/logs/tests.log" |
+      sort -u | wc -l)
     echo "Skipped test cases: $skipped (reasons in logs/tests.log)."
     echo
     # What the tests print of their own: the accuracy of the GPU against the C++ math, the
     # context, the limits (lines tagged like "[ points   ]"), one of each.
-    echo "Measured by the tests on this GPU:"
+    echo "Measured by the tests on this device:"
     echo
     echo '```'
     grep -E '^[0-9]+: \[ [a-z][a-z ]*\] ' "$out/logs/tests.log" | sed 's/^[0-9]*: //' |

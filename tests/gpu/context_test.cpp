@@ -403,6 +403,12 @@ TEST(GlDebug, DriverErrorsReachTheSink) {
   const GLenum error = gl::GetError();
   disableGlDebugOutput();
   EXPECT_EQ(error, GLenum(GL_INVALID_ENUM));
+  GLint flags = 0;
+  gl::GetIntegerv(GL_CONTEXT_FLAGS, &flags);
+  // KHR_debug lets a driver stay silent outside debug contexts (Mesa does speak).
+  if (debugMessages.empty() && !(flags & GL_CONTEXT_FLAG_DEBUG_BIT))
+    GTEST_SKIP() << "this driver gives no KHR_debug messages outside a debug context "
+                    "(LINEA_GL_DEBUG=1 asks for one)";
   ASSERT_FALSE(debugMessages.empty()) << "no KHR_debug message for GL_INVALID_ENUM";
   EXPECT_EQ(debugMessages[0].rfind("error, high", 0), 0u) << debugMessages[0];
   // Off again: nothing more arrives.
