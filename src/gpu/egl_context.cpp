@@ -212,9 +212,9 @@ class EglContext final : public Context {
       }
     }
     if (display_ == EGL_NO_DISPLAY)
-      throw GpuError("EGL: no " +
-                     std::string(requested ? "such device" : "device or surfaceless display") +
-                     " gives an OpenGL 4.5 core context (" + tried + ")");
+      throw GpuError(std::string(requested ? "EGL: the device named by --device gives"
+                                           : "EGL: no device or surfaceless display gives") +
+                     " an OpenGL 4.5 core context (" + tried + ")");
     loadGlFunctions(
         [](const char* name) { return reinterpret_cast<void*>(eglGetProcAddress(name)); });
     warnIfSoftware();
