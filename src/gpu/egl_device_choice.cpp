@@ -22,12 +22,9 @@ bool hasExtensionIn(const std::string& list, const std::string& name) {
 EglDeviceKind eglDeviceKind(const EglDeviceDesc& d) {
   // Software first: a software device that also claims DRM (Mesa's kms_swrast) is still the CPU.
   if (hasExtensionIn(d.extensions, "EGL_MESA_device_software")) return EglDeviceKind::Software;
-  if (hasExtensionIn(d.extensions, "EGL_EXT_device_drm")) {
-    const bool renderNode =
-        !d.renderNode.empty() ||
-        (hasExtensionIn(d.extensions, "EGL_EXT_device_drm_render_node") && d.drmFile.empty());
-    return renderNode ? EglDeviceKind::DrmRenderNode : EglDeviceKind::Drm;
-  }
+  // A render node is what a GPU renders through; a DRM device without one may only scan out.
+  if (hasExtensionIn(d.extensions, "EGL_EXT_device_drm"))
+    return d.renderNode.empty() ? EglDeviceKind::Drm : EglDeviceKind::DrmRenderNode;
   return EglDeviceKind::Hardware;
 }
 
