@@ -220,6 +220,34 @@ inline double meanRgb(const linea::ImageF& img) {
 
 // |a - b| over pixels and the first three channels, in units of 1/256 of `peak`. The mean is
 // over the pixels where `mask` is set (all if empty). A non-finite difference is infinite.
+// Pixels where a surface was drawn (the normal AOV is 0 on the background).
+inline std::vector<bool> coveredPixels(const Aovs& a) {
+  std::vector<bool> m(std::size_t(a.normal.width) * a.normal.height);
+  for (std::size_t i = 0; i < m.size(); ++i) m[i] = glm::length(rgbAt(a.normal, int(i))) > 0.5;
+  return m;
+}
+
+// DESIGN's acceptance measure: over lit pixels (covered, and lit in `unshadowed`), the fraction
+// within 1/256 of the image's peak and the largest error, in 1/256.
+struct Agreement {
+  std::size_t lit = 0, within = 0;
+  double max256 = 0.0;
+};
+
+inline Agreement agreement(const linea::ImageF& got, const linea::ImageF& want,
+                           const linea::ImageF& unshadowed, const std::vector<bool>& mask) {
+  Agreement a;
+  const double peak = std::max(peakOf(want), 1e-30);
+  for (int i = 0; i < got.width * got.height; ++i) {
+    if (!mask[std::size_t(i)] || !(max3(rgbAt(unshadowed, i)) > 0.0)) continue;
+    ++a.lit;
+    const double e = max3(glm::abs(rgbAt(got, i) - rgbAt(want, i))) * 256.0 / peak;
+    a.within += e <= 1.0;
+    a.max256 = std::max(a.max256, std::isfinite(e) ? e : 1e30);
+  }
+  return a;
+}
+
 struct ErrorStats {
   double max256 = 0.0;
   double mean256 = 0.0;

@@ -69,32 +69,6 @@ std::string writeScene(const TempDir& dir, const std::string& name, const std::s
   return path;
 }
 
-std::vector<bool> covered(const Aovs& a) {
-  std::vector<bool> m(std::size_t(a.normal.width) * a.normal.height);
-  for (std::size_t i = 0; i < m.size(); ++i) m[i] = glm::length(rgbAt(a.normal, int(i))) > 0.5;
-  return m;
-}
-
-// Over covered pixels lit by `lit` (the unshadowed image): the largest error in 1/256 of the
-// reference's peak, and the fraction within 1/256.
-struct Agreement {
-  std::size_t lit = 0, within = 0;
-  double max256 = 0.0;
-};
-Agreement agreement(const linea::ImageF& got, const linea::ImageF& want, const linea::ImageF& lit,
-                    const std::vector<bool>& mask) {
-  Agreement a;
-  const double peak = std::max(peakOf(want), 1e-30);
-  for (int i = 0; i < got.width * got.height; ++i) {
-    if (!mask[std::size_t(i)] || !(max3(rgbAt(lit, i)) > 0.0)) continue;
-    ++a.lit;
-    const double e = max3(glm::abs(rgbAt(got, i) - rgbAt(want, i))) * 256.0 / peak;
-    a.within += e <= 1.0;
-    a.max256 = std::max(a.max256, std::isfinite(e) ? e : 1e30);
-  }
-  return a;
-}
-
 TEST(Emission, CylinderTubesAgreeWithTheReference) {
   TempDir dir;
   const std::string scene = writeScene(dir, "cylinder", "cylinder");
@@ -104,7 +78,7 @@ TEST(Emission, CylinderTubesAgreeWithTheReference) {
   const auto analytic = renderAovs(dir.path(), scene, "analytic", kW, kH);
   const auto reference = renderAovs(dir.path(), scene, "reference", kW, kH, {"--reference"});
   ASSERT_TRUE(open && openRef && analytic && reference);
-  const std::vector<bool> mask = covered(*analytic);
+  const std::vector<bool> mask = coveredPixels(*analytic);
   for (int k = 0; k < 2; ++k) {
     const char* what = k == 0 ? "diffuse" : "specular";
     auto pick = [&](const Aovs& a) -> const linea::ImageF& {
@@ -192,7 +166,7 @@ TEST(Emission, PointLightsConvergeToTheAnalyticCylinder) {
   const std::string scene = writeScene(dir, "cyl", "cylinder");
   const auto analytic = renderAovs(dir.path(), scene, "analytic", kW, kH, {"--no-shadows"});
   ASSERT_TRUE(analytic);
-  const std::vector<bool> mask = covered(*analytic);
+  const std::vector<bool> mask = coveredPixels(*analytic);
   const double peak = peakOf(analytic->diffuse);
   double previous = 1e30;
   for (int n : {4, 32, 256}) {

@@ -126,39 +126,12 @@ Written roomScene(const TempDir& dir) {
   return writeScene(dir, "room", b, cam);
 }
 
-std::vector<bool> covered(const Aovs& a) {
-  std::vector<bool> m(std::size_t(a.normal.width) * a.normal.height);
-  for (std::size_t i = 0; i < m.size(); ++i) m[i] = glm::length(rgbAt(a.normal, int(i))) > 0.5;
-  return m;
-}
-
-// DESIGN's acceptance measure: over lit pixels (covered, and lit by the unshadowed light),
-// the fraction within 1/256 of the image's peak and the largest error, in 1/256.
-struct Agreement {
-  std::size_t lit = 0, within = 0;
-  double max256 = 0.0;
-};
-
-Agreement agreement(const linea::ImageF& got, const linea::ImageF& want,
-                    const linea::ImageF& unshadowed, const std::vector<bool>& mask) {
-  Agreement a;
-  const double peak = std::max(peakOf(want), 1e-30);
-  for (int i = 0; i < got.width * got.height; ++i) {
-    if (!mask[std::size_t(i)] || !(max3(rgbAt(unshadowed, i)) > 0.0)) continue;
-    ++a.lit;
-    const double e = max3(glm::abs(rgbAt(got, i) - rgbAt(want, i))) * 256.0 / peak;
-    a.within += e <= 1.0;
-    a.max256 = std::max(a.max256, std::isfinite(e) ? e : 1e30);
-  }
-  return a;
-}
-
 void expectAgreesWithReference(const TempDir& dir, const std::string& scene, const char* label) {
   const auto analytic = renderAovs(dir.path(), scene, "analytic", kW, kH);
   const auto reference = renderAovs(dir.path(), scene, "reference", kW, kH, {"--reference"});
   const auto open = renderAovs(dir.path(), scene, "open", kW, kH, {"--no-shadows"});
   ASSERT_TRUE(analytic && reference && open);
-  const std::vector<bool> mask = covered(*analytic);
+  const std::vector<bool> mask = coveredPixels(*analytic);
   for (int k = 0; k < 2; ++k) {
     const linea::ImageF& got = k == 0 ? analytic->diffuse : analytic->specular;
     const linea::ImageF& want = k == 0 ? reference->diffuse : reference->specular;

@@ -166,6 +166,32 @@ TEST(View, KeysToggleTheSettings) {
   EXPECT_GT(pngDifference(dir.path(), "k-0.png", "k-1.png"), 0.005);
 }
 
+// T cycles every tube's emission: as in the scene, isotropic, cylinder, back; each frame is
+// the image linea render makes with that --emission.
+TEST(View, EmissionKeyCyclesTheModel) {
+  REQUIRE_XVFB();
+  TempDir dir;
+  const std::string scene = (fs::path(LINEA_SOURCE_DIR) / "models" / "emission.gltf").string();
+  const RunResult w = view({scene, "--size", "96x72", "--exposure", "1.5", "--frames", "4",
+                            "--keys", "T T T", "--screenshot", "t-%d.png", "--json"},
+                           dir.path());
+  ASSERT_EQ(w.status, 0) << describe(w);
+  const json j = json::parse(w.out);
+  ASSERT_EQ(j["frames"].size(), 4u);
+  const char* want[4] = {"scene", "isotropic", "cylinder", "scene"};
+  for (int f = 0; f < 4; ++f)
+    EXPECT_EQ(j["frames"][std::size_t(f)]["settings"]["emission"], want[f]) << f;
+  for (const char* e : {"isotropic", "cylinder"}) {
+    const RunResult r = render({scene, "--size", "96x72", "--exposure", "1.5", "--emission", e,
+                                "-o", std::string(e) + ".png"},
+                               dir.path());
+    ASSERT_EQ(r.status, 0) << describe(r);
+  }
+  expectMatch(dir.path() / "t-1.png", dir.path() / "isotropic.png", "after T");
+  expectMatch(dir.path() / "t-2.png", dir.path() / "cylinder.png", "after T T");
+  EXPECT_GT(pngDifference(dir.path(), "t-1.png", "t-2.png"), 0.002);
+}
+
 TEST(View, DebugViewsShowTheirChannel) {
   REQUIRE_XVFB();
   TempDir dir;
