@@ -6,6 +6,8 @@
 //   measured from the perpendicular dropped from P onto the line.
 // Results are the bare integrals, without I, kd or ks:
 //   x = integral max(0, N.omega) / r^2 dl,   y = integral [N.omega > 0] max(0, R.omega)^n / r^2 dl
+// for the isotropic model, both integrands weighted by sin(phi) for the cylinder model (phi the
+// angle of omega from the light's axis; linearLightSegment).
 // Requires prelude.glsl, safe_math.glsl and chebyshev.glsl.
 
 // A point closer than LINEA_LINE_CLEARANCE * L to the light's line is evaluated as if it were
