@@ -45,6 +45,7 @@ linea_test(gpu_tests
 linea_test(apps_tests
   SOURCES apps/render_cli_test.cpp apps/shadow_cli_test.cpp apps/scene_cli_test.cpp
            apps/backend_cli_test.cpp apps/bench_cli_test.cpp apps/bad_content_cli_test.cpp
+           apps/shader_stats_test.cpp
   LIBS linea_io linea_scene PkgConfig::OIIO LABELS apps)
 add_dependencies(apps_tests linea)
 

@@ -6,7 +6,8 @@ cd "$(dirname "$0")/.."
 
 packages=(cmake ninja-build g++ pkg-config libglfw3-dev libglm-dev libosmesa6-dev
           libtinygltf-dev nlohmann-json3-dev libstb-dev libopenimageio-dev libgtest-dev
-          libegl-dev gnuplot-nox clang libclang-rt-14-dev xvfb xauth xdotool)
+          libegl-dev gnuplot-nox clang libclang-rt-14-dev xvfb xauth xdotool
+          glslang-tools mesa-vulkan-drivers libvulkan-dev)
 missing=()
 for p in "${packages[@]}"; do
   dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")

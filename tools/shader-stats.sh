@@ -66,10 +66,17 @@ spirv() {  # STAGE FILE OUT DEFINES...
 }
 
 # name | vertex | fragment or compute | colour attachments | vertex attributes | defines
-# The lighting pass's variants are the ones src/gpu/renderer.cpp builds.
+# The lighting pass's variants are those src/gpu/renderer.cpp builds (lightingVariant):
+# lighting-shadowed is linea render's (statistics, no AOVs), -aovs with --aov or linea view's
+# diffuse, specular and heat views, -fraction the visible-fraction view, -picture linea view's
+# picture (beauty only).
 programs=(
   "gbuffer|gbuffer.vert|gbuffer.frag|5|3|"
-  "lighting-shadowed|fullscreen.vert|lighting.frag|4|0|"
+  "lighting-shadowed|fullscreen.vert|lighting.frag|4|0|LINEA_SHADOWS=1 LINEA_AOV_OUTPUTS=0"
+  "lighting-shadowed-aovs|fullscreen.vert|lighting.frag|4|0|LINEA_SHADOWS=1 LINEA_AOV_OUTPUTS=1"
+  "lighting-shadowed-fraction|fullscreen.vert|lighting.frag|4|0|LINEA_SHADOWS=1 LINEA_AOV_OUTPUTS=1 LINEA_VISIBLE_FRACTION=1"
+  "lighting-shadowed-picture|fullscreen.vert|lighting.frag|4|0|LINEA_SHADOWS=1 LINEA_AOV_OUTPUTS=0 LINEA_STATS_OUTPUT=0"
+  "lighting-unshadowed|fullscreen.vert|lighting.frag|4|0|LINEA_SHADOWS=0 LINEA_AOV_OUTPUTS=0"
   "tonemap|fullscreen.vert|tonemap.frag|1|0|"
   "display|fullscreen.vert|display.frag|1|0|"
   "overlay|overlay.vert|overlay.frag|1|2|"
