@@ -18,11 +18,18 @@ layout(location = 2) out vec4 gDiffuse;   // rgb kd
 layout(location = 3) out vec4 gSpecular;  // rgb ks
 layout(location = 4) out vec4 gEmission;  // rgb emitted radiance
 
+// The largest finite half float: the emission target is RGBA16F, where more would be Inf (and
+// the tonemap's curve would turn Inf into NaN).
+const float LINEA_HALF_MAX = 65504.0;
+
 void main() {
+  // The face normal, for interpolated normals that cancel. Derivatives are taken here, where
+  // every fragment of the quad runs (inside a branch that not all of them take, they would be
+  // undefined).
+  vec3 faceNormal = cross(dFdx(vWorld), dFdy(vWorld));
   vec3 n = vNormal;
   float len2 = dot(n, n);
-  // Interpolated normals can cancel; fall back to the face normal rather than NaN.
-  n = len2 > 1e-20 ? n * inversesqrt(len2) : normalize(cross(dFdx(vWorld), dFdy(vWorld)));
+  n = len2 > 1e-20 ? n * inversesqrt(len2) : normalize(faceNormal);
   if (doubleSided != 0 && !gl_FrontFacing) n = -n;
   vec3 albedo = kd;
   if (hasBaseColorTexture != 0) albedo *= texture(baseColor, vUv).rgb;
@@ -30,5 +37,5 @@ void main() {
   gNormal = vec4(n, shininessSlot);
   gDiffuse = vec4(albedo, 1.0);
   gSpecular = vec4(ks, 1.0);
-  gEmission = vec4(emission, 1.0);
+  gEmission = vec4(clamp(emission, 0.0, LINEA_HALF_MAX), 1.0);
 }

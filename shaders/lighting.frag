@@ -5,17 +5,16 @@
 #include "lib/prelude.glsl"
 #include "lib/types.glsl"
 #include "lib/safe_math.glsl"
+#include "cheb_table.glsl"
 #include "lib/chebyshev.glsl"
 #include "lib/linear_light.glsl"
 #include "lib/visibility.glsl"
-#include "cheb_table.glsl"
 
 layout(binding = 0) uniform sampler2D gPosition;
 layout(binding = 1) uniform sampler2D gNormal;
 layout(binding = 2) uniform sampler2D gDiffuse;
 layout(binding = 3) uniform sampler2D gSpecular;
 layout(binding = 4) uniform sampler2D gEmission;
-layout(binding = LINEA_TEXTURE_UNIT_CHEB) uniform sampler1D chebTable;
 
 layout(std430, binding = LINEA_SSBO_LINEAR_LIGHTS) readonly buffer LinearLights {
   GpuLinearLight linearLights[];
@@ -43,18 +42,52 @@ GpuCellEntry cellEntryAt(int i) { return cellEntries[i]; }
 uniform vec3 eyeWorld;
 uniform int linearLightCount;
 uniform int pointLightCount;
-uniform bool shadows;
-uniform bool visibleFraction;  // compute outStats.w (otherwise 1)
+// Variants, one program each (src/gpu/renderer.cpp defines them): what stays the same over a
+// frame is a constant here, so that the compiler drops the paths the frame never takes rather
+// than keep registers for all of them.
+#ifndef LINEA_SHADOWS
+#define LINEA_SHADOWS 1  // walk the light buffers (0: every light reaches its tangent plane)
+#endif
+#ifndef LINEA_VISIBLE_FRACTION
+#define LINEA_VISIBLE_FRACTION 0  // compute outStats.w (otherwise 1)
+#endif
+const bool shadows = LINEA_SHADOWS != 0;
+const bool visibleFraction = LINEA_VISIBLE_FRACTION != 0;
 
+#ifndef LINEA_AOV_OUTPUTS
+#define LINEA_AOV_OUTPUTS 1  // write outDiffuse and outSpecular (--aov, linea view's debug views)
+#endif
+#ifndef LINEA_STATS_OUTPUT
+#define LINEA_STATS_OUTPUT 1  // write outStats (the counts of --json and linea render's notes)
+#endif
+const bool statsOutput = LINEA_STATS_OUTPUT != 0;
+
+// The outputs a variant does not write are not declared: each counts against the program's
+// output resources (GL_MAX_COMBINED_SHADER_OUTPUT_RESOURCES, 8 at the least, with the 5 storage
+// buffers), and the renderer leaves their targets unattached (GL_NONE).
+#if LINEA_AOV_OUTPUTS
 layout(location = 0) out vec4 outDiffuse;
 layout(location = 1) out vec4 outSpecular;
+#endif
 layout(location = 2) out vec4 outBeauty;
+#if LINEA_STATS_OUTPUT
 layout(location = 3) out vec4 outStats;  // x: occluders tested, y: 1 if a visible set overflowed,
                                          // z: 1 if a cell walk was cut at LINEA_MAX_CELL_WALK,
                                          // w: visible fraction of the first light's diffuse
                                          //    (linea view's debug view, with visibleFraction;
                                          //    1 where it is unlit or not asked for)
+#endif
 
+void writeOutputs(vec3 diffuse, vec3 specular, vec4 beauty, vec4 stats) {
+#if LINEA_AOV_OUTPUTS
+  outDiffuse = vec4(diffuse, beauty.w);
+  outSpecular = vec4(specular, beauty.w);
+#endif
+  outBeauty = beauty;
+#if LINEA_STATS_OUTPUT
+  outStats = stats;
+#endif
+}
 
 vec3 finiteOrZero(vec3 v) { return any(isnan(v)) || any(isinf(v)) ? vec3(0.0) : v; }
 
@@ -62,17 +95,12 @@ void main() {
   ivec2 px = ivec2(gl_FragCoord.xy);
   vec4 position = texelFetch(gPosition, px, 0);
   if (position.w == 0.0) {
-    outDiffuse = vec4(0.0);
-    outSpecular = vec4(0.0);
-    outBeauty = vec4(0.0);
-    outStats = vec4(0.0);
+    writeOutputs(vec3(0.0), vec3(0.0), vec4(0.0), vec4(0.0));
     return;
   }
   vec4 normalSlot = texelFetch(gNormal, px, 0);
   vec3 P = position.xyz;
   vec3 N = normalSlot.xyz;
-  vec3 kd = texelFetch(gDiffuse, px, 0).rgb;
-  vec3 ks = texelFetch(gSpecular, px, 0).rgb;
   ChebFit fit = fetchChebFit(chebTable, int(normalSlot.w + 0.5));
   vec3 V = safeNormalize(eyeWorld - P);
   vec3 R = safeNormalize(reflectView(N, V));
@@ -115,14 +143,15 @@ void main() {
     diffuse += terms.x * light.intensity.rgb;
     specular += terms.y * light.intensity.rgb;
   }
+  // The materials are read only now, so that they hold no registers through the light loops.
+  vec3 kd = texelFetch(gDiffuse, px, 0).rgb;
+  vec3 ks = texelFetch(gSpecular, px, 0).rgb;
   diffuse = finiteOrZero(kd * diffuse);
   specular = finiteOrZero(ks * specular);
   vec3 emission = texelFetch(gEmission, px, 0).rgb;
-  outDiffuse = vec4(diffuse, 1.0);
-  outSpecular = vec4(specular, 1.0);
-  outBeauty = vec4(diffuse + specular + emission, 1.0);
   float fraction = firstUnshadowed > 0.0 ? clamp(firstVisible / firstUnshadowed, 0.0, 1.0)
                                          : 1.0;
-  outStats = vec4(float(tested), overflowed ? 1.0 : 0.0, truncated ? 1.0 : 0.0,
-                  finiteOrZero(vec3(fraction)).x);
+  writeOutputs(diffuse, specular, vec4(diffuse + specular + emission, 1.0),
+               vec4(float(tested), overflowed ? 1.0 : 0.0, truncated ? 1.0 : 0.0,
+                    finiteOrZero(vec3(fraction)).x));
 }

@@ -1,6 +1,9 @@
 // The display transform shared by the tonemap pass and linea view's debug views: the ACES
 // filmic curve (Narkowicz 2015 fit) and sRGB encoding.
+// x is bounded first: the curve is 1 from x = 7.25 on, and its x^2 would overflow to
+// Inf / Inf = NaN beyond 1.8e19.
 vec3 acesFilm(vec3 x) {
+  x = min(x, vec3(1e4));
   return clamp((x * (2.51 * x + 0.03)) / (x * (2.43 * x + 0.59) + 0.14), 0.0, 1.0);
 }
 

@@ -9,6 +9,8 @@ struct ChebFit {
   float thetaC;     // cut-off angle, in (0, pi/2]
   int count;        // number of antiderivative coefficients used (degree + 2)
   float c[LINEA_CHEB_MAX_COEFFS];
+  int tableBase;  // the lighting pass: the slot's first texel in the Chebyshev table, from which
+                  // chebyshev.glsl reads the fit where it is used (LINEA_CHEB_COEFFICIENT)
 };
 
 

@@ -52,11 +52,19 @@ VisibleSet visibleSetOf(float t0, float t1) {
 // (see VisibleSet in types.glsl).
 void subtractHidden(INOUT(VisibleSet) vs, float h0, float h1) {
   if (!(h1 > h0)) return;
-  VisibleSet src = vs;
+  // In place: a split writes one slot past the interval being read, so each interval is read
+  // one step ahead of the writes (no copy of the whole set, which held 16 more registers).
+  const int n = vs.count;
   vs.count = 0;
-  for (int i = 0; i < src.count; ++i) {
-    float lo = src.lo[i];
-    float hi = src.hi[i];
+  float nextLo = vs.lo[0];
+  float nextHi = vs.hi[0];
+  for (int i = 0; i < n; ++i) {
+    float lo = nextLo;
+    float hi = nextHi;
+    if (i + 1 < n) {
+      nextLo = vs.lo[i + 1];
+      nextHi = vs.hi[i + 1];
+    }
     if (hi <= h0 || lo >= h1) {
       vs.lo[vs.count] = lo;
       vs.hi[vs.count] = hi;
@@ -65,7 +73,7 @@ void subtractHidden(INOUT(VisibleSet) vs, float h0, float h1) {
     }
     bool left = h0 - lo >= LINEA_MIN_VISIBLE_PIECE;
     bool right = hi - h1 >= LINEA_MIN_VISIBLE_PIECE;
-    if (left && right && src.count == LINEA_MAX_VISIBLE) {
+    if (left && right && n == LINEA_MAX_VISIBLE) {
       vs.overflowed = true;
       if (h0 - lo >= hi - h1) {
         right = false;
@@ -193,26 +201,24 @@ vec2 edgeCrossing(vec2 pa, float za, vec2 pb, float zb) {
 // with z >= 0 counts as above, so a vertex on the plane is found once). A triangle in the plane
 // itself hides nothing of positive measure for almost every fragment and is skipped.
 vec2 hiddenByTriangle(LightPlane lp, vec3 v0, vec3 v1, vec3 v2) {
-  vec3 r[3];
-  r[0] = (v0 - lp.origin) - lp.offset;
-  r[1] = (v1 - lp.origin) - lp.offset;
-  r[2] = (v2 - lp.origin) - lp.offset;
-  float z[3];
-  bool above[3];
-  for (int i = 0; i < 3; ++i) {
-    z[i] = dot(r[i], lp.m);
-    above[i] = z[i] >= 0.0f;
-  }
-  if (above[0] == above[1] && above[1] == above[2]) return emptyInterval();
+  // Each vertex in the light plane's frame (x along u, y along e2, z along m), projected before
+  // the vertices are told apart: the selections below then move 2D points, not 3D vectors.
+  vec3 r0 = (v0 - lp.origin) - lp.offset;
+  vec3 r1 = (v1 - lp.origin) - lp.offset;
+  vec3 r2 = (v2 - lp.origin) - lp.offset;
+  vec3 z = vec3(dot(r0, lp.m), dot(r1, lp.m), dot(r2, lp.m));
+  bvec3 above = greaterThanEqual(z, vec3(0.0f));
+  if (above.x == above.y && above.y == above.z) return emptyInterval();
+  vec2 q[3];
+  q[0] = vec2(dot(r0, lp.u), dot(r0, lp.e2));
+  q[1] = vec2(dot(r1, lp.u), dot(r1, lp.e2));
+  q[2] = vec2(dot(r2, lp.u), dot(r2, lp.e2));
   // The vertex alone on its side, and the two others.
-  int k = above[0] == above[1] ? 2 : (above[0] == above[2] ? 1 : 0);
+  int k = above.x == above.y ? 2 : (above.x == above.z ? 1 : 0);
   int j0 = k == 0 ? 1 : 0;
   int j1 = k == 2 ? 1 : 2;
-  vec2 pk = vec2(dot(r[k], lp.u), dot(r[k], lp.e2));
-  vec2 p0 = vec2(dot(r[j0], lp.u), dot(r[j0], lp.e2));
-  vec2 p1 = vec2(dot(r[j1], lp.u), dot(r[j1], lp.e2));
-  vec2 q0 = edgeCrossing(pk, z[k], p0, z[j0]);
-  vec2 q1 = edgeCrossing(pk, z[k], p1, z[j1]);
+  vec2 q0 = edgeCrossing(q[k], z[k], q[j0], z[j0]);
+  vec2 q1 = edgeCrossing(q[k], z[k], q[j1], z[j1]);
   return hiddenBySegment2D(lp, q0, q1);
 }
 

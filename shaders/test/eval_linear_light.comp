@@ -4,9 +4,9 @@
 #include "lib/prelude.glsl"
 #include "lib/types.glsl"
 #include "lib/safe_math.glsl"
+#include "cheb_table.glsl"
 #include "lib/chebyshev.glsl"
 #include "lib/linear_light.glsl"
-#include "cheb_table.glsl"
 
 layout(local_size_x = 64) in;
 
@@ -20,7 +20,6 @@ struct EvalInput {
 
 layout(std430, binding = 0) readonly buffer Inputs { EvalInput inputs[]; };
 layout(std430, binding = 1) writeonly buffer Outputs { vec4 outputs[]; };
-layout(binding = LINEA_TEXTURE_UNIT_CHEB) uniform sampler1D chebTable;
 uniform int count;
 
 

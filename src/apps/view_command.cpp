@@ -99,7 +99,7 @@ struct FrameRecord {
   nlohmann::json settings;  // as the frame was drawn
   double time = 0.0;        // seconds: of the path (scripted) or since the start
   double frameMs = 0.0;
-  gpu::FrameTimes gpu;
+  gpu::FrameTimes gpu;     // gbuffer, lighting, tonemap: this frame's, once known (applyGpuTimes)
   double rebuildMs = 0.0;  // light buffers rebuilt for this frame (0: not rebuilt)
   glm::vec3 eye{0.0f}, forward{0.0f};
 };
@@ -174,6 +174,21 @@ class Viewer {
                          fixed(1000.0 / std::max(frameMs_, 1e-3), 1) + " fps");
       }
       records_.push_back(rec);
+      applyGpuTimes(rec.gpu);
+    }
+    for (const gpu::FrameTimes& t : renderer_.finishDraws()) applyGpuTimes(t);
+  }
+
+  // draw() returns the GPU times of the frame two draws before (it does not wait for the GPU):
+  // they go to that frame's record.
+  void applyGpuTimes(const gpu::FrameTimes& t) {
+    for (auto r = records_.rbegin(); r != records_.rend() && t.gpuSerial >= 0; ++r) {
+      if (r->gpu.serial != t.gpuSerial) continue;
+      r->gpu.gbuffer = t.gbuffer;
+      r->gpu.lighting = t.lighting;
+      r->gpu.tonemap = t.tonemap;
+      r->gpu.gpuSerial = t.gpuSerial;
+      break;
     }
   }
 
@@ -322,10 +337,15 @@ class Viewer {
     const glm::ivec2 fb = window_.framebufferSize();
     if (fb.x <= 0 || fb.y <= 0) return false;
     gpu::RenderSettings s = renderer_.settings();
-    s.visibleFraction = view_ == gpu::DebugView::visibleFraction;  // a uniform: nothing rebuilt
+    s.visibleFraction = view_ == gpu::DebugView::visibleFraction;  // a variant: nothing rebuilt
+    // The lighting pass writes its diffuse, specular and statistics targets only for the views
+    // that show them.
+    s.aovOutputs = view_ == gpu::DebugView::visibleFraction || view_ == gpu::DebugView::diffuse ||
+                   view_ == gpu::DebugView::specular || view_ == gpu::DebugView::occluderHeat;
     const glm::ivec2 size = renderSize(fb);
     if (s.width != size.x || s.height != size.y ||
-        s.visibleFraction != renderer_.settings().visibleFraction) {
+        s.visibleFraction != renderer_.settings().visibleFraction ||
+        s.aovOutputs != renderer_.settings().aovOutputs) {
       s.width = size.x;
       s.height = size.y;
       changeSettings(s);

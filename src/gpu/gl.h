@@ -23,6 +23,7 @@
   X(PFNGLCULLFACEPROC, CullFace)                                       \
   X(PFNGLFRONTFACEPROC, FrontFace)                                     \
   X(PFNGLFINISHPROC, Finish)                                           \
+  X(PFNGLFLUSHPROC, Flush)                                             \
   X(PFNGLPIXELSTOREIPROC, PixelStorei)                                 \
   X(PFNGLREADPIXELSPROC, ReadPixels)                                   \
   X(PFNGLDRAWARRAYSPROC, DrawArrays)                                   \

@@ -30,6 +30,13 @@ struct Vertex {
 };
 static_assert(sizeof(Vertex) == 32);
 
+// A storage buffer and the bytes allocated for it (Renderer::Impl::fillStorage).
+struct StorageBuffer {
+  Buffer buffer;
+  std::size_t capacity = 0;
+  GLuint get() const { return buffer.get(); }
+};
+
 struct Draw {
   GLsizei count = 0;
   std::size_t firstIndex = 0;
@@ -150,9 +157,27 @@ struct Renderer::Impl {
   std::vector<float> shininessOfSlot;
   std::vector<int> slotOfMaterial;
 
-  Program gbufferProgram, lightingProgram, tonemapProgram;
-  Buffer vertexBuffer, indexBuffer, linearLightBuffer, pointLightBuffer;
-  Buffer occluderBuffer, cellBuffer, entryBuffer;
+  // The lighting pass's variants (shaders/lighting.frag), built and warmed up when first drawn:
+  // what is the same over a frame is compiled in, not branched on per fragment.
+  struct LightingVariant {
+    Program program;
+    GLint eyeWorld = -1, linearLightCount = -1, pointLightCount = -1;
+  };
+  std::map<int, LightingVariant> lightingVariants;
+  // What one lighting pass writes besides the beauty.
+  struct LightingOutputs {
+    bool aovs = true;   // diffuse and specular
+    bool stats = true;  // occluders tested, overflow, truncation, visible fraction
+  };
+  // Uniform locations, looked up once.
+  struct GbufferUniforms {
+    GLint clipFromWorld = -1, kd = -1, ks = -1, emission = -1, shininessSlot = -1;
+    GLint hasBaseColorTexture = -1, doubleSided = -1;
+  } gbufferUniforms;
+  GLint tonemapExposure = -1;
+  Program gbufferProgram, tonemapProgram;
+  Buffer vertexBuffer, indexBuffer;
+  StorageBuffer linearLightBuffer, pointLightBuffer, occluderBuffer, cellBuffer, entryBuffer;
   VertexArray meshVao, emptyVao;
   std::vector<Draw> draws;
   std::vector<Texture> materialTextures;  // per scene texture
@@ -181,10 +206,17 @@ struct Renderer::Impl {
     createTargets();
     gbufferProgram =
         buildProgram({{GL_VERTEX_SHADER, "gbuffer.vert"}, {GL_FRAGMENT_SHADER, "gbuffer.frag"}});
-    lightingProgram = buildProgram(
-        {{GL_VERTEX_SHADER, "fullscreen.vert"}, {GL_FRAGMENT_SHADER, "lighting.frag"}});
     tonemapProgram =
         buildProgram({{GL_VERTEX_SHADER, "fullscreen.vert"}, {GL_FRAGMENT_SHADER, "tonemap.frag"}});
+    const GLuint g = gbufferProgram.get();
+    gbufferUniforms = {gl::GetUniformLocation(g, "clipFromWorld"),
+                       gl::GetUniformLocation(g, "kd"),
+                       gl::GetUniformLocation(g, "ks"),
+                       gl::GetUniformLocation(g, "emission"),
+                       gl::GetUniformLocation(g, "shininessSlot"),
+                       gl::GetUniformLocation(g, "hasBaseColorTexture"),
+                       gl::GetUniformLocation(g, "doubleSided")};
+    tonemapExposure = gl::GetUniformLocation(tonemapProgram.get(), "exposure");
     emptyVao = VertexArray::create();
     // Timestamps rather than GL_TIME_ELAPSED: llvmpipe's first elapsed-time query of a context
     // reports the time since the context was created.
@@ -196,17 +228,56 @@ struct Renderer::Impl {
   // Draws every pass once into a single pixel, so that a driver which compiles shaders at
   // their first draw (llvmpipe's JIT takes seconds for the lighting pass) does it here and not
   // inside the first frame's timings.
+  // The lighting variant warmed up here is render()'s; another is warmed up when first drawn
+  // (lightingVariant), also before the frame's timings begin.
   void warmUp() {
     const auto t0 = Clock::now();
     gl::Enable(GL_SCISSOR_TEST);
     gl::Scissor(0, 0, 1, 1);
     gbufferPass();
-    lightingPass();
+    const LightingOutputs outputs = renderOutputs();
+    lightingPass(lightingVariant(outputs, false), outputs, 1, 1);
+    gl::Enable(GL_SCISSOR_TEST);
+    gl::Scissor(0, 0, 1, 1);
     tonemapPass(lBeauty.get(), 1.0f);
     gl::Finish();
     gl::Disable(GL_SCISSOR_TEST);
     checkGlError("shader warm-up");
     warmUpMs = msSince(t0);
+  }
+
+  // render() reads the statistics back always (--json, the overflow notes), the AOVs when asked.
+  LightingOutputs renderOutputs() const { return {settings.aovOutputs, true}; }
+  // draw() (linea view) writes the AOVs and statistics only for the debug views that show them.
+  LightingOutputs drawOutputs() const { return {settings.aovOutputs, settings.aovOutputs}; }
+
+  // The lighting program for the current settings and `outputs`, built at its first use; with
+  // warm, drawn once into one pixel then (a JIT compiling at the first draw does it there).
+  const LightingVariant& lightingVariant(const LightingOutputs& outputs, bool warm) {
+    const bool fraction = settings.visibleFraction && outputs.stats;
+    const int key = (shadowsActive ? 1 : 0) | (fraction ? 2 : 0) | (outputs.aovs ? 4 : 0) |
+                    (outputs.stats ? 8 : 0);
+    auto it = lightingVariants.find(key);
+    if (it != lightingVariants.end()) return it->second;
+    LightingVariant v;
+    v.program =
+        buildProgram({{GL_VERTEX_SHADER, "fullscreen.vert"}, {GL_FRAGMENT_SHADER, "lighting.frag"}},
+                     {{"LINEA_SHADOWS", shadowsActive ? "1" : "0"},
+                      {"LINEA_VISIBLE_FRACTION", fraction ? "1" : "0"},
+                      {"LINEA_AOV_OUTPUTS", outputs.aovs ? "1" : "0"},
+                      {"LINEA_STATS_OUTPUT", outputs.stats ? "1" : "0"}});
+    const GLuint prog = v.program.get();
+    v.eyeWorld = gl::GetUniformLocation(prog, "eyeWorld");
+    v.linearLightCount = gl::GetUniformLocation(prog, "linearLightCount");
+    v.pointLightCount = gl::GetUniformLocation(prog, "pointLightCount");
+    const LightingVariant& built = lightingVariants.emplace(key, std::move(v)).first->second;
+    if (warm) {
+      const auto t0 = Clock::now();
+      lightingPass(built, outputs, 1, 1);
+      gl::Finish();
+      warmUpMs += msSince(t0);
+    }
+    return built;
   }
 
   void gatherShadowOccluders() {
@@ -234,26 +305,67 @@ struct Renderer::Impl {
     checkGlError("changing the settings");
   }
 
-  FrameTimes draw(float exposure) {
-    const auto t0 = Clock::now();
-    gl::QueryCounter(stamps[0].get(), GL_TIMESTAMP);
-    gbufferPass();
-    gl::QueryCounter(stamps[1].get(), GL_TIMESTAMP);
-    lightingPass();
-    gl::QueryCounter(stamps[2].get(), GL_TIMESTAMP);
-    tonemapPass(lBeauty.get(), exposure);
-    gl::QueryCounter(stamps[3].get(), GL_TIMESTAMP);
-    checkGlError("drawing");
+  // draw()'s timestamps, a ring of kDrawRing frames: a frame's are read two draws later, when
+  // the GPU has almost always finished it, so that the CPU does not wait for the GPU every
+  // frame (it waits only when the GPU falls more than two frames behind).
+  static constexpr int kDrawRing = 3;
+  struct DrawStamps {
+    Query q[4];
+    std::int64_t serial = -1;  // the draw() they time; -1: free
+  };
+  DrawStamps drawStamps[kDrawRing];
+  std::int64_t drawSerial = 0;
+
+  // The GPU times of a ring slot (waiting for them if need be); frees the slot.
+  static FrameTimes readStamps(DrawStamps& d) {
     GLuint64 ns[4] = {};
-    for (int i = 0; i < 4; ++i) gl::GetQueryObjectui64v(stamps[i].get(), GL_QUERY_RESULT, &ns[i]);
+    for (int i = 0; i < 4; ++i) gl::GetQueryObjectui64v(d.q[i].get(), GL_QUERY_RESULT, &ns[i]);
     auto ms = [&](int a, int b) { return ns[b] > ns[a] ? double(ns[b] - ns[a]) * 1e-6 : 0.0; };
     FrameTimes t;
     t.gbuffer = ms(0, 1);
     t.lighting = ms(1, 2);
     t.tonemap = ms(2, 3);
+    t.gpuSerial = d.serial;
+    d.serial = -1;
+    return t;
+  }
+
+  FrameTimes draw(float exposure) {
+    const auto t0 = Clock::now();
+    const LightingOutputs outputs = drawOutputs();
+    const LightingVariant& variant = lightingVariant(outputs, true);
+    DrawStamps& slot = drawStamps[drawSerial % kDrawRing];
+    if (slot.serial >= 0) readStamps(slot);  // only if nobody read it: never with draw() alone
+    if (!slot.q[0].get())
+      for (Query& q : slot.q) q = Query(GL_TIMESTAMP);
+    gl::QueryCounter(slot.q[0].get(), GL_TIMESTAMP);
+    gbufferPass();
+    gl::QueryCounter(slot.q[1].get(), GL_TIMESTAMP);
+    lightingPass(variant, outputs, settings.width, settings.height);
+    gl::QueryCounter(slot.q[2].get(), GL_TIMESTAMP);
+    tonemapPass(lBeauty.get(), exposure);
+    gl::QueryCounter(slot.q[3].get(), GL_TIMESTAMP);
+    checkGlError("drawing");
+    const std::int64_t serial = drawSerial++;
+    slot.serial = serial;
+    FrameTimes t;
+    DrawStamps& earlier = drawStamps[(serial + kDrawRing - 2) % kDrawRing];
+    if (serial >= 2 && earlier.serial == serial - 2) t = readStamps(earlier);
+    t.serial = serial;
     t.total = msSince(t0);
     t.warmUp = warmUpMs;
     return t;
+  }
+
+  std::vector<FrameTimes> finishDraws() {
+    std::vector<DrawStamps*> pending;
+    for (DrawStamps& d : drawStamps)
+      if (d.serial >= 0) pending.push_back(&d);
+    std::sort(pending.begin(), pending.end(),
+              [](const DrawStamps* a, const DrawStamps* b) { return a->serial < b->serial; });
+    std::vector<FrameTimes> out;
+    for (DrawStamps* d : pending) out.push_back(readStamps(*d));
+    return out;
   }
 
   FrameTextures textures() const {
@@ -334,15 +446,24 @@ struct Renderer::Impl {
     }
   }
 
-  // A storage buffer holding `data`, or one zeroed element when it is empty (GL does not allow
-  // empty buffer storage).
+  // Puts `data` into the storage buffer (one zeroed element when it is empty: GL does not allow
+  // empty buffer storage). While it fits, in place: animated lights rebuild the cells every
+  // frame, and creating and deleting buffers each time makes the driver allocate and free
+  // memory and re-validate every binding. When it does not, a new one with half again as much
+  // headroom.
   template <typename T>
-  static void fillStorage(Buffer& buffer, const std::vector<T>& data) {
-    buffer = Buffer::create();
+  static void fillStorage(StorageBuffer& b, const std::vector<T>& data) {
     const std::size_t count = std::max<std::size_t>(1, data.size());
     const std::vector<T> one(data.empty() ? 1 : 0, T{});
-    gl::NamedBufferStorage(buffer.get(), static_cast<GLsizeiptr>(count * sizeof(T)),
-                           data.empty() ? one.data() : data.data(), 0);
+    const void* bytes = data.empty() ? one.data() : data.data();
+    const std::size_t size = count * sizeof(T);
+    if (!b.buffer.get() || size > b.capacity) {
+      b.capacity = b.buffer.get() ? size + size / 2 : size;
+      b.buffer = Buffer::create();
+      gl::NamedBufferStorage(b.buffer.get(), static_cast<GLsizeiptr>(b.capacity), nullptr,
+                             GL_DYNAMIC_STORAGE_BIT);
+    }
+    gl::NamedBufferSubData(b.buffer.get(), 0, static_cast<GLsizeiptr>(size), bytes);
   }
 
   void uploadOccluders() {
@@ -412,10 +533,14 @@ struct Renderer::Impl {
     if (w > maxSize || h > maxSize)
       throw GpuError("image size " + std::to_string(w) + "x" + std::to_string(h) +
                      " exceeds the GL limit of " + std::to_string(maxSize));
+    // Position and normal in full float: the shadow tests and narrow specular lobes (n = 10^4,
+    // 0.01 rad wide) need them to float precision. The materials kd and ks are reflectances
+    // of about [0, 1]: half floats keep them to 2^-11, far inside the 1/256 the images are
+    // held to. Emission is half float too, clamped to its range by gbuffer.frag.
     gPosition = makeTexture2D(GL_RGBA32F, w, h);
     gNormal = makeTexture2D(GL_RGBA32F, w, h);
-    gDiffuse = makeTexture2D(GL_RGBA32F, w, h);
-    gSpecular = makeTexture2D(GL_RGBA32F, w, h);
+    gDiffuse = makeTexture2D(GL_RGBA16F, w, h);
+    gSpecular = makeTexture2D(GL_RGBA16F, w, h);
     gEmission = makeTexture2D(GL_RGBA16F, w, h);
     gDepth = makeTexture2D(GL_DEPTH_COMPONENT32F, w, h);
     gbufferFb = Framebuffer::create();
@@ -429,23 +554,35 @@ struct Renderer::Impl {
     gl::NamedFramebufferDrawBuffers(gbufferFb.get(), 5, bufs);
     checkFramebuffer(gbufferFb, "G-buffer");
 
-    lDiffuse = makeTexture2D(GL_RGBA32F, w, h);
-    lSpecular = makeTexture2D(GL_RGBA32F, w, h);
+    // The lighting pass's beauty; its AOV and statistics targets are made when a pass first
+    // writes them (ensureLightingTargets): 48 bytes a pixel that a render without --aov, or
+    // linea view's picture, never allocates.
+    lDiffuse = Texture();
+    lSpecular = Texture();
+    lStats = Texture();
     lBeauty = makeTexture2D(GL_RGBA32F, w, h);
-    lStats = makeTexture2D(GL_RGBA32F, w, h);
     lightingFb = Framebuffer::create();
-    const Texture* lTargets[4] = {&lDiffuse, &lSpecular, &lBeauty, &lStats};
-    for (int i = 0; i < 4; ++i)
-      gl::NamedFramebufferTexture(lightingFb.get(), GL_COLOR_ATTACHMENT0 + i, lTargets[i]->get(),
-                                  0);
-    gl::NamedFramebufferDrawBuffers(lightingFb.get(), 4, bufs);
-    checkFramebuffer(lightingFb, "lighting");
+    gl::NamedFramebufferTexture(lightingFb.get(), GL_COLOR_ATTACHMENT2, lBeauty.get(), 0);
 
     ldr = makeTexture2D(GL_RGBA8, w, h);
     tonemapFb = Framebuffer::create();
     gl::NamedFramebufferTexture(tonemapFb.get(), GL_COLOR_ATTACHMENT0, ldr.get(), 0);
     gl::NamedFramebufferDrawBuffers(tonemapFb.get(), 1, bufs);
     checkFramebuffer(tonemapFb, "tonemap");
+  }
+
+  void ensureLightingTargets(const LightingOutputs& outputs) {
+    const int w = settings.width, h = settings.height;
+    auto attach = [&](Texture& t, int attachment) {
+      t = makeTexture2D(GL_RGBA32F, w, h);
+      gl::NamedFramebufferTexture(lightingFb.get(), GLenum(GL_COLOR_ATTACHMENT0 + attachment),
+                                  t.get(), 0);
+    };
+    if (outputs.aovs && !lDiffuse.get()) {
+      attach(lDiffuse, 0);
+      attach(lSpecular, 1);
+    }
+    if (outputs.stats && !lStats.get()) attach(lStats, 3);
   }
 
   const Camera& camera() const {
@@ -466,27 +603,21 @@ struct Renderer::Impl {
     gl::DepthFunc(GL_LESS);
     gl::DepthMask(GL_TRUE);
     gl::UseProgram(prog);
-    gl::ProgramUniformMatrix4fv(prog, gl::GetUniformLocation(prog, "clipFromWorld"), 1, GL_FALSE,
-                                glm::value_ptr(clip));
+    const GbufferUniforms& u = gbufferUniforms;
+    gl::ProgramUniformMatrix4fv(prog, u.clipFromWorld, 1, GL_FALSE, glm::value_ptr(clip));
     gl::BindVertexArray(meshVao.get());
-    const GLint locKd = gl::GetUniformLocation(prog, "kd");
-    const GLint locKs = gl::GetUniformLocation(prog, "ks");
-    const GLint locEm = gl::GetUniformLocation(prog, "emission");
-    const GLint locSlot = gl::GetUniformLocation(prog, "shininessSlot");
-    const GLint locTex = gl::GetUniformLocation(prog, "hasBaseColorTexture");
-    const GLint locTwo = gl::GetUniformLocation(prog, "doubleSided");
     for (const Draw& d : draws) {
       const Material& m = scene.materials.at(static_cast<std::size_t>(d.material));
-      gl::ProgramUniform3fv(prog, locKd, 1, glm::value_ptr(m.kd));
-      gl::ProgramUniform3fv(prog, locKs, 1, glm::value_ptr(m.ks));
-      gl::ProgramUniform3fv(prog, locEm, 1, glm::value_ptr(m.emission));
-      gl::ProgramUniform1f(prog, locSlot,
+      gl::ProgramUniform3fv(prog, u.kd, 1, glm::value_ptr(m.kd));
+      gl::ProgramUniform3fv(prog, u.ks, 1, glm::value_ptr(m.ks));
+      gl::ProgramUniform3fv(prog, u.emission, 1, glm::value_ptr(m.emission));
+      gl::ProgramUniform1f(prog, u.shininessSlot,
                            float(slotOfMaterial[static_cast<std::size_t>(d.material)]));
       const bool textured =
           m.baseColorTexture >= 0 && m.baseColorTexture < int(materialTextures.size());
-      gl::ProgramUniform1i(prog, locTex, textured ? 1 : 0);
+      gl::ProgramUniform1i(prog, u.hasBaseColorTexture, textured ? 1 : 0);
       if (textured) gl::BindTextureUnit(0, materialTextures[std::size_t(m.baseColorTexture)].get());
-      gl::ProgramUniform1i(prog, locTwo, m.doubleSided ? 1 : 0);
+      gl::ProgramUniform1i(prog, u.doubleSided, m.doubleSided ? 1 : 0);
       // glTF: single-sided materials are culled from behind.
       if (m.doubleSided) {
         gl::Disable(GL_CULL_FACE);
@@ -502,9 +633,21 @@ struct Renderer::Impl {
     gl::Disable(GL_DEPTH_TEST);
   }
 
-  void lightingPass() {
-    const GLuint prog = lightingProgram.get();
+  // The lighting pass over the lower-left w x h pixels, in tiles of kLightingTile squared,
+  // each its own scissored draw, submitted (glFlush) before the next: no single submission runs
+  // long enough for a GPU watchdog (about 2 s on Windows and Linux drivers) to reset the device
+  // on a slow GPU or a heavy scene.
+  static constexpr int kLightingTile = 256;
+  void lightingPass(const LightingVariant& v, const LightingOutputs& outputs, int w, int h) {
+    ensureLightingTargets(outputs);
+    const GLuint prog = v.program.get();
     gl::BindFramebuffer(GL_FRAMEBUFFER, lightingFb.get());
+    const GLenum drawBuffers[4] = {outputs.aovs ? GLenum(GL_COLOR_ATTACHMENT0) : GLenum(GL_NONE),
+                                   outputs.aovs ? GLenum(GL_COLOR_ATTACHMENT1) : GLenum(GL_NONE),
+                                   GL_COLOR_ATTACHMENT2,
+                                   outputs.stats ? GLenum(GL_COLOR_ATTACHMENT3) : GLenum(GL_NONE)};
+    gl::NamedFramebufferDrawBuffers(lightingFb.get(), 4, drawBuffers);
+    checkFramebuffer(lightingFb, "lighting");
     gl::Viewport(0, 0, settings.width, settings.height);
     gl::UseProgram(prog);
     const Texture* inputs[5] = {&gPosition, &gNormal, &gDiffuse, &gSpecular, &gEmission};
@@ -519,17 +662,20 @@ struct Renderer::Impl {
     gl::BindBufferBase(GL_SHADER_STORAGE_BUFFER, shared::LINEA_SSBO_CELLS, cellBuffer.get());
     gl::BindBufferBase(GL_SHADER_STORAGE_BUFFER, shared::LINEA_SSBO_CELL_ENTRIES,
                        entryBuffer.get());
-    gl::ProgramUniform1i(prog, gl::GetUniformLocation(prog, "shadows"), shadowsActive ? 1 : 0);
-    gl::ProgramUniform1i(prog, gl::GetUniformLocation(prog, "visibleFraction"),
-                         settings.visibleFraction ? 1 : 0);
     const glm::vec3 eye(camera().worldFromView[3]);
-    gl::ProgramUniform3fv(prog, gl::GetUniformLocation(prog, "eyeWorld"), 1, glm::value_ptr(eye));
-    gl::ProgramUniform1i(prog, gl::GetUniformLocation(prog, "linearLightCount"),
-                         int(lights.linear.size()));
-    gl::ProgramUniform1i(prog, gl::GetUniformLocation(prog, "pointLightCount"),
-                         int(lights.points.size()));
+    gl::ProgramUniform3fv(prog, v.eyeWorld, 1, glm::value_ptr(eye));
+    gl::ProgramUniform1i(prog, v.linearLightCount, int(lights.linear.size()));
+    gl::ProgramUniform1i(prog, v.pointLightCount, int(lights.points.size()));
     gl::BindVertexArray(emptyVao.get());
-    gl::DrawArrays(GL_TRIANGLES, 0, 3);
+    gl::Enable(GL_SCISSOR_TEST);
+    for (int y = 0; y < h; y += kLightingTile) {
+      for (int x = 0; x < w; x += kLightingTile) {
+        gl::Scissor(x, y, std::min(kLightingTile, w - x), std::min(kLightingTile, h - y));
+        gl::DrawArrays(GL_TRIANGLES, 0, 3);
+        if (x + kLightingTile < w || y + kLightingTile < h) gl::Flush();
+      }
+    }
+    gl::Disable(GL_SCISSOR_TEST);
   }
 
   void tonemapPass(GLuint beautyTexture, float exposure) {
@@ -538,7 +684,7 @@ struct Renderer::Impl {
     gl::Viewport(0, 0, settings.width, settings.height);
     gl::UseProgram(prog);
     gl::BindTextureUnit(0, beautyTexture);
-    gl::ProgramUniform1f(prog, gl::GetUniformLocation(prog, "exposure"), exposure);
+    gl::ProgramUniform1f(prog, tonemapExposure, exposure);
     gl::BindVertexArray(emptyVao.get());
     gl::DrawArrays(GL_TRIANGLES, 0, 3);
   }
@@ -575,10 +721,12 @@ struct Renderer::Impl {
     Frame f;
     f.width = settings.width;
     f.height = settings.height;
+    const LightingOutputs outputs = renderOutputs();
+    const LightingVariant* variant = settings.reference ? nullptr : &lightingVariant(outputs, true);
     gl::QueryCounter(stamps[0].get(), GL_TIMESTAMP);
     gbufferPass();
     gl::QueryCounter(stamps[1].get(), GL_TIMESTAMP);
-    if (!settings.reference) lightingPass();
+    if (variant) lightingPass(*variant, outputs, f.width, f.height);
     gl::QueryCounter(stamps[2].get(), GL_TIMESTAMP);
     checkGlError("rendering");
     const auto tr = Clock::now();
@@ -590,8 +738,10 @@ struct Renderer::Impl {
       f.ks = readFloat(gbufferFb, 3, f.width, f.height);
       shadeOnCpu(f);
     } else {
-      f.diffuse = readFloat(lightingFb, 0, f.width, f.height);
-      f.specular = readFloat(lightingFb, 1, f.width, f.height);
+      if (outputs.aovs) {
+        f.diffuse = readFloat(lightingFb, 0, f.width, f.height);
+        f.specular = readFloat(lightingFb, 1, f.width, f.height);
+      }
       f.beauty = readFloat(lightingFb, 2, f.width, f.height);
       const auto stats = readFloat(lightingFb, 3, f.width, f.height);
       f.occludersTested.resize(stats.size());
@@ -666,6 +816,9 @@ const RenderSettings& Renderer::settings() const {
 }
 FrameTimes Renderer::draw(float exposure) {
   return impl_->draw(exposure);
+}
+std::vector<FrameTimes> Renderer::finishDraws() {
+  return impl_->finishDraws();
 }
 FrameTextures Renderer::textures() const {
   return impl_->textures();

@@ -27,6 +27,10 @@ struct RenderSettings {
   bool reference = false;         // shade the G-buffer on the CPU by adaptive quadrature
   bool visibleFraction = false;   // stats.w: the first light's visible fraction (an extra
                                   // unshadowed evaluation per fragment; linea view's debug view)
+  bool aovOutputs = true;         // the lighting pass writes the diffuse and specular targets
+                                  // (Frame::diffuse, specular; linea view's debug views need
+                                  // them and draw()'s statistics too); off, it writes less and
+                                  // the targets are not allocated
   std::optional<float> exposure;  // linear multiplier; automatic when empty
 };
 
@@ -39,6 +43,11 @@ struct FrameTimes {
   double readback = 0.0;
   double total = 0.0;
   double warmUp = 0.0;  // compiling shaders at their first draw, before the frame (not in total)
+  // draw(): gbuffer, lighting and tonemap are the GPU times of an earlier draw(), gpuSerial
+  // (read two draws later, so that the CPU need not wait for the GPU; -1 and zero times while
+  // none is due); serial numbers this draw() (0, 1, ...). finishDraws() gives the rest.
+  std::int64_t serial = -1;
+  std::int64_t gpuSerial = -1;
 };
 
 // What the light buffers hold (all lights together) and what building them took.
@@ -117,8 +126,11 @@ class Renderer {
   void setCamera(const Camera& camera);
   void setSettings(const RenderSettings& settings);
   const RenderSettings& settings() const;
-  // The G-buffer, lighting and tonemap passes at `exposure`; waits for their GPU times.
+  // The G-buffer, lighting and tonemap passes at `exposure`. Does not wait for the GPU: the GPU
+  // times it returns are those of the draw() two calls earlier (FrameTimes::gpuSerial).
   FrameTimes draw(float exposure);
+  // Waits for the GPU times of the draws that draw() has not returned yet, oldest first.
+  std::vector<FrameTimes> finishDraws();
   FrameTextures textures() const;
 
   // Moves the scene's linear lights (same count, as a walkthrough's animation does) and
