@@ -166,5 +166,113 @@ TEST(Renderer, SetCameraMatchesASceneCamera) {
   EXPECT_NE(a.rgba8, before.rgba8);
 }
 
+// The lighting pass runs in tiles (256 pixels square): at a size crossing tile edges both ways
+// every covered pixel of the lit floor is shaded, and the picture is the one the same renderer
+// gives with the AOVs written too (which only adds outputs), pixel for pixel.
+TEST(Renderer, TiledLightingCoversEveryPixelAndAovsChangeNothing) {
+  auto ctx = createOsmesaContext();
+  Scene s = floorUnderTube();
+  s.cameras.insert(s.cameras.begin(), lookAtCamera(glm::dvec3(0.0, 3.0, 0.01), glm::dvec3(0.0),
+                                                   glm::dvec3(0, 1, 0), 1.2f));
+  RenderSettings rs;
+  rs.width = 300;
+  rs.height = 270;
+  rs.exposure = 1.0f;
+  rs.aovOutputs = false;
+  Renderer r(s, rs);
+  const Frame lean = r.render();
+  EXPECT_TRUE(lean.diffuse.empty());
+  EXPECT_TRUE(lean.specular.empty());
+  int covered = 0;
+  for (std::size_t i = 0; i < lean.beauty.size(); ++i) {
+    if (lean.position[i].w == 0.0f) continue;
+    ++covered;
+    ASSERT_GT(lean.beauty[i].g, 0.0f) << "pixel " << i % 300 << ", " << i / 300 << " not shaded";
+  }
+  EXPECT_GT(covered, 300 * 270 / 2);
+  rs.aovOutputs = true;
+  r.setSettings(rs);
+  const Frame full = r.render();
+  ASSERT_EQ(full.diffuse.size(), full.beauty.size());
+  EXPECT_EQ(full.beauty, lean.beauty);
+  EXPECT_EQ(full.rgba8, lean.rgba8);
+  EXPECT_EQ(full.occludersTested, lean.occludersTested);
+}
+
+// Emission beyond the half-float range of its target (65504) stays finite: it saturates to
+// white instead of becoming Inf in the target and NaN in the tonemap.
+TEST(Renderer, EmissionBeyondHalfFloatStaysFiniteAndWhite) {
+  auto ctx = createOsmesaContext();
+  Scene s = floorUnderTube();
+  s.materials[0].emission = glm::vec3(1e6f, 1e30f, 7e4f);
+  RenderSettings rs;
+  rs.width = 32;
+  rs.height = 24;
+  rs.exposure = 1.0f;
+  const Frame f = Renderer(s, rs).render();
+  int covered = 0;
+  for (std::size_t i = 0; i < f.beauty.size(); ++i) {
+    if (f.position[i].w == 0.0f) continue;
+    ++covered;
+    for (int c = 0; c < 3; ++c) {
+      ASSERT_TRUE(std::isfinite(f.beauty[i][c])) << i;
+      EXPECT_EQ(f.rgba8[4 * i + std::size_t(c)], 255) << i;
+    }
+  }
+  EXPECT_GT(covered, 0);
+}
+
+// draw() reads a frame's GPU times two draws later; finishDraws() gives the rest, oldest first.
+TEST(Renderer, DrawReturnsGpuTimesTwoFramesLater) {
+  auto ctx = createOsmesaContext();
+  const Scene s = floorUnderTube();
+  RenderSettings rs;
+  rs.width = 32;
+  rs.height = 24;
+  Renderer r(s, rs);
+  for (std::int64_t k = 0; k < 5; ++k) {
+    const FrameTimes t = r.draw(1.0f);
+    EXPECT_EQ(t.serial, k);
+    EXPECT_EQ(t.gpuSerial, k >= 2 ? k - 2 : -1);
+    if (k >= 2) {
+      EXPECT_GT(t.lighting, 0.0);
+    }
+  }
+  const std::vector<FrameTimes> rest = r.finishDraws();
+  ASSERT_EQ(rest.size(), 2u);
+  EXPECT_EQ(rest[0].gpuSerial, 3);
+  EXPECT_EQ(rest[1].gpuSerial, 4);
+  EXPECT_GT(rest[1].lighting, 0.0);
+  EXPECT_TRUE(r.finishDraws().empty());
+}
+
+// Moving lights refill the storage buffers in place; the frame is a fresh renderer's.
+TEST(Renderer, MovedLightsMatchAFreshRenderer) {
+  auto ctx = createOsmesaContext();
+  Scene s = floorUnderTube();
+  Mesh card;  // an occluder, so that the light buffers hold cells to rebuild
+  card.positions = {{-0.4f, 0.5f, -0.4f}, {0.4f, 0.5f, -0.4f}, {0.4f, 0.5f, 0.4f}};
+  card.normals.assign(3, glm::vec3(0, 1, 0));
+  card.indices = {0, 2, 1};
+  s.meshes.push_back(card);
+  RenderSettings rs;
+  rs.width = 48;
+  rs.height = 36;
+  rs.exposure = 1.0f;
+  Renderer moving(s, rs);
+  std::vector<LinearLight> lights = s.linearLights;
+  for (int step = 0; step < 3; ++step) {
+    lights[0].a.x += 0.3f;  // the cells change with it (more, fewer)
+    lights[0].b.z -= 0.2f * float(step);
+    moving.setLinearLights(lights);
+    Scene moved = s;
+    moved.linearLights = lights;
+    const Frame a = moving.render();
+    const Frame b = Renderer(moved, rs).render();
+    EXPECT_EQ(a.rgba8, b.rgba8) << "step " << step;
+    EXPECT_EQ(a.beauty, b.beauty) << "step " << step;
+  }
+}
+
 }  // namespace
 }  // namespace linea::gpu
