@@ -149,8 +149,11 @@ void main() {
   diffuse = finiteOrZero(kd * diffuse);
   specular = finiteOrZero(ks * specular);
   vec3 emission = texelFetch(gEmission, px, 0).rgb;
-  float fraction = firstUnshadowed > 0.0 ? clamp(firstVisible / firstUnshadowed, 0.0, 1.0)
-                                         : 1.0;
+  // Without the view the fraction is 1 by definition, not firstVisible / firstUnshadowed
+  // computed (which kept both in registers through every light loop).
+  float fraction = visibleFraction && firstUnshadowed > 0.0
+                       ? clamp(firstVisible / firstUnshadowed, 0.0, 1.0)
+                       : 1.0;
   writeOutputs(diffuse, specular, vec4(diffuse + specular + emission, 1.0),
                vec4(float(tested), overflowed ? 1.0 : 0.0, truncated ? 1.0 : 0.0,
                     finiteOrZero(vec3(fraction)).x));
