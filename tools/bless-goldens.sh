@@ -6,5 +6,7 @@ set -euo pipefail
 cd "$(dirname "$0")/.."
 bash tools/configure.sh
 cmake --build build -j"$(nproc)"
-LINEA_BLESS_GOLDENS=1 ctest --test-dir build -j"$(nproc)" -R '^Scenes/Golden\.' "$@"
+# Goldens are Mesa llvmpipe's through OSMesa (what CI renders with), whatever LINEA_BACKEND
+# the shell has.
+LINEA_BACKEND=osmesa LINEA_BLESS_GOLDENS=1 ctest --test-dir build -j"$(nproc)" -R '^Scenes/Golden\.' "$@"
 git status --short tests/golden
