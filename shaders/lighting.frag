@@ -90,7 +90,12 @@ void writeOutputs(vec3 diffuse, vec3 specular, vec4 beauty, vec4 stats) {
 #endif
 }
 
-vec3 finiteOrZero(vec3 v) { return any(isnan(v)) || any(isinf(v)) ? vec3(0.0) : v; }
+// No NaN or Inf reaches a pixel, nor a denormal: llvmpipe's threads differ in whether they
+// flush denormals, so the same pixel came out as 1.3e-39 or 0 from one run to the next.
+vec3 finiteOrZero(vec3 v) {
+  if (any(isnan(v)) || any(isinf(v))) return vec3(0.0);
+  return mix(v, vec3(0.0), lessThan(abs(v), vec3(1.17549435e-38)));
+}
 
 void main() {
   ivec2 px = ivec2(gl_FragCoord.xy);
