@@ -4,6 +4,7 @@
 #pragma once
 
 #include <map>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -22,7 +23,8 @@ struct BenchOptions {
   int height = 240;
   int frames = 5;  // measured frames per configuration, after one warm-up frame
   std::string hotelRoom = "../shared/models-real/hotel-room/hotel-room.gltf";
-  std::string backend = "osmesa";
+  std::string backend;        // "": gpu::defaultBackend()
+  std::optional<int> device;  // --device N: that EGL device
   bool help = false;
 };
 
@@ -94,5 +96,6 @@ void benchTable2(BenchRun& run);
 void benchTable3(BenchRun& run);
 void benchCurves(BenchRun& run);
 void benchCafeteria(BenchRun& run);
+void benchEmission(BenchRun& run);  // bench_emission.cpp
 
 }  // namespace linea::app

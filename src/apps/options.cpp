@@ -101,10 +101,18 @@ options:
                            unit length (repeatable), drawn as a tube of radius R (default:
                            a T8 tube's proportions, length / 115)
   --hide-lights            do not draw the tubes (they light and shadow the same either way)
+  --emission E             isotropic or cylinder: every linear light's emission model, the
+                           --add-light ones included (default: each light's own, isotropic
+                           where the scene does not say)
   --reference              shade on the CPU in double precision by adaptive quadrature, with
                            visibility from shadow rays (slow: minutes for large images)
   --backend B              osmesa (default: Mesa's llvmpipe, no GPU needed) or egl (headless
-                           EGL: the GPU where there is one, else Mesa's surfaceless llvmpipe)
+                           EGL: the GPU where there is one, else Mesa's surfaceless llvmpipe);
+                           the default is $LINEA_BACKEND where set, and egl in a linea built
+                           without OSMesa
+  --device N               render on EGL device N (implies --backend egl; default: the first
+                           GPU that gives OpenGL 4.5, Mesa's software device last)
+  --list-devices           list the EGL devices, what each gives and linea's choice; exit
   --json                   print timings and counts as one JSON object on stdout
   -h, --help               show this help
 
@@ -190,6 +198,10 @@ RenderOptions parseRenderOptions(const std::vector<std::string>& rawArgs,
       if (!(o.chebEps > 0.0 && o.chebEps < 1.0)) throw UsageError("--cheb-eps: must be in (0, 1)");
     } else if (a == "--backend") {
       o.backend = parseBackend(value(i));
+    } else if (a == "--device") {
+      o.device = parseInt("--device", value(i), 0, 1023);
+    } else if (a == "--list-devices") {
+      o.listDevices = true;
     } else if (a == "--sectors") {
       o.sectors = parseInt("--sectors", value(i), 1, 4096);
     } else if (a == "--no-shadows") {
@@ -198,6 +210,11 @@ RenderOptions parseRenderOptions(const std::vector<std::string>& rawArgs,
       o.addedLights.push_back(parseAddedLight(value(i)));
     } else if (a == "--hide-lights") {
       o.drawLights = false;
+    } else if (a == "--emission") {
+      const std::string& v = value(i);
+      o.emission = parseEmission(v);
+      if (!o.emission)
+        throw UsageError("--emission: expected isotropic or cylinder, got '" + v + "'");
     } else if (a == "--reference") {
       o.reference = true;
     } else if (a == "--json") {
@@ -210,8 +227,10 @@ RenderOptions parseRenderOptions(const std::vector<std::string>& rawArgs,
       throw UsageError("unexpected argument '" + a + "' (one scene per run)");
     }
   }
-  if (!o.help && o.scene.empty())
+  if (!o.help && !o.listDevices && o.scene.empty())
     throw UsageError("no scene given (see linea " + command + " --help)");
+  if (o.device && o.backend == "osmesa")
+    throw UsageError("--device: chooses an EGL device, not with --backend osmesa");
   if (o.lookFrom.has_value() != o.lookAt.has_value())
     throw UsageError("--look-from and --look-at go together");
   if (o.fovDegrees > 0.0f && !o.lookFrom)
@@ -236,7 +255,7 @@ linea render does it, to fly through and change the quality while watching.
 options (as linea render's): --size WxH (window, default 960x600), --camera N, --look-from X,Y,Z
   --look-at X,Y,Z, --fov DEGREES, --exposure E (default: measured once at the start),
   --method analytic|points:N, --cheb-degree D, --cheb-eps E, --sectors S, --no-shadows,
-  --add-light A:B:I[:R], --hide-lights
+  --add-light A:B:I[:R], --hide-lights, --emission isotropic|cylinder
 walkthrough options:
   --animate A              off (default), slide or swing: move the tubes, rebuilding their
                            light buffers every frame
@@ -254,7 +273,7 @@ scripted runs (tests, timing; the window closes by itself):
                            %d or %0Nd in its name gets every frame, numbered from 0
   --screenshot-overlay     screenshots show the overlay too
   --keys "K K ..."         press these keys, one per frame from the second frame on (toggles
-                           only: O M + - [ ] , . V shift+V L X Z C R H F1 P)
+                           only: O T M + - [ ] , . V shift+V L X Z C R H F1 P)
   --json                   print per-frame times as one JSON object on stdout
 
 keys:
@@ -263,6 +282,7 @@ keys:
   Shift                    fly four times faster
   C / R                    next scene camera / back to the current one
   O                        shadows on / off
+  T                        emission of every tube: as in the scene, isotropic, cylinder
   M                        method: analytic / points:N;  + / -  N
   [ / ]                    Chebyshev degree down / up
   , / .                    sectors halved / doubled
@@ -283,6 +303,7 @@ no OpenGL 4.5, GL error).
 const ViewKey* findViewKey(const std::string& name) {
   static const ViewKey keys[] = {
       {"O", GLFW_KEY_O, 0},
+      {"T", GLFW_KEY_T, 0},
       {"M", GLFW_KEY_M, 0},
       {"+", GLFW_KEY_EQUAL, 0},
       {"-", GLFW_KEY_MINUS, 0},
@@ -357,7 +378,7 @@ ViewOptions parseViewOptions(const std::vector<std::string>& rawArgs) {
       if (v.animate != "off" && v.animate != "slide" && v.animate != "swing")
         throw UsageError("--animate: expected off, slide or swing, got '" + v.animate + "'");
     } else if (a == "-o" || a == "--output" || a == "--aov" || a == "--reference" ||
-               a == "--backend") {
+               a == "--backend" || a == "--device" || a == "--list-devices") {
       throw UsageError(a +
                        " is an option of linea render, not of linea view (see linea view "
                        "--help)");

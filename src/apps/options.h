@@ -8,6 +8,8 @@
 
 #include <glm/glm.hpp>
 
+#include "core/emission.h"
+
 namespace linea::app {
 
 class UsageError : public std::runtime_error {
@@ -38,9 +40,12 @@ struct RenderOptions {
   int sectors = 72;
   bool shadows = true;
   bool drawLights = true;  // the linear lights' tubes (--hide-lights: off)
+  std::optional<Emission> emission;  // --emission: every linear light's model
   std::vector<AddedLight> addedLights;
   bool reference = false;
-  std::string backend = "osmesa";  // --backend: osmesa or egl
+  std::string backend;        // --backend: osmesa or egl; "": gpu::defaultBackend()
+  std::optional<int> device;  // --device N: that EGL device (implies egl)
+  bool listDevices = false;   // --list-devices: list the EGL devices and exit
   bool json = false;
   bool help = false;
 };

@@ -50,6 +50,7 @@ gpu::RenderSettings renderSettingsOf(const RenderOptions& o) {
   rs.shadows = o.shadows;
   rs.drawLights = o.drawLights;
   rs.sectors = o.sectors;
+  rs.emission = o.emission;
   rs.reference = o.reference;
   rs.exposure = o.exposure;
   return rs;
@@ -63,6 +64,9 @@ void printNotes(const Scene& scene, const std::string& file) {
 int runOnGpu(const std::function<int()>& body) {
   try {
     return body();
+  } catch (const gpu::BackendChoiceError& e) {
+    std::fprintf(stderr, "linea: error: %s\n", e.what());
+    return 2;
   } catch (const gpu::GpuError& e) {
     std::fprintf(stderr, "linea: error: %s\n", e.what());
   } catch (const ImageError& e) {

@@ -399,7 +399,8 @@ struct LinearLightDef {
   std::string name;
   glm::dvec3 intensity;  // colour * intensity, per unit length
   double length;
-  double radius;  // of the drawn tube; 0: not given (the default, lamps.h)
+  Emission emission = Emission::isotropic;
+  double radius = 0.0;  // of the drawn tube; 0: not given (the default, lamps.h)
 };
 
 struct PunctualLightDef {
@@ -429,6 +430,15 @@ std::string nameOf(const json& object) {
   return n && n->is_string() ? n->get<std::string>() : std::string();
 }
 
+// A linear light's optional "emission": "isotropic" (the default) or "cylinder".
+Emission linearLightEmission(const json& light, const std::string& where) {
+  const json* e = member(light, "emission");
+  if (!e) return Emission::isotropic;
+  const auto parsed = e->is_string() ? parseEmission(e->get<std::string>()) : std::nullopt;
+  if (!parsed) fail(where + ": emission must be \"isotropic\" or \"cylinder\"");
+  return *parsed;
+}
+
 // All declared lights are validated, used or not: a bad definition is a bad file.
 std::vector<LinearLightDef> loadLinearLightDefs(const json& doc) {
   std::vector<LinearLightDef> defs;
@@ -444,7 +454,8 @@ std::vector<LinearLightDef> loadLinearLightDefs(const json& doc) {
     const double radius = numberOr(l, "radius", 0.0, where);
     if (member(l, "radius") && !(radius > 0.0))
       fail(where + ": radius " + str(radius) + " must be positive");
-    defs.push_back({nameOf(l), lightIntensity(l, where), length, radius});
+    defs.push_back(
+        {nameOf(l), lightIntensity(l, where), length, linearLightEmission(l, where), radius});
   }
   return defs;
 }
@@ -745,8 +756,8 @@ class SceneBuilder {
     const float radius = float(def.radius * across);
     if (def.radius > 0.0 && !(radius > 0.0 && std::isfinite(radius)))
       fail(w + ": the light's radius is degenerate after the node's transform");
-    scene_.linearLights.push_back(
-        {def.name, glm::vec3(a), glm::vec3(b), glm::vec3(def.intensity), radius});
+    scene_.linearLights.push_back({def.name, glm::vec3(a), glm::vec3(b),
+                                   glm::vec3(def.intensity), def.emission, radius});
   }
 
   void addPunctualLight(const json& e, const glm::dmat4& world, const std::string& where) {
