@@ -23,13 +23,11 @@ double msSince(Clock::time_point t0) {
   return std::chrono::duration<double, std::milli>(Clock::now() - t0).count();
 }
 
-// Interleaved vertex as uploaded: position, normal, uv.
 // The G-buffer's shininess slot of a surface that only emits (a light's tube): the lighting
 // pass writes its emission and shades nothing there, and automatic exposure ignores it.
 constexpr float kEmissionOnlySlot = -1.0f;
-// The largest finite half float (the emission target's format).
-constexpr float kMaxHalfFloat = 65504.0f;
 
+// Interleaved vertex as uploaded: position, normal, uv.
 struct Vertex {
   glm::vec3 position;
   glm::vec3 normal;
@@ -497,8 +495,8 @@ struct Renderer::Impl {
       LampDraw d;
       d.firstIndex = indices.size();
       d.count = static_cast<GLsizei>(m.indices.size());
-      // The emission target is half float: beyond its largest value it would hold Inf.
-      d.radiance = glm::min(lampRadiance(l), glm::vec3(kMaxHalfFloat));
+      // Beyond half float's largest value gbuffer.frag clamps it, as every emission.
+      d.radiance = lampRadiance(l);
       for (std::uint32_t idx : m.indices) indices.push_back(base + idx);
       if (d.count > 0) lampDraws.push_back(d);
     }
