@@ -89,32 +89,51 @@ bool outsideLightTriangle(GpuCellEntry e, float tO, float lo, float hi, float re
 // many were tested. The list is sorted by distance to the axis, and no point of the light
 // triangle within the slab is farther from the axis than lightTriangleReach over the slab times
 // its apex's: the first entry beyond that ends the walk. Entries the cone test rules out are
-// skipped; the triangle shrinks to the visible set's span as occluders hide its ends. tO is the
-// apex's axial position, reach its distance to the axis (with margin).
-int subtractCell(int cell, int slab, LightPlane lp, float tO, float reach, INOUT(VisibleSet) vs,
-                 INOUT(bool) truncated) {
-  GpuCell c = cellAt(cell);
-  uint count = min(c.count, uint(LINEA_MAX_CELL_WALK));
-  float slabReach = reach * (lightTriangleReach(tO, vs.lo[0], vs.hi[vs.count - 1], slabEdge(slab),
-                                                slabEdge(slab + 1)) +
-                             LINEA_CONE_SLACK);
-  int tested = 0;
-  uint k = 0u;
-  for (; k < count; ++k) {
-    GpuCellEntry e = cellEntryAt(int(c.first + k));
-    if (e.axisDistance > slabReach) break;
-    if (outsideLightTriangle(e, tO, vs.lo[0], vs.hi[vs.count - 1], reach)) continue;
-    ++tested;
-    vec2 h = hiddenByOccluder(lp, occluderAt(int(e.occluder)));
-    if (h.x < h.y) {
-      subtractHidden(vs, h.x, h.y);
-      if (vs.count == 0) break;
-    }
+// skipped; the triangle shrinks to the visible set's span [vs.lo[0], spanHi] as occluders hide
+// its ends (spanHi is vs.hi[vs.count - 1], kept apart: a dynamically indexed read costs a
+// SIMD rasteriser a loop over its lanes). tO is the apex's axial position, reach its distance
+// to the axis (with margin). Written once for the two kinds of cell (types.glsl), each with its
+// own test: TEST(lp, occluder).
+#define LINEA_SUBTRACT_CELL(NAME, TEST)                                                        \
+  int NAME(int cell, int slab, LightPlane lp, float tO, float reach, INOUT(VisibleSet) vs,      \
+           INOUT(float) spanHi, INOUT(bool) truncated) {                                       \
+    GpuCell c = cellAt(cell);                                                                  \
+    uint count = min(c.count, uint(LINEA_MAX_CELL_WALK));                                      \
+    float slabReach = reach * (lightTriangleReach(tO, vs.lo[0], spanHi, slabEdge(slab),        \
+                                                  slabEdge(slab + 1)) +                        \
+                               LINEA_CONE_SLACK);                                              \
+    int tested = 0;                                                                            \
+    uint k = 0u;                                                                               \
+    for (; k < count; ++k) {                                                                   \
+      GpuCellEntry e = cellEntryAt(int(c.first + k));                                         \
+      if (e.axisDistance > slabReach) break;                                                   \
+      if (outsideLightTriangle(e, tO, vs.lo[0], spanHi, reach)) continue;                      \
+      ++tested;                                                                                \
+      vec2 h = TEST(lp, occluderAt(int(e.occluder)));                                          \
+      if (h.x < h.y) {                                                                         \
+        subtractHidden(vs, h.x, h.y);                                                          \
+        if (vs.count == 0) break;                                                              \
+        spanHi = vs.hi[vs.count - 1];                                                          \
+      }                                                                                        \
+    }                                                                                          \
+    /* Cut by the bound, not ended by the reach or an empty set. */                            \
+    if (k == count && c.count > count) truncated = true;                                       \
+    return tested;                                                                             \
   }
-  // Cut by the bound, not ended by the reach or an empty set.
-  if (k == count && c.count > count) truncated = true;
-  return tested;
+LINEA_SUBTRACT_CELL(subtractCell, hiddenByTriangleOrSphere)
+LINEA_SUBTRACT_CELL(subtractBoxCell, hiddenByBox)
+#undef LINEA_SUBTRACT_CELL
+
+// The sector's slabs that list anything, as bits (the mask cells after the slab cells,
+// types.glsl).
+// x: triangles and spheres, y: boxes.
+uvec2 sectorSlabMasks(GpuLinearLight light, int sector) {
+  GpuCell m = cellAt(light.cells.x + 2 * LINEA_SLABS * light.cells.y + sector);
+  return uvec2(m.first, m.count);
 }
+
+// The bits kFirst..LINEA_SLABS - 1 of a slab mask.
+uint slabsFrom(uint mask, int kFirst) { return mask & (0xFFFFFFFFu << uint(kFirst)); }
 
 // True when a segment from O (axial position tO) to X (on the axis at tX) crosses an occluder
 // listed in the cell; counts the tests. The segment is a light triangle with A' = B' = X.
@@ -161,11 +180,33 @@ vec4 linearLightShadowed(vec3 P, vec3 N, vec3 R, GpuLinearLight light, ChebFit f
       float reach = axisDistance * (1.0f + LINEA_REACH_MARGIN);
       int base = light.cells.x + LINEA_SLABS * sector;
       float tO = axialPosition(light, O);
-      // The slabs the light triangle spans, from O's towards the light's far end; the span
-      // shrinks with the visible set.
-      for (int k = slabOf(min(tO, t0)); k <= slabOf(max(tO, vs.hi[vs.count - 1])); ++k) {
-        tested += subtractCell(base + k, k, lp, tO, reach, vs, truncated);
+      // The slabs the light triangle spans that list anything, from O's towards the light's far
+      // end; the span shrinks with the visible set.
+      // Boxes first: large, they hide the most and shrink the span soonest.
+      float spanHi = t1;
+      int kFirst = slabOf(min(tO, t0));
+      int kLast = slabOf(max(tO, spanHi));
+      uvec2 masks = sectorSlabMasks(light, sector);
+      uint slabs = slabsFrom(masks.y, kFirst);
+      int boxes = LINEA_SLABS * light.cells.y;
+      for (int n = 0; n < LINEA_SLABS && slabs != 0u; ++n) {
+        int k = findLSB(slabs);
+        if (k > kLast) break;
+        slabs &= slabs - 1u;
+        float before = spanHi;
+        tested += subtractBoxCell(base + boxes + k, k, lp, tO, reach, vs, spanHi, truncated);
         if (vs.count == 0) break;
+        if (spanHi < before) kLast = slabOf(max(tO, spanHi));
+      }
+      slabs = vs.count == 0 ? 0u : slabsFrom(masks.x, kFirst);
+      for (int n = 0; n < LINEA_SLABS && slabs != 0u; ++n) {
+        int k = findLSB(slabs);
+        if (k > kLast) break;
+        slabs &= slabs - 1u;
+        float before = spanHi;
+        tested += subtractCell(base + k, k, lp, tO, reach, vs, spanHi, truncated);
+        if (vs.count == 0) break;
+        if (spanHi < before) kLast = slabOf(max(tO, spanHi));
       }
     }
   }
@@ -190,7 +231,19 @@ bool pointLightVisible(vec3 O, GpuPointLight light, INOUT(int) tested) {
   int base = source.cells.x + LINEA_SLABS * sector;
   float tO = axialPosition(source, O);
   float tX = axialPosition(source, X);
-  for (int k = slabOf(min(tO, tX)); k <= slabOf(max(tO, tX)); ++k)
-    if (cellBlocksSegment(base + k, k, O, X, tO, tX, reach, tested)) return false;
+  int kFirst = slabOf(min(tO, tX));
+  int kLast = slabOf(max(tO, tX));
+  uvec2 masks = sectorSlabMasks(source, sector);
+  // Triangles and spheres (x), then boxes (y), in their own cells.
+  for (int kind = 0; kind < 2; ++kind) {
+    uint slabs = slabsFrom(kind == 0 ? masks.x : masks.y, kFirst);
+    int cells = base + kind * LINEA_SLABS * source.cells.y;
+    for (int n = 0; n < LINEA_SLABS && slabs != 0u; ++n) {
+      int k = findLSB(slabs);
+      if (k > kLast) break;
+      slabs &= slabs - 1u;
+      if (cellBlocksSegment(cells + k, k, O, X, tO, tX, reach, tested)) return false;
+    }
+  }
   return true;
 }

@@ -30,13 +30,15 @@ struct GpuPointLight {
                    // points:N light stands for, or the point light's own virtual segment
 };
 
-// Occluders, one array for all lights. Kind in p0.w.
+// Occluders, one array for all lights. Kind in p0.w. A box is a convex solid (a closed mesh of
+// 12 triangles with 8 corners c +- e0 +- e1 +- e2, its edges orthogonal) tested as one occluder.
 const int LINEA_OCCLUDER_TRIANGLE = 0;
 const int LINEA_OCCLUDER_SPHERE = 1;
+const int LINEA_OCCLUDER_BOX = 2;
 struct GpuOccluder {
-  vec4 p0;  // triangle: vertex 0; sphere: centre. w: kind
-  vec4 p1;  // triangle: vertex 1; sphere: x = radius
-  vec4 p2;  // triangle: vertex 2
+  vec4 p0;  // triangle: vertex 0; sphere, box: centre c. w: kind
+  vec4 p1;  // triangle: vertex 1 (w: solid index + 1); sphere: x = radius; box: e0, w: |e2|
+  vec4 p2;  // triangle: vertex 2; box: e1 (e2 = |e2| unit(e0 x e1))
 };
 
 // The linear light buffer (DESIGN.md section 3): per light, S sectors x 3 regions (before A,
@@ -44,7 +46,12 @@ struct GpuOccluder {
 // walks only the slabs its light triangle spans, each with its own reach (light_buffer.glsl).
 // In t (0 at A, 1 at B) the slabs' edges are -inf, -16, -8, -4, -2, -1, -0.5, -0.25 | 0, 0.25,
 // 0.5, 0.75 | 1, 1.25, 1.5, 2, 3, 5, 9, 17, +inf (slabEdge); cell = first + 20 sector + slab,
-// each a run of entries sorted by axisDistance.
+// each a run of entries sorted by axisDistance, listing triangles and spheres. The next 20 S
+// cells (cell + 20 S) list the boxes, which a walk tests in a loop of their own (a SIMD
+// rasteriser runs every branch of a loop's body: one test for all kinds would cost each entry
+// all three). Then come S mask cells, one per sector (first + 40 S + sector): bit k of `first`
+// (of `count`) is set when the sector's slab k lists any triangle or sphere (any box), so that a
+// walk visits only those (most of a room's cells are empty).
 const int LINEA_REGION_BEFORE = 0;  // t < 0, before A
 const int LINEA_REGION_CENTRE = 1;  // 0 <= t <= 1
 const int LINEA_REGION_AFTER = 2;   // t > 1, after B

@@ -261,9 +261,75 @@ vec2 hiddenBySphere(LightPlane lp, vec3 c, float r) {
   return vec2(max(tMin, lp.t0), min(tMax, lp.t1));
 }
 
-vec2 hiddenByOccluder(LightPlane lp, GpuOccluder o) {
+// A box's third half-edge vector, e2 = |e2| unit(e0 x e1) (types.glsl).
+vec3 boxThirdEdge(GpuOccluder o) {
+  return safeNormalize(cross(vec3(o.p1), vec3(o.p2))) * o.p1.w;
+}
+
+// The interval that the box face with centre f and half-edge vectors s, t (corners f +- s +- t)
+// hides: a convex quad cuts the light plane in a segment, between the two edges that cross it
+// (as hiddenByTriangle; relative to O as there, f and the corners taken from the centre c).
+vec2 hiddenByBoxFace(LightPlane lp, vec3 rc, vec3 f, vec3 s, vec3 t) {
+  vec3 r[4];
+  r[0] = (rc + f) - s - t;
+  r[1] = (rc + f) + s - t;
+  r[2] = (rc + f) + s + t;
+  r[3] = (rc + f) - s + t;
+  float z[4];
+  for (int i = 0; i < 4; ++i) z[i] = dot(r[i], lp.m);
+  vec2 q[2];
+  q[0] = vec2(0.0f);
+  q[1] = vec2(0.0f);
+  int n = 0;
+  for (int i = 0; i < 4; ++i) {
+    int j = (i + 1) % 4;
+    if ((z[i] >= 0.0f) != (z[j] >= 0.0f) && n < 2) {
+      q[n] = edgeCrossing(vec2(dot(r[i], lp.u), dot(r[i], lp.e2)), z[i],
+                          vec2(dot(r[j], lp.u), dot(r[j], lp.e2)), z[j]);
+      ++n;
+    }
+  }
+  if (n < 2) return emptyInterval();
+  return hiddenBySegment2D(lp, q[0], q[1]);
+}
+
+// A box hides what its faces turned towards O hide: a ray from O that meets the (convex) box in
+// the strip between O and the line enters it there through such a face, so those faces' hidden
+// intervals, at most three, cover the box's, which is one interval (the box is convex): their
+// hull. O inside the box (no face turned towards it) is not shadowed by it.
+vec2 hiddenByBox(LightPlane lp, GpuOccluder o) {
+  vec3 rc = (vec3(o.p0) - lp.origin) - lp.offset;  // the centre relative to O
+  vec3 e[3];
+  e[0] = vec3(o.p1);
+  e[1] = vec3(o.p2);
+  e[2] = boxThirdEdge(o);
+  float lo = LINEA_T_INFINITE;
+  float hi = -LINEA_T_INFINITE;
+  for (int i = 0; i < 3; ++i) {
+    // O - c along e_i, in units of |e_i|^2: beyond +-1, the face at +-e_i turns towards O.
+    float side = -dot(rc, e[i]);
+    float h2 = dot(e[i], e[i]);
+    if (abs(side) > h2) {
+      vec3 f = side > 0.0f ? e[i] : -e[i];
+      vec2 h = hiddenByBoxFace(lp, rc, f, e[(i + 1) % 3], e[(i + 2) % 3]);
+      if (h.x < h.y) {
+        lo = min(lo, h.x);
+        hi = max(hi, h.y);
+      }
+    }
+  }
+  return lo < hi ? vec2(lo, hi) : emptyInterval();
+}
+
+// A triangle or a sphere (the light buffer lists boxes apart).
+vec2 hiddenByTriangleOrSphere(LightPlane lp, GpuOccluder o) {
   if (int(o.p0.w) == LINEA_OCCLUDER_SPHERE) return hiddenBySphere(lp, vec3(o.p0), o.p1.x);
   return hiddenByTriangle(lp, vec3(o.p0), vec3(o.p1), vec3(o.p2));
+}
+
+vec2 hiddenByOccluder(LightPlane lp, GpuOccluder o) {
+  if (int(o.p0.w) == LINEA_OCCLUDER_BOX) return hiddenByBox(lp, o);
+  return hiddenByTriangleOrSphere(lp, o);
 }
 
 // ---- Shadow rays (point lights, and --method points:N) ------------------------------------
@@ -303,7 +369,39 @@ bool segmentHitsSphere(vec3 O, vec3 X, vec3 c, float r) {
   return s > 0.0f && s < 1.0f;
 }
 
+// True when the segment from O to X enters the box strictly between them (slab test in the box's
+// frame, Kay & Kajiya 1986); never for O inside it, as hiddenByBox.
+bool segmentHitsBox(vec3 O, vec3 X, GpuOccluder o) {
+  vec3 rel = O - vec3(o.p0);
+  vec3 dir = X - O;
+  vec3 e[3];
+  e[0] = vec3(o.p1);
+  e[1] = vec3(o.p2);
+  e[2] = boxThirdEdge(o);
+  float enter = -LINEA_T_INFINITE;
+  float leave = LINEA_T_INFINITE;
+  bool outside = false;
+  for (int i = 0; i < 3; ++i) {
+    // In units of |e_i|^2, the box is -1 <= a + s b <= 1.
+    float h2 = dot(e[i], e[i]);
+    float a = dot(rel, e[i]);
+    float b = dot(dir, e[i]);
+    outside = outside || abs(a) > h2;
+    if (b == 0.0f) {
+      if (abs(a) > h2) return false;
+    } else {
+      float s0 = (-h2 - a) / b;
+      float s1 = (h2 - a) / b;
+      enter = max(enter, min(s0, s1));
+      leave = min(leave, max(s0, s1));
+    }
+  }
+  return outside && enter <= leave && enter > 0.0f && enter < 1.0f;
+}
+
 bool segmentHitsOccluder(vec3 O, vec3 X, GpuOccluder o) {
-  if (int(o.p0.w) == LINEA_OCCLUDER_SPHERE) return segmentHitsSphere(O, X, vec3(o.p0), o.p1.x);
+  int kind = int(o.p0.w);
+  if (kind == LINEA_OCCLUDER_SPHERE) return segmentHitsSphere(O, X, vec3(o.p0), o.p1.x);
+  if (kind == LINEA_OCCLUDER_BOX) return segmentHitsBox(O, X, o);
   return segmentHitsTriangle(O, X, vec3(o.p0), vec3(o.p1), vec3(o.p2));
 }

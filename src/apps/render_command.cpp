@@ -75,6 +75,7 @@ nlohmann::json frameJson(const Scene& scene, const gpu::Frame& f, const RenderOp
   j["shadows"] = {{"occluders", lb.occluders},
                   {"occluder_triangles", lb.triangles},
                   {"occluder_spheres", lb.spheres},
+                  {"occluder_boxes", lb.boxes},
                   {"cells", lb.cells},
                   {"cell_entries", lb.entries},
                   {"light_buffer_bytes", lb.bytes},

@@ -25,17 +25,23 @@ struct AxisPoint {
 struct Frame {
   dvec3 a, ab, e1, e2;
   double length2;
-  AxisPoint of(const glm::vec3& v) const {
-    const dvec3 r = dvec3(v) - a;
+  AxisPoint of(const glm::vec3& v) const { return of(dvec3(v)); }
+  AxisPoint of(const dvec3& v) const {
+    const dvec3 r = v - a;
     return {glm::dot(r, ab) / length2, {glm::dot(r, e1), glm::dot(r, e2)}};
   }
 };
 
-// A convex polygon of at most 8 corners (a triangle clipped by two planes has at most 5).
-struct Polygon {
-  AxisPoint v[8];
+// A convex polygon of at most N corners (a triangle clipped by two planes has at most 5).
+template <int N>
+struct PolygonOf {
+  AxisPoint v[N];
   int n = 0;
 };
+using Polygon = PolygonOf<8>;
+// A box's part in a slab, projected along the axis: its corners and its edges' crossings of the
+// slab's two planes, at most 8 + 2 x 12 points, and their convex hull.
+using Hull = PolygonOf<32>;
 
 // The part of a convex polygon with lo <= t <= hi (Sutherland-Hodgman, two planes); no heap:
 // this runs for every occluder, region and light at every rebuild.
@@ -75,7 +81,8 @@ struct AngularExtent {
   double distance = 0.0;
 };
 
-AngularExtent extentOfPolygon(const Polygon& poly) {
+template <int N>
+AngularExtent extentOfPolygon(const PolygonOf<N>& poly) {
   AngularExtent e;
   const int n = poly.n;
   double scale = 0.0, distance = 1e300;
@@ -109,6 +116,34 @@ AngularExtent extentOfPolygon(const Polygon& poly) {
   e.lo = phi0 + lo;
   e.hi = phi0 + hi;
   return e;
+}
+
+// The convex hull of n points in the plane perpendicular to the axis (Andrew's monotone chain),
+// counter-clockwise; collinear points dropped.
+Hull convexHull(AxisPoint* pts, int n) {
+  std::sort(pts, pts + n, [](const AxisPoint& a, const AxisPoint& b) {
+    return a.p.x != b.p.x ? a.p.x < b.p.x : a.p.y < b.p.y;
+  });
+  auto turn = [](const AxisPoint& o, const AxisPoint& a, const AxisPoint& b) {
+    return (a.p.x - o.p.x) * (b.p.y - o.p.y) - (a.p.y - o.p.y) * (b.p.x - o.p.x);
+  };
+  Hull h;
+  if (n <= 2) {
+    for (int i = 0; i < n; ++i) h.v[h.n++] = pts[i];
+    return h;
+  }
+  AxisPoint chain[2 * 32];
+  int k = 0;
+  for (int i = 0; i < n; ++i) {  // lower hull
+    while (k >= 2 && turn(chain[k - 2], chain[k - 1], pts[i]) <= 0.0) --k;
+    chain[k++] = pts[i];
+  }
+  for (int i = n - 2, lower = k + 1; i >= 0; --i) {  // upper hull
+    while (k >= lower && turn(chain[k - 2], chain[k - 1], pts[i]) <= 0.0) --k;
+    chain[k++] = pts[i];
+  }
+  for (int i = 0; i + 1 < k && h.n < 32; ++i) h.v[h.n++] = chain[i];
+  return h;
 }
 
 // Whether the segment a-b meets the box [lo, hi] (slab test).
@@ -169,9 +204,10 @@ struct Listing {
   float tLo, tHi;
 };
 
-// Lists an occluder whose part in `slab` has angular extent e and axial extent [tLo, tHi].
+// Lists an occluder whose part in `slab` has angular extent e and axial extent [tLo, tHi], in
+// the cells from `cellBase` on (0: triangles and spheres; 20 S: boxes, types.glsl).
 void listInSectors(std::vector<Listing>& out, const AngularExtent& e, int sectors, int slab,
-                   std::uint32_t occluder, double tLo, double tHi) {
+                   std::uint32_t occluder, double tLo, double tHi, int cellBase = 0) {
   // Lower bounds are stored in float: round them down, and the axial extent outwards.
   const float distance = std::max(0.0f, float(e.distance * (1.0 - 1e-6)));
   // Relative too: a point light's virtual segment is short, so its t values are large, and the
@@ -179,7 +215,8 @@ void listInSectors(std::vector<Listing>& out, const AngularExtent& e, int sector
   const float tA = float(tLo - padOf(tLo));
   const float tB = float(tHi + padOf(tHi));
   auto push = [&](int sector) {
-    out.push_back({std::uint32_t(shared::LINEA_SLABS * sector + slab), distance, occluder, tA, tB});
+    out.push_back({std::uint32_t(cellBase + shared::LINEA_SLABS * sector + slab), distance,
+                   occluder, tA, tB});
   };
   const double lo = e.lo - kSectorAnglePad, hi = e.hi + kSectorAnglePad;
   if (e.all || hi - lo >= 2.0 * kPi) {
@@ -219,7 +256,8 @@ void sortIntoCells(const std::vector<Listing>& listings, int cellCount, std::vec
 // One light's cells and entries, alone (first counts from its own entries), and the listings
 // they were sorted from (scratch whose capacity a rebuild reuses).
 struct LightCells {
-  std::vector<GpuCell> cells;
+  std::vector<GpuCell> cells;  // 2 x S x 20 slab cells, then S mask cells (types.glsl)
+  std::size_t slabCells = 0;
   std::vector<GpuCellEntry> entries;
   std::vector<Listing> listings;
 };
@@ -228,8 +266,9 @@ struct LightCells {
 int appendLightCells(LightBuffers& buffers, const LightCells& light) {
   const int firstCell = int(buffers.cells.size());
   const auto base = std::uint32_t(buffers.entries.size());
-  for (GpuCell c : light.cells) {
-    c.first += base;
+  for (std::size_t i = 0; i < light.cells.size(); ++i) {
+    GpuCell c = light.cells[i];
+    if (i < light.slabCells) c.first += base;  // a mask cell's `first` is its mask
     buffers.cells.push_back(c);
   }
   buffers.entries.insert(buffers.entries.end(), light.entries.begin(), light.entries.end());
@@ -250,6 +289,12 @@ GpuOccluder triangleOccluder(const glm::vec3& v0, const glm::vec3& v1, const glm
 GpuOccluder sphereOccluder(const glm::vec3& center, float radius) {
   return {glm::vec4(center, float(shared::LINEA_OCCLUDER_SPHERE)), glm::vec4(radius, 0, 0, 0),
           glm::vec4(0.0f)};
+}
+
+GpuOccluder boxOccluder(const glm::vec3& c, const glm::vec3& e0, const glm::vec3& e1,
+                        const glm::vec3& e2) {
+  return {glm::vec4(c, float(shared::LINEA_OCCLUDER_BOX)), glm::vec4(e0, glm::length(e2)),
+          glm::vec4(e1, 0.0f)};
 }
 
 void lightAxisFrame(const glm::vec3& a, const glm::vec3& b, glm::vec3& e1, glm::vec3& e2) {
@@ -297,6 +342,51 @@ std::vector<int> appendLinearLightCells(LightBuffers& buffers,
 
 namespace {
 
+// Lists a box in every cell its part in each slab touches: that part is the box clipped to the
+// slab, whose projection along the axis is the hull of its corners within the slab and of its
+// edges' crossings of the slab's planes.
+void listBox(std::vector<Listing>& listings, const Frame& f, const GpuOccluder& o, int sectors,
+             std::uint32_t index) {
+  const dvec3 c(glm::vec3(o.p0)), e0(glm::vec3(o.p1)), e1(glm::vec3(o.p2)),
+      e2(shared::boxThirdEdge(o));
+  AxisPoint corner[8];
+  double tMin = INFINITY, tMax = -INFINITY;
+  for (int i = 0; i < 8; ++i) {
+    corner[i] = f.of(c + (i & 1 ? e0 : -e0) + (i & 2 ? e1 : -e1) + (i & 4 ? e2 : -e2));
+    tMin = std::min(tMin, corner[i].t);
+    tMax = std::max(tMax, corner[i].t);
+  }
+  int k0, k1;
+  slabRange(tMin, tMax, k0, k1);
+  for (int k = k0; k <= k1; ++k) {
+    const double lo = slabLo(k), hi = slabHi(k);
+    AxisPoint pts[32];
+    int n = 0;
+    for (const AxisPoint& p : corner)
+      if (p.t >= lo && p.t <= hi) pts[n++] = p;
+    if (k0 != k1)
+      for (int i = 0; i < 8; ++i)
+        for (int bit = 1; bit < 8; bit <<= 1) {
+          if (i & bit) continue;  // each edge once, from its corner with the bit clear
+          const AxisPoint& p = corner[i];
+          const AxisPoint& q = corner[i | bit];
+          for (const double plane : {lo, hi}) {
+            if (!std::isfinite(plane) || !((p.t - plane) * (q.t - plane) < 0.0)) continue;
+            const double s = (plane - p.t) / (q.t - p.t);
+            pts[n++] = {plane, p.p + s * (q.p - p.p)};
+          }
+        }
+    if (n == 0) continue;
+    double tLo = pts[0].t, tHi = pts[0].t;
+    for (int q = 1; q < n; ++q) {
+      tLo = std::min(tLo, pts[q].t);
+      tHi = std::max(tHi, pts[q].t);
+    }
+    listInSectors(listings, extentOfPolygon(convexHull(pts, n)), sectors, k, index, tLo, tHi,
+                  shared::LINEA_SLABS * sectors);
+  }
+}
+
 void buildLightCells(const LightBuffers& buffers, const glm::vec3& a, const glm::vec3& b,
                      int sectors, LightCells& out) {
   sectors = std::max(1, sectors);
@@ -320,7 +410,7 @@ void buildLightCells(const LightBuffers& buffers, const glm::vec3& a, const glm:
   for (std::size_t i = 0; i < buffers.occluders.size(); ++i) {
     const GpuOccluder& o = buffers.occluders[i];
     const auto index = std::uint32_t(i);
-    const int solid = int(o.p0.w) == shared::LINEA_OCCLUDER_SPHERE ? -1 : int(o.p1.w) - 1;
+    const int solid = int(o.p0.w) == shared::LINEA_OCCLUDER_TRIANGLE ? int(o.p1.w) - 1 : -1;
     if (solid >= 0 && solid < int(clear.size()) && clear[std::size_t(solid)]) {
       const dvec3 p0(glm::vec3(o.p0));
       const dvec3 n = glm::cross(dvec3(glm::vec3(o.p1)) - p0, dvec3(glm::vec3(o.p2)) - p0);
@@ -350,6 +440,10 @@ void buildLightCells(const LightBuffers& buffers, const glm::vec3& a, const glm:
       }
       continue;
     }
+    if (int(o.p0.w) == shared::LINEA_OCCLUDER_BOX) {
+      listBox(listings, f, o, sectors, index);
+      continue;
+    }
     Polygon tri;
     tri.n = 3;
     tri.v[0] = f.of(glm::vec3(o.p0));
@@ -371,7 +465,19 @@ void buildLightCells(const LightBuffers& buffers, const glm::vec3& a, const glm:
       listInSectors(listings, extentOfPolygon(part), sectors, k, index, lo, hi);
     }
   }
-  sortIntoCells(listings, shared::LINEA_SLABS * sectors, out.cells, out.entries);
+  const int slabCells = shared::LINEA_SLABS * sectors;
+  sortIntoCells(listings, 2 * slabCells, out.cells, out.entries);
+  // Each sector's masks of the slabs that list anything: triangles and spheres, boxes.
+  out.slabCells = out.cells.size();
+  for (int sector = 0; sector < sectors; ++sector) {
+    std::uint32_t mask = 0u, boxMask = 0u;
+    for (int k = 0; k < shared::LINEA_SLABS; ++k) {
+      const std::size_t c = std::size_t(shared::LINEA_SLABS * sector + k);
+      if (out.cells[c].count > 0) mask |= 1u << k;
+      if (out.cells[c + std::size_t(slabCells)].count > 0) boxMask |= 1u << k;
+    }
+    out.cells.push_back({mask, boxMask});
+  }
 }
 
 }  // namespace

@@ -31,6 +31,10 @@ inline constexpr double kRegionPad = 1e-4;
 GpuOccluder triangleOccluder(const glm::vec3& v0, const glm::vec3& v1, const glm::vec3& v2,
                              int solid = -1);
 GpuOccluder sphereOccluder(const glm::vec3& center, float radius);
+// A box with centre c and orthogonal half-edge vectors e0, e1, e2 (right-handed: e2 along
+// e0 x e1; types.glsl).
+GpuOccluder boxOccluder(const glm::vec3& c, const glm::vec3& e0, const glm::vec3& e1,
+                        const glm::vec3& e2);
 
 // The unit vectors e1, e2 perpendicular to B - A from which sectors are measured.
 void lightAxisFrame(const glm::vec3& a, const glm::vec3& b, glm::vec3& e1, glm::vec3& e2);
@@ -60,8 +64,9 @@ struct LightBuffers {
   }
 };
 
-// Appends the S x 20 cells (sectors x slabs, types.glsl) of the linear light a->b (frame from
-// lightAxisFrame) and their entries; returns the index of its first cell. sectors >= 1.
+// Appends the S x 20 cells (sectors x slabs, types.glsl) and the S mask cells of the linear light
+// a->b (frame from lightAxisFrame) and their entries; returns the index of its first cell. sectors
+// >= 1.
 int appendLinearLightCells(LightBuffers& buffers, const glm::vec3& a, const glm::vec3& b,
                            int sectors);
 

@@ -11,6 +11,12 @@ using shared::GpuOccluder;
 namespace {
 
 void occluderBounds(const GpuOccluder& o, vec3& lo, vec3& hi) {
+  if (int(o.p0.w) == shared::LINEA_OCCLUDER_BOX) {
+    const vec3 h = glm::abs(vec3(o.p1)) + glm::abs(vec3(o.p2)) + glm::abs(shared::boxThirdEdge(o));
+    lo = vec3(o.p0) - h;
+    hi = vec3(o.p0) + h;
+    return;
+  }
   if (int(o.p0.w) == shared::LINEA_OCCLUDER_SPHERE) {
     lo = vec3(o.p0) - vec3(o.p1.x);
     hi = vec3(o.p0) + vec3(o.p1.x);

@@ -211,7 +211,8 @@ struct Renderer::Impl {
 
   void gatherShadowOccluders() {
     shadowData = LightBuffers{};
-    if (settings.shadows) shadowData.occluders = gatherOccluders(scene, &shadowData.solids);
+    if (settings.shadows)
+      shadowData.occluders = gatherOccluders(scene, &shadowData.solids, /*boxes=*/true);
     shadowsActive = !shadowData.occluders.empty();
     uploadOccluders();
   }
@@ -347,8 +348,12 @@ struct Renderer::Impl {
 
   void uploadOccluders() {
     bufferInfo = LightBufferInfo{};
-    for (const GpuOccluder& o : shadowData.occluders)
-      ++(int(o.p0.w) == shared::LINEA_OCCLUDER_SPHERE ? bufferInfo.spheres : bufferInfo.triangles);
+    for (const GpuOccluder& o : shadowData.occluders) {
+      const int kind = int(o.p0.w);
+      ++(kind == shared::LINEA_OCCLUDER_SPHERE ? bufferInfo.spheres
+         : kind == shared::LINEA_OCCLUDER_BOX  ? bufferInfo.boxes
+                                               : bufferInfo.triangles);
+    }
     bufferInfo.occluders = shadowData.occluders.size();
     fillStorage(occluderBuffer, shadowData.occluders);
   }

@@ -46,6 +46,7 @@ struct LightBufferInfo {
   std::size_t occluders = 0;
   std::size_t triangles = 0;
   std::size_t spheres = 0;
+  std::size_t boxes = 0;  // box meshes, each one occluder (scene/occluders.h, boxOf)
   std::size_t cells = 0;
   std::size_t entries = 0;
   std::size_t bytes = 0;  // occluders, cells and entries as uploaded

@@ -2,6 +2,7 @@
 // shadows, and the exact spheres. CPU only.
 #pragma once
 
+#include <optional>
 #include <vector>
 
 #include "core/light_buffer.h"
@@ -10,13 +11,21 @@
 
 namespace linea {
 
-// For the GPU's light buffers; triangles with no area are left out (they hide nothing). When
-// `solids` is given, the meshes that are closed and wound outwards (every edge, by position,
-// shared by exactly two triangles in opposite directions; positive volume) are recorded there
-// and their triangles marked with the solid's index (light_buffer.h, SolidBounds), so that each
-// light's cells can leave out the faces that turn their back on it.
+// For the GPU's light buffers; triangles with no area are left out (they hide nothing). With
+// `boxes`, a mesh that is a box (boxOf) is one box occluder instead of its 12 triangles. When
+// `solids` is given, the other meshes that are closed and wound outwards (every edge, by
+// position, shared by exactly two triangles in opposite directions; positive volume) are
+// recorded there and their triangles marked with the solid's index (light_buffer.h,
+// SolidBounds), so that each light's cells can leave out the faces that turn their back on it.
 std::vector<GpuOccluder> gatherOccluders(const Scene& scene,
-                                         std::vector<SolidBounds>* solids = nullptr);
+                                         std::vector<SolidBounds>* solids = nullptr,
+                                         bool boxes = false);
+
+// The box occluder a mesh stands for: a closed, outward-wound mesh of 12 triangles over 8
+// corners that are c +- e0 +- e1 +- e2 with orthogonal e0, e1, e2, up to what float positions
+// resolve (a millionth of the largest coordinate and of the box's size). A box is tested as one
+// convex solid (visibility.glsl, hiddenByBox) rather than as its faces.
+std::optional<GpuOccluder> boxOf(const Mesh& mesh);
 
 // Whether the mesh is a closed surface wound outwards (as gatherOccluders decides).
 bool isOutwardClosedSolid(const Mesh& mesh);

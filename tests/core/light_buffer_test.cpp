@@ -86,11 +86,13 @@ TEST(LightBuffer, CellsListEveryOccluderThatHidesAndShadingIsIdenticalToBruteFor
         std::set<unsigned> reached;
         for (int slab = shared::slabOf(std::min(tO, t0)); slab <= shared::slabOf(std::max(tO, t1));
              ++slab) {
-          const GpuCell c =
-              buffers.cells[std::size_t(light.cells.x + shared::LINEA_SLABS * sector + slab)];
-          for (unsigned e = c.first; e < c.first + c.count; ++e) {
-            if (buffers.entries[e].axisDistance > reach) break;
-            reached.insert(buffers.entries[e].occluder);
+          for (int kind = 0; kind < 2; ++kind) {  // triangles and spheres, boxes
+            const GpuCell c = buffers.cells[std::size_t(
+                light.cells.x + shared::LINEA_SLABS * (kind * light.cells.y + sector) + slab)];
+            for (unsigned e = c.first; e < c.first + c.count; ++e) {
+              if (buffers.entries[e].axisDistance > reach) break;
+              reached.insert(buffers.entries[e].occluder);
+            }
           }
         }
         (void)region;
@@ -108,7 +110,7 @@ TEST(LightBuffer, CellsListEveryOccluderThatHidesAndShadingIsIdenticalToBruteFor
   }
   std::printf(
       "%ld fragments, %ld shadowed, %ld overflowed; occluders tested per fragment "
-      "(of 135): S=1 %.1f, S=3 %.1f, S=24 %.1f, S=720 %.1f\n",
+      "(of 150): S=1 %.1f, S=3 %.1f, S=24 %.1f, S=720 %.1f\n",
       fragments, hiding, overflowed, double(tested[0]) / fragments, double(tested[1]) / fragments,
       double(tested[2]) / fragments, double(tested[3]) / fragments);
   EXPECT_GT(hiding, fragments / 4);
@@ -122,22 +124,36 @@ TEST(LightBuffer, SortedByDistanceAndSizedAsListed) {
   buffers.occluders = s.occluders;
   const int first = appendLinearLightCells(buffers, s.a, s.b, 36);
   EXPECT_EQ(first, 0);
-  ASSERT_EQ(buffers.cells.size(), 36u * 20u);
+  // Per sector 20 slab cells of triangles and spheres, 20 of boxes, and a mask cell.
+  ASSERT_EQ(buffers.cells.size(), 36u * 41u);
   std::size_t total = 0;
-  for (const GpuCell& c : buffers.cells) {
+  for (std::size_t i = 0; i < 2u * 36u * 20u; ++i) {
+    const GpuCell& c = buffers.cells[i];
     EXPECT_EQ(c.first, total);
     total += c.count;
-    for (unsigned e = c.first + 1; e < c.first + c.count; ++e)
-      EXPECT_LE(buffers.entries[e - 1].axisDistance, buffers.entries[e].axisDistance);
+    const bool boxes = i >= 36u * 20u;
+    for (unsigned e = c.first; e < c.first + c.count; ++e) {
+      if (e > c.first) {
+        EXPECT_LE(buffers.entries[e - 1].axisDistance, buffers.entries[e].axisDistance);
+      }
+      EXPECT_EQ(
+          int(buffers.occluders[buffers.entries[e].occluder].p0.w) == shared::LINEA_OCCLUDER_BOX,
+          boxes);
+    }
+    // The sector's masks say whether the slab lists anything.
+    const std::size_t j = i % (36u * 20u);
+    const GpuCell& mask = buffers.cells[2u * 36u * 20u + j / 20u];
+    EXPECT_EQ(((boxes ? mask.count : mask.first) >> (j % 20u)) & 1u, c.count > 0 ? 1u : 0u)
+        << "cell " << i;
   }
   EXPECT_EQ(total, buffers.entries.size());
   EXPECT_EQ(buffers.bytes(),
             buffers.occluders.size() * 48 + buffers.cells.size() * 8 + buffers.entries.size() * 16);
-  // A point light's virtual segment appends its own S x 3 cells after the linear light's.
+  // A point light's virtual segment appends its own cells after the linear light's.
   const GpuLinearLight virtualLight = appendPointLightCells(buffers, s.a, vec3(0, 1, 0), 1e-3f, 24);
-  EXPECT_EQ(virtualLight.cells.x, 36 * 20);
+  EXPECT_EQ(virtualLight.cells.x, 36 * 41);
   EXPECT_EQ(virtualLight.cells.y, 24);
-  EXPECT_EQ(buffers.cells.size(), 36u * 20u + 24u * 20u);
+  EXPECT_EQ(buffers.cells.size(), 36u * 41u + 24u * 41u);
 }
 
 // Shadow rays of point lights against their cells agree with testing every occluder.

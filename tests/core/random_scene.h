@@ -17,7 +17,7 @@ struct RandomScene {
 };
 
 // Occluders of every kind the cells must handle: small and large triangles, triangles through
-// the axis and across the region boundaries, spheres around the axis and far from it.
+// the axis and across the region boundaries, spheres around the axis and far from it, boxes.
 inline RandomScene randomScene(std::mt19937& rng) {
   std::uniform_real_distribution<float> U(0.0f, 1.0f);
   RandomScene s;
@@ -38,6 +38,17 @@ inline RandomScene randomScene(std::mt19937& rng) {
     const float t = -0.5f + 2.0f * U(rng);
     const glm::vec3 c = glm::mix(s.a, s.b, t) + glm::vec3(randomUnit(rng)) * (2.5f * U(rng));
     s.occluders.push_back(sphereOccluder(c, 0.05f + 0.5f * U(rng)));
+  }
+  // Boxes of any orientation, some around the axis or across the region boundaries.
+  for (int i = 0; i < 15; ++i) {
+    const float t = -0.5f + 2.0f * U(rng);
+    const glm::vec3 c = glm::mix(s.a, s.b, t) + glm::vec3(randomUnit(rng)) * (2.5f * U(rng));
+    const glm::vec3 x = glm::vec3(randomUnit(rng));
+    const glm::vec3 y = glm::normalize(glm::cross(x, glm::vec3(randomUnit(rng))));
+    const float size = i % 5 == 0 ? 2.0f : 0.4f;
+    s.occluders.push_back(boxOccluder(c, x * (size * (0.05f + U(rng))),
+                                      y * (size * (0.05f + U(rng))),
+                                      glm::cross(x, y) * (size * (0.05f + U(rng)))));
   }
   return s;
 }

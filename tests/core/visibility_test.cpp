@@ -94,7 +94,46 @@ struct Shadowing {
   reference::Occluders asReference;
 };
 
-Shadowing randomShadowing(std::mt19937& rng, bool sphere) {
+enum class Kind { triangle, sphere, box };
+
+// A box's 12 triangles, outward (the reference sees the box as the mesh it stands for).
+void addBoxTriangles(const shared::GpuOccluder& box, reference::Occluders& out) {
+  const dvec3 c(vec3(box.p0)),
+      e[3] = {dvec3(vec3(box.p1)), dvec3(vec3(box.p2)), dvec3(shared::boxThirdEdge(box))};
+  auto corner = [&](int i) {
+    return c + (i & 1 ? e[0] : -e[0]) + (i & 2 ? e[1] : -e[1]) + (i & 4 ? e[2] : -e[2]);
+  };
+  // Each face as two triangles; the winding does not matter to a shadow ray.
+  const int faces[6][4] = {{0, 2, 6, 4}, {1, 5, 7, 3}, {0, 4, 5, 1},
+                           {2, 3, 7, 6}, {0, 1, 3, 2}, {4, 6, 7, 5}};
+  for (const auto& f : faces) {
+    out.triangles.push_back({corner(f[0]), corner(f[1]), corner(f[2])});
+    out.triangles.push_back({corner(f[0]), corner(f[2]), corner(f[3])});
+  }
+}
+
+// A box of random size and orientation centred on C, O outside it.
+shared::GpuOccluder randomBox(std::mt19937& rng, dvec3 C, double size, const dvec3& O) {
+  std::uniform_real_distribution<double> U(0.0, 1.0);
+  for (int attempt = 0;; ++attempt) {
+    // O next to C is inside every box there: move the box away.
+    if (attempt == 50) C = O + 3.0 * size * randomUnit(rng);
+    const dvec3 a = randomUnit(rng);
+    const dvec3 b = glm::normalize(glm::cross(a, randomUnit(rng)));
+    const dvec3 c = glm::cross(a, b);
+    const shared::GpuOccluder box =
+        boxOccluder(vec3(C), vec3(a * size * (0.05 + U(rng))), vec3(b * size * (0.05 + U(rng))),
+                    vec3(c * size * (0.05 + U(rng))));
+    // O inside the box would not be shadowed by it, where its triangles hide everything.
+    bool inside = true;
+    const vec3 e[3] = {vec3(box.p1), vec3(box.p2), shared::boxThirdEdge(box)};
+    for (const vec3& x : e)
+      inside = inside && std::abs(glm::dot(vec3(O - C), x)) <= 1.01f * glm::dot(x, x);
+    if (!inside) return box;
+  }
+}
+
+Shadowing randomShadowing(std::mt19937& rng, Kind kind) {
   std::uniform_real_distribution<double> U(0.0, 1.0);
   Shadowing s;
   for (;;) {
@@ -116,7 +155,10 @@ Shadowing randomShadowing(std::mt19937& rng, bool sphere) {
   const dvec3 X = s.A + t * (s.B - s.A);
   const dvec3 C = s.O + (0.15 + 0.8 * U(rng)) * (X - s.O);
   const double size = glm::length(C - s.O) * (0.05 + 0.5 * U(rng));
-  if (sphere) {
+  if (kind == Kind::box) {
+    s.occluder = randomBox(rng, C + 0.5 * size * randomUnit(rng), size, s.O);
+    addBoxTriangles(s.occluder, s.asReference);
+  } else if (kind == Kind::sphere) {
     const float r = float(size);
     s.occluder = sphereOccluder(vec3(C + 0.5 * size * randomUnit(rng)), r);
     s.asReference.spheres.push_back({dvec3(vec3(s.occluder.p0)), double(r)});
@@ -131,13 +173,13 @@ Shadowing randomShadowing(std::mt19937& rng, bool sphere) {
 
 // 4096 shadow rays per configuration: every ray whose parameter is farther than a small band
 // from the analytic interval's ends agrees with it, and the hidden lengths agree.
-void checkHiddenIntervalsAgainstRays(bool sphere) {
-  std::mt19937 rng(sphere ? 11 : 5);
+void checkHiddenIntervalsAgainstRays(Kind kind) {
+  std::mt19937 rng(kind == Kind::sphere ? 11 : kind == Kind::box ? 17 : 5);
   int cutting = 0, mismatches = 0;
   double worstLength = 0.0;
   const int configs = 1500, rays = 4096;
   for (int c = 0; c < configs; ++c) {
-    const Shadowing s = randomShadowing(rng, sphere);
+    const Shadowing s = randomShadowing(rng, kind);
     shared::LightPlane lp;
     ASSERT_TRUE(
         shared::lightPlaneOf(vec3(s.O), vec3(s.A), vec3(s.B), float(s.t0), float(s.t1), lp));
@@ -164,14 +206,57 @@ void checkHiddenIntervalsAgainstRays(bool sphere) {
   std::printf(
       "%s: %d of %d configurations cut the light triangle; worst hidden-length "
       "difference %.2e of the window\n",
-      sphere ? "spheres" : "triangles", cutting, configs, worstLength);
+      kind == Kind::sphere ? "spheres"
+      : kind == Kind::box  ? "boxes"
+                           : "triangles",
+      cutting, configs, worstLength);
 }
 
 TEST(HiddenInterval, TrianglesAgreeWithSampledRays) {
-  checkHiddenIntervalsAgainstRays(false);
+  checkHiddenIntervalsAgainstRays(Kind::triangle);
 }
 TEST(HiddenInterval, SpheresAgreeWithSampledRays) {
-  checkHiddenIntervalsAgainstRays(true);
+  checkHiddenIntervalsAgainstRays(Kind::sphere);
+}
+// A box is one occluder (hiddenByBox); the reference samples rays against its 12 triangles.
+TEST(HiddenInterval, BoxesAgreeWithSampledRays) {
+  checkHiddenIntervalsAgainstRays(Kind::box);
+}
+
+// Shadow rays against a box (segmentHitsBox) agree with rays against its triangles, and O
+// inside a box is not shadowed by it.
+TEST(ShadowRay, BoxesAgreeWithTheirTriangles) {
+  std::mt19937 rng(23);
+  std::uniform_real_distribution<double> U(0.0, 1.0);
+  int hits = 0, mismatches = 0;
+  for (int c = 0; c < 20000; ++c) {
+    const dvec3 O = 2.0 * randomUnit(rng) * U(rng), X = 2.0 * randomUnit(rng) * U(rng);
+    const shared::GpuOccluder box = randomBox(rng, randomUnit(rng) * U(rng), 1.0, O);
+    reference::Occluders tris;
+    addBoxTriangles(box, tris);
+    const bool got = shared::segmentHitsOccluder(vec3(O), vec3(X), box);
+    // Rays that graze an edge or end at a face may go either way in float.
+    const double margin = 1e-4;
+    bool nearBoundary = false;
+    for (double d : {-margin, margin}) {
+      const dvec3 X2 = X + d * glm::normalize(X - O + dvec3(1e-9));
+      nearBoundary = nearBoundary || reference::segmentBlocked(O, X2, tris) !=
+                                         reference::segmentBlocked(O, X, tris);
+    }
+    const bool expected = reference::segmentBlocked(O, X, tris);
+    hits += expected;
+    if (got != expected && !nearBoundary) ++mismatches;
+  }
+  EXPECT_LE(mismatches, 2);  // grazing edges, which the end-point jitter does not catch
+  EXPECT_GT(hits, 2000);
+  const shared::GpuOccluder unit =
+      boxOccluder(vec3(0), vec3(1, 0, 0), vec3(0, 1, 0), vec3(0, 0, 1));
+  EXPECT_FALSE(shared::segmentHitsOccluder(vec3(0.5f), vec3(5.0f), unit));  // from inside
+  EXPECT_TRUE(shared::segmentHitsOccluder(vec3(-5.0f), vec3(5.0f), unit));
+  shared::LightPlane lp;
+  ASSERT_TRUE(shared::lightPlaneOf(vec3(0.2f), vec3(-1, 3, 0), vec3(1, 3, 0), 0.0f, 1.0f, lp));
+  const vec2 h = shared::hiddenByOccluder(lp, unit);
+  EXPECT_FALSE(h.x < h.y) << "O inside the box";
 }
 
 TEST(HiddenInterval, DegenerateAndFarOccludersHideNothing) {
@@ -208,7 +293,7 @@ TEST(LinearLightShadowed, AgreesWithQuadratureOverRaySampledVisibility) {
   double worstDiffuse = 0.0, worstSpecular = 0.0;
   int shadowed = 0;
   for (int c = 0; c < 400; ++c) {
-    const Shadowing s = randomShadowing(rng, false);
+    const Shadowing s = randomShadowing(rng, c % 3 == 2 ? Kind::box : Kind::triangle);
     LightBuffers buffers;
     buffers.occluders.push_back(s.occluder);
     reference::Occluders ref = s.asReference;
