@@ -65,6 +65,7 @@ struct Measured {
   double gbuffer = 0, lighting = 0, tonemap = 0, wall = 0;
   double occludersTested = 0;  // mean per covered pixel, all lights
   std::size_t overflowedPixels = 0;
+  std::size_t truncatedPixels = 0;
   gpu::LightBufferInfo lightBuffer;
   gpu::Frame frame;
 };
@@ -94,5 +95,6 @@ void benchTable2(BenchRun& run);
 void benchTable3(BenchRun& run);
 void benchCurves(BenchRun& run);
 void benchCafeteria(BenchRun& run);
+void benchRooms(BenchRun& run);
 
 }  // namespace linea::app

@@ -44,6 +44,7 @@ Measured measureFrames(const Scene& scene, const gpu::RenderSettings& settings, 
     t.push_back(f.times.tonemap);
     m.occludersTested = f.meanOccludersTested;
     m.overflowedPixels = f.overflowedPixels;
+    m.truncatedPixels = f.truncatedPixels;
     m.frame = std::move(f);
   }
   m.gbuffer = median(g);
@@ -101,13 +102,13 @@ void BenchRun::progress(const std::string& line) const {
 
 namespace {
 
-const char* const kSuites[] = {"table1", "table2", "table3", "curves", "cafeteria"};
+const char* const kSuites[] = {"table1", "table2", "table3", "curves", "cafeteria", "rooms"};
 
 std::string benchUsage() {
   return R"(usage: linea bench [options]
 
 Measures the speed/accuracy trade on this machine, in one run: the paper's Tables I-III, the
-curves of error and cost, the cafeteria frame. Writes DIR/results.json, DIR/results.csv,
+curves of error and cost, the cafeteria frame, the cost of shadows in real rooms. Writes DIR/results.json, DIR/results.csv,
 DIR/report.md and DIR/plots/ (PNGs drawn with gnuplot through tools/plot-bench.sh when gnuplot
 is installed; the .dat files always).
 
@@ -115,14 +116,14 @@ options:
   --quick              the quick mode (default): k = 1, 2, 4, ..., 64 point lights, fewer
                        curve points; under 2 minutes at 320x240 on 2 cores (llvmpipe)
   --full               every k = 1..64, every degree, larger levels and sizes
-  --suites LIST        comma-separated, from: table1, table2, table3, curves, cafeteria
-                       (default: all)
+  --suites LIST        comma-separated, from: table1, table2, table3, curves, cafeteria,
+                       rooms (default: all)
   -o, --output DIR     where the results go (default bench-results)
   --size WxH           image size (default 320x240)
   --frames N           measured frames per configuration after one warm-up (default 5, >= 5
                        recommended; the median is reported)
   --backend B          osmesa (default) or egl (headless EGL: the GPU where there is one)
-  --hotel-room PATH    the hotel room glTF for the build-time curve (default
+  --hotel-room PATH    the hotel room glTF for the build-time curve and rooms (default
                        ../shared/models-real/hotel-room/hotel-room.gltf)
   -h, --help           show this help
 
@@ -259,6 +260,7 @@ int benchCommand(const std::vector<std::string>& args) {
       if (s == "table3") benchTable3(run);
       if (s == "curves") benchCurves(run);
       if (s == "cafeteria") benchCafeteria(run);
+      if (s == "rooms") benchRooms(run);
     }
     const double seconds = std::chrono::duration<double>(Clock::now() - t0).count();
     BenchResults& r = run.results;

@@ -10,6 +10,8 @@
 #include <thread>
 
 #include "apps/bench.h"
+#include "apps/options.h"
+#include "apps/scene_setup.h"
 #include "core/chebyshev.h"
 #include "core/light_buffer.h"
 #include "core/occluder_grid.h"
@@ -228,8 +230,11 @@ void benchTable3(BenchRun& run) {
      << "sphereflake 1, 0.666, 0.629, 0.575, 0.551, 0.533, 0.528; tetrahedron 1, 0.973, 0.951, "
      << "0.943, 0.924, 0.912, 0.913 (its best, with a 25^3 or 50^3 grid as well: 0.399 and "
      << "0.0114).\n\n"
-     << "| scene | S | lighting ms | time / time(S=1) | speed-up | occluders tested | build ms | "
-        "buffer bytes |\n|---|---|---|---|---|---|---|---|\n";
+     << "The shadow part is the lighting time less the lighting time without shadows (measured in "
+     << "the same run): what sectors can change.\n\n"
+     << "| scene | S | lighting ms | time / time(S=1) | speed-up | shadow part ms | shadow "
+        "part speed-up | occluders tested | build ms | buffer bytes |\n"
+        "|---|---|---|---|---|---|---|---|---|---|\n";
   PlotData plot;
   plot.title = "Table III: lighting time against sectors, normalised by S = 1";
   plot.xlabel = "sectors S";
@@ -251,18 +256,25 @@ void benchTable3(BenchRun& run) {
       const Measured m = measureFrames(scene, rs, run.options.frames);
       if (S == 1) base = m.lighting;
       norm.push_back(m.lighting / base);
+      // The shadow part: what sectors can change (the shading itself stays).
+      const double shadowPart = std::max(m.lighting - shadingOnly, 1e-3);
+      const double shadowBase = std::max(base - shadingOnly, 1e-3);
       if (S == 720) speedup720 = base / m.lighting;
       out.push_back({{"scene", name},
                      {"sectors", S},
                      {"lighting_ms", m.lighting},
                      {"normalised", m.lighting / base},
                      {"occluders_tested", m.occludersTested},
+                     {"shadow_part_ms", shadowPart},
+                     {"shadow_part_speedup", shadowBase / shadowPart},
                      {"build_ms", m.lightBuffer.buildMs},
                      {"bytes", m.lightBuffer.bytes}});
       run.results.add("table3", name, "", S, "lighting_ms", m.lighting);
       run.results.add("table3", name, "", S, "occluders_tested", m.occludersTested);
+      run.results.add("table3", name, "", S, "shadow_part_speedup", shadowBase / shadowPart);
       md << "| " << name << " | " << S << " | " << fixed(m.lighting) << " | "
          << fixed(m.lighting / base, 3) << " | " << fixed(base / m.lighting, 1) << " | "
+         << fixed(shadowPart) << " | " << fixed(shadowBase / shadowPart, 1) << " | "
          << fixed(m.occludersTested, 1) << " | " << fixed(m.lightBuffer.buildMs, 2) << " | "
          << m.lightBuffer.bytes << " |\n";
     }
@@ -275,7 +287,7 @@ void benchTable3(BenchRun& run) {
          "the shading without shadows (" + fixed(shadingOnly) + " ms) stays whatever S is, so " +
              "no S can do better than t(S=1) / t(no shadows) = " + fixed(base / shadingOnly, 1) +
              "; at S = 720 the shadows add " + fixed(base / speedup720 - shadingOnly) + " ms"});
-    md << "| " << name << " | no shadows | " << fixed(shadingOnly) << " | | | 0 | | |\n";
+    md << "| " << name << " | no shadows | " << fixed(shadingOnly) << " | | | | | 0 | | |\n";
   }
   for (std::size_t i = 0; i < std::size(sectorCounts); ++i)
     plot.rows.push_back({double(sectorCounts[i]), cols[0][i], cols[1][i]});
@@ -682,6 +694,127 @@ void benchCafeteria(BenchRun& run) {
            fixed(1e6 * rebuildMs / double(std::max<std::size_t>(1, info.occluders * 12)), 0) +
            " ns per occluder per light on " + std::to_string(std::thread::hardware_concurrency()) +
            " threads"});
+  run.results.report.push_back(md.str());
+}
+
+// ---- Rooms: the cost of exact shadows in real rooms ---------------------------------------------
+
+// The hotel room as the README renders it: its camera and two tubes under the ceiling
+// (millimetres).
+std::vector<std::string> hotelRoomArguments(const std::string& path) {
+  return {path,
+          "--look-from",
+          "12800,1700,-10700",
+          "--look-at",
+          "8000,600,-2000",
+          "--fov",
+          "75",
+          "--add-light",
+          "8300,2040,-3500:11700,2040,-3500:1500",
+          "--add-light",
+          "8300,2040,-7500:11700,2040,-7500:1500"};
+}
+
+void benchRooms(BenchRun& run) {
+  struct Room {
+    std::string name;
+    Scene scene;
+    double ratioGoal, testedGoal;  // the goals of issue 12; testedGoal 0: none set
+  };
+  std::vector<Room> rooms;
+  std::ostringstream md;
+  md << "## Rooms: the cost of exact shadows\n\n"
+     << "Each room with shadows and without (`--no-shadows`), in the same run, "
+     << run.options.width << "x" << run.options.height << ", median of " << run.options.frames
+     << " frames: the lighting pass's time with shadows over its time without, the occluders "
+     << "tested per covered pixel and linear light, the pixels whose visible set overflowed or "
+     << "whose walk was cut at the bound, and the CPU rebuild of every light buffer with the "
+     << "lights moved a little (as an animation would). The hotel room is rendered as the README "
+     << "shows it (its camera, two tubes added).\n\n";
+  rooms.push_back({"cafeteria", run.generated("cafeteria"), 3.0, 3.0});
+  if (std::filesystem::exists(run.options.hotelRoom)) {
+    try {
+      rooms.push_back({"hotel room",
+                       prepareScene(parseRenderOptions(hotelRoomArguments(run.options.hotelRoom))),
+                       4.0, 5.0});
+    } catch (const std::exception& e) {
+      md << "(hotel room not loaded: " << e.what() << ")\n\n";
+    }
+  } else {
+    md << "(hotel room not found at " << run.options.hotelRoom << "; `--hotel-room PATH`)\n\n";
+  }
+  rooms.push_back({"desk", run.generated("desk"), 3.0, 0.0});
+  md << "| room | lights | occluders | lighting ms, shadows | no shadows | shadows / no shadows "
+        "| occluders tested per pixel and light | overflowed pixels | truncated pixels | "
+        "rebuild ms (CPU) |\n|---|---|---|---|---|---|---|---|---|---|\n";
+  nlohmann::json out = nlohmann::json::array();
+  for (const Room& room : rooms) {
+    run.progress("rooms: " + room.name);
+    gpu::RenderSettings rs = run.settings();
+    gpu::RenderSettings none = rs;
+    none.shadows = false;
+    const Measured shadowed = measureFrames(room.scene, rs, run.options.frames);
+    const Measured open = measureFrames(room.scene, none, run.options.frames);
+    const double ratio = shadowed.lighting / std::max(open.lighting, 1e-6);
+    const std::size_t lights = std::max<std::size_t>(1, room.scene.linearLights.size());
+    const double tested = shadowed.occludersTested / double(lights);
+    std::vector<double> rebuild;
+    {
+      gpu::Renderer renderer(room.scene, rs);
+      const float step = 1e-3f * glm::length(room.scene.bounds().extent());
+      for (int i = 0; i < std::max(run.options.frames, 5); ++i) {
+        std::vector<LinearLight> moved = room.scene.linearLights;
+        for (LinearLight& ml : moved) {
+          ml.a.x += step * float(i + 1);
+          ml.b.x += step * float(i + 1);
+        }
+        renderer.setLinearLights(moved);
+        rebuild.push_back(renderer.lightBufferInfo().buildMs);
+      }
+    }
+    const double rebuildMs = median(rebuild);
+    out.push_back({{"room", room.name},
+                   {"linear_lights", room.scene.linearLights.size()},
+                   {"occluders", shadowed.lightBuffer.occluders},
+                   {"occluder_boxes", shadowed.lightBuffer.boxes},
+                   {"lighting_ms", shadowed.lighting},
+                   {"lighting_no_shadows_ms", open.lighting},
+                   {"shadows_over_no_shadows", ratio},
+                   {"occluders_tested_per_pixel_and_light", tested},
+                   {"overflowed_pixels", shadowed.overflowedPixels},
+                   {"truncated_pixels", shadowed.truncatedPixels},
+                   {"rebuild_ms", rebuildMs}});
+    for (const auto& [metric, v] : std::vector<std::pair<std::string, double>>{
+             {"shadows_over_no_shadows", ratio},
+             {"occluders_tested_per_pixel_and_light", tested},
+             {"overflowed_pixels", double(shadowed.overflowedPixels)},
+             {"truncated_pixels", double(shadowed.truncatedPixels)},
+             {"rebuild_ms", rebuildMs}})
+      run.results.add("rooms", room.name, "", 0, metric, v);
+    md << "| " << room.name << " | " << room.scene.linearLights.size() << " | "
+       << shadowed.lightBuffer.occluders << " (" << shadowed.lightBuffer.boxes << " boxes) | "
+       << fixed(shadowed.lighting) << " | " << fixed(open.lighting) << " | " << fixed(ratio)
+       << " | " << fixed(tested) << " | " << shadowed.overflowedPixels << " | "
+       << shadowed.truncatedPixels << " | " << fixed(rebuildMs, 3) << " |\n";
+    const std::string limit =
+        "the walk of the light buffer's cells and the tests of what it lists, per pixel and "
+        "light, against one closed-form shading";
+    run.results.goals.push_back({"shadows cost at most " + fixed(room.ratioGoal, 0) +
+                                     " times the unshadowed lighting in the " + room.name,
+                                 fixed(ratio) + " times", ratio <= room.ratioGoal, limit});
+    if (room.testedGoal > 0.0)
+      run.results.goals.push_back({"at most " + fixed(room.testedGoal, 0) +
+                                       " occluders tested per pixel and light in the " + room.name,
+                                   fixed(tested), tested <= room.testedGoal,
+                                   "occluders the cells list within the light triangle's cone"});
+    run.results.goals.push_back({"no overflowed or truncated pixel in the " + room.name,
+                                 std::to_string(shadowed.overflowedPixels) + " overflowed, " +
+                                     std::to_string(shadowed.truncatedPixels) + " truncated",
+                                 shadowed.overflowedPixels == 0 && shadowed.truncatedPixels == 0,
+                                 "a visible set holds 8 pieces (types.glsl)"});
+  }
+  md << "\n";
+  run.results.json["rooms"] = out;
   run.results.report.push_back(md.str());
 }
 
