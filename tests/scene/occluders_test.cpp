@@ -186,7 +186,7 @@ TEST(Occluders, BoxesShadowAsTheirTriangles) {
         ASSERT_NEAR(rb.x, rt.x, 1e-3f * (1.0f + open.x)) << "trial " << trial << " f " << f;
       }
       const vec3 O = shared::shadowOrigin(P, N, X, X);
-      EXPECT_EQ(Shading{boxes, lb}.point(O, point), Shading{tris, lt}.point(O, point))
+      EXPECT_EQ((Shading{boxes, lb}.point(O, point)), (Shading{tris, lt}.point(O, point)))
           << "point light, trial " << trial << " f " << f;
     }
   }
@@ -245,7 +245,7 @@ TEST(Occluders, BackFacesOfSolidsChangeNoShadow) {
         ASSERT_NEAR(rc.y, rf.y, 1e-5f * (1.0f + unshadowed.y)) << "trial " << trial << " f " << f;
       }
       const vec3 O = shared::shadowOrigin(P, N, X, X);
-      ASSERT_EQ(Shading{culled, lc}.point(O, point), Shading{full, lf}.point(O, point))
+      ASSERT_EQ((Shading{culled, lc}.point(O, point)), (Shading{full, lf}.point(O, point)))
           << "point light, trial " << trial << " f " << f;
     }
   }
