@@ -92,37 +92,47 @@ bool outsideLightTriangle(GpuCellEntry e, float tO, float lo, float hi, float re
 // skipped; the triangle shrinks to the visible set's span [vs.lo[0], spanHi] as occluders hide
 // its ends (spanHi is vs.hi[vs.count - 1], kept apart: a dynamically indexed read costs a
 // SIMD rasteriser a loop over its lanes). tO is the apex's axial position, reach its distance
-// to the axis (with margin). Written once for the two kinds of cell (types.glsl), each with its
-// own test: TEST(lp, occluder).
-#define LINEA_SUBTRACT_CELL(NAME, TEST)                                                        \
-  int NAME(int cell, int slab, LightPlane lp, float tO, float reach, INOUT(VisibleSet) vs,      \
-           INOUT(float) spanHi, INOUT(bool) truncated) {                                       \
-    GpuCell c = cellAt(cell);                                                                  \
-    uint count = min(c.count, uint(LINEA_MAX_CELL_WALK));                                      \
-    float slabReach = reach * (lightTriangleReach(tO, vs.lo[0], spanHi, slabEdge(slab),        \
-                                                  slabEdge(slab + 1)) +                        \
-                               LINEA_CONE_SLACK);                                              \
-    int tested = 0;                                                                            \
-    uint k = 0u;                                                                               \
-    for (; k < count; ++k) {                                                                   \
-      GpuCellEntry e = cellEntryAt(int(c.first + k));                                         \
-      if (e.axisDistance > slabReach) break;                                                   \
-      if (outsideLightTriangle(e, tO, vs.lo[0], spanHi, reach)) continue;                      \
-      ++tested;                                                                                \
-      vec2 h = TEST(lp, occluderAt(int(e.occluder)));                                          \
-      if (h.x < h.y) {                                                                         \
-        subtractHidden(vs, h.x, h.y);                                                          \
-        if (vs.count == 0) break;                                                              \
-        spanHi = vs.hi[vs.count - 1];                                                          \
-      }                                                                                        \
-    }                                                                                          \
-    /* Cut by the bound, not ended by the reach or an empty set. */                            \
-    if (k == count && c.count > count) truncated = true;                                       \
-    return tested;                                                                             \
+// to the axis (with margin). A box takes six steps of the walk, one per triangle of its faces
+// (boxFaceTriangle: those turned towards O), so that the walk has one triangle test and one
+// subtraction for every kind of occluder (each inlined copy costs registers and instructions).
+int subtractCell(int cell, int slab, LightPlane lp, float tO, float reach, INOUT(VisibleSet) vs,
+                 INOUT(float) spanHi, INOUT(bool) truncated) {
+  GpuCell c = cellAt(cell);
+  uint count = min(c.count, uint(LINEA_MAX_CELL_WALK));
+  float slabReach =
+      reach * (lightTriangleReach(tO, vs.lo[0], spanHi, slabEdge(slab), slabEdge(slab + 1)) +
+               LINEA_CONE_SLACK);
+  int tested = 0;
+  uint k = 0u;
+  int piece = 0;  // the box triangle of entry k tested next
+  while (k < count) {
+    GpuCellEntry e = cellEntryAt(int(c.first + k));
+    if (piece == 0) {
+      if (e.axisDistance > slabReach) break;
+      if (outsideLightTriangle(e, tO, vs.lo[0], spanHi, reach)) {
+        ++k;
+        continue;
+      }
+      ++tested;
+    }
+    GpuOccluder o = occluderAt(int(e.occluder));
+#if LINEA_BOX_CELLS
+    vec2 h = hiddenByPiece(lp, o, piece);
+    piece = piece + 1 < occluderPieces(o) ? piece + 1 : 0;
+#else
+    vec2 h = hiddenByTriangleOrSphere(lp, o);  // the scene has no boxes: piece stays 0
+#endif
+    if (piece == 0) ++k;
+    if (h.x < h.y) {
+      subtractHidden(vs, h.x, h.y);
+      if (vs.count == 0) break;
+      spanHi = vs.hi[vs.count - 1];
+    }
   }
-LINEA_SUBTRACT_CELL(subtractCell, hiddenByTriangleOrSphere)
-LINEA_SUBTRACT_CELL(subtractBoxCell, hiddenByBox)
-#undef LINEA_SUBTRACT_CELL
+  // Cut by the bound, not ended by the reach or an empty set.
+  if (k == count && c.count > count) truncated = true;
+  return tested;
+}
 
 // The sector's slabs that list anything, as bits (the mask cells after the slab cells,
 // types.glsl).
@@ -132,8 +142,9 @@ uvec2 sectorSlabMasks(GpuLinearLight light, int sector) {
   return uvec2(m.first, m.count);
 }
 
-// The bits kFirst..LINEA_SLABS - 1 of a slab mask.
-uint slabsFrom(uint mask, int kFirst) { return mask & (0xFFFFFFFFu << uint(kFirst)); }
+// The bits of slabs kFirst..kLast (0 <= kFirst, kLast < LINEA_SLABS), as the masks hold them.
+uint slabsFrom(int kFirst) { return 0xFFFFFFFFu << uint(kFirst); }
+uint slabsThrough(int kLast) { return 0xFFFFFFFFu >> uint(31 - kLast); }
 
 // True when a segment from O (axial position tO) to X (on the axis at tX) crosses an occluder
 // listed in the cell; counts the tests. The segment is a light triangle with A' = B' = X.
@@ -180,34 +191,42 @@ vec4 linearLightShadowed(vec3 P, vec3 N, vec3 R, GpuLinearLight light, ChebFit f
       float reach = axisDistance * (1.0f + LINEA_REACH_MARGIN);
       int base = light.cells.x + LINEA_SLABS * sector;
       float tO = axialPosition(light, O);
-      // The slabs the light triangle spans that list anything, from O's towards the light's far
-      // end; the span shrinks with the visible set.
-      // Boxes first: large, they hide the most and shrink the span soonest.
       float spanHi = t1;
-      int kFirst = slabOf(min(tO, t0));
-      int kLast = slabOf(max(tO, spanHi));
+#if LINEA_BOX_CELLS
+      // The slabs the light triangle spans that list anything, from O's towards the light's far
+      // end, as bits (LINEA_SLABS <= 32); the span shrinks with the visible set. The box cells
+      // first (large, they hide the most and shrink the span soonest), then the others, in one
+      // loop: the walk is compiled once.
+      uint span = slabsFrom(slabOf(min(tO, t0))) & slabsThrough(slabOf(max(tO, spanHi)));
       uvec2 masks = sectorSlabMasks(light, sector);
-      uint slabs = slabsFrom(masks.y, kFirst);
-      int boxes = LINEA_SLABS * light.cells.y;
-      for (int n = 0; n < LINEA_SLABS && slabs != 0u; ++n) {
+      uint slabs = masks.y & span;
+      uint later = masks.x & span;
+      int cells = base + LINEA_SLABS * light.cells.y;
+      for (int n = 0; n < 2 * LINEA_SLABS; ++n) {
+        if (slabs == 0u) {
+          slabs = later & span;
+          if (slabs == 0u) break;
+          later = 0u;
+          cells = base;
+        }
         int k = findLSB(slabs);
-        if (k > kLast) break;
         slabs &= slabs - 1u;
         float before = spanHi;
-        tested += subtractBoxCell(base + boxes + k, k, lp, tO, reach, vs, spanHi, truncated);
+        tested += subtractCell(cells + k, k, lp, tO, reach, vs, spanHi, truncated);
         if (vs.count == 0) break;
-        if (spanHi < before) kLast = slabOf(max(tO, spanHi));
+        if (spanHi < before) {
+          span &= slabsThrough(slabOf(max(tO, spanHi)));
+          slabs &= span;
+        }
       }
-      slabs = vs.count == 0 ? 0u : slabsFrom(masks.x, kFirst);
-      for (int n = 0; n < LINEA_SLABS && slabs != 0u; ++n) {
-        int k = findLSB(slabs);
-        if (k > kLast) break;
-        slabs &= slabs - 1u;
-        float before = spanHi;
+#else
+      // The slabs the light triangle spans, from O's towards the light's far end; the span
+      // shrinks with the visible set.
+      for (int k = slabOf(min(tO, t0)); k <= slabOf(max(tO, spanHi)); ++k) {
         tested += subtractCell(base + k, k, lp, tO, reach, vs, spanHi, truncated);
         if (vs.count == 0) break;
-        if (spanHi < before) kLast = slabOf(max(tO, spanHi));
       }
+#endif
     }
   }
   vec2 sum = vec2(0.0f);
@@ -232,19 +251,22 @@ bool pointLightVisible(vec3 O, GpuPointLight light, INOUT(int) tested) {
   int base = source.cells.x + LINEA_SLABS * sector;
   float tO = axialPosition(source, O);
   float tX = axialPosition(source, X);
-  int kFirst = slabOf(min(tO, tX));
-  int kLast = slabOf(max(tO, tX));
+#if LINEA_BOX_CELLS
+  uint span = slabsFrom(slabOf(min(tO, tX))) & slabsThrough(slabOf(max(tO, tX)));
   uvec2 masks = sectorSlabMasks(source, sector);
   // Triangles and spheres (x), then boxes (y), in their own cells.
   for (int kind = 0; kind < 2; ++kind) {
-    uint slabs = slabsFrom(kind == 0 ? masks.x : masks.y, kFirst);
+    uint slabs = (kind == 0 ? masks.x : masks.y) & span;
     int cells = base + kind * LINEA_SLABS * source.cells.y;
-    for (int n = 0; n < LINEA_SLABS && slabs != 0u; ++n) {
+    while (slabs != 0u) {
       int k = findLSB(slabs);
-      if (k > kLast) break;
       slabs &= slabs - 1u;
       if (cellBlocksSegment(cells + k, k, O, X, tO, tX, reach, tested)) return false;
     }
   }
+#else
+  for (int k = slabOf(min(tO, tX)); k <= slabOf(max(tO, tX)); ++k)
+    if (cellBlocksSegment(base + k, k, O, X, tO, tX, reach, tested)) return false;
+#endif
   return true;
 }

@@ -43,10 +43,22 @@ struct GpuPointLight {
 const int LINEA_OCCLUDER_TRIANGLE = 0;
 const int LINEA_OCCLUDER_SPHERE = 1;
 const int LINEA_OCCLUDER_BOX = 2;
+// The kinds a program tests ("model only what a scene requires"): the lighting pass is built for
+// those its scene has (src/gpu/renderer.cpp), so that it neither runs nor holds registers for
+// the tests of the others (a SIMD rasteriser such as llvmpipe runs every branch of a loop body
+// that any lane takes). LINEA_BOX_CELLS also has the walk visit the box cells and skip empty
+// slabs (the sector masks below); without boxes the cells are visited in the same order and the
+// result is the same. The C++ build tests every kind.
+#ifndef LINEA_SPHERES
+#define LINEA_SPHERES 1
+#endif
+#ifndef LINEA_BOX_CELLS
+#define LINEA_BOX_CELLS 1
+#endif
 struct GpuOccluder {
   vec4 p0;  // triangle: vertex 0; sphere, box: centre c. w: kind
-  vec4 p1;  // triangle: vertex 1 (w: solid index + 1); sphere: x = radius; box: e0, w: |e2|
-  vec4 p2;  // triangle: vertex 2; box: e1 (e2 = |e2| unit(e0 x e1))
+  vec4 p1;  // triangle: vertex 1 (w: solid index + 1); sphere: x = radius; box: e0, w: lambda
+  vec4 p2;  // triangle: vertex 2; box: e1 (e2 = lambda (e0 x e1))
 };
 
 // The linear light buffer (DESIGN.md section 3): per light, S sectors x 3 regions (before A,

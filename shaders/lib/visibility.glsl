@@ -197,29 +197,40 @@ vec2 edgeCrossing(vec2 pa, float za, vec2 pb, float zb) {
   return pb + (pa - pb) * (zb / (zb - za));
 }
 
-// A triangle cuts the light plane in a segment, between the two edges that cross it (a vertex
-// with z >= 0 counts as above, so a vertex on the plane is found once). A triangle in the plane
-// itself hides nothing of positive measure for almost every fragment and is skipped.
-vec2 hiddenByTriangle(LightPlane lp, vec3 v0, vec3 v1, vec3 v2) {
+// A convex quad v0 v1 v2 v3 (a triangle is v0 v1 v2 v2) cuts the light plane in a segment,
+// between the two edges that cross it (a vertex with z >= 0 counts as above, so a vertex on the
+// plane is found once; the edge v2 v2 never crosses). One test for triangles and box faces, so
+// that it is compiled once and a box takes three steps of the walk, not six. A polygon in the
+// plane itself hides nothing of positive measure for almost every fragment and is skipped.
+// The corners are given relative to O (X - origin - offset, see LightPlane).
+vec2 hiddenByQuadFromO(LightPlane lp, vec3 r0, vec3 r1, vec3 r2, vec3 r3) {
   // Each vertex in the light plane's frame (x along u, y along e2, z along m), projected before
-  // the vertices are told apart: the selections below then move 2D points, not 3D vectors.
-  vec3 r0 = (v0 - lp.origin) - lp.offset;
-  vec3 r1 = (v1 - lp.origin) - lp.offset;
-  vec3 r2 = (v2 - lp.origin) - lp.offset;
-  vec3 z = vec3(dot(r0, lp.m), dot(r1, lp.m), dot(r2, lp.m));
-  bvec3 above = greaterThanEqual(z, vec3(0.0f));
-  if (above.x == above.y && above.y == above.z) return emptyInterval();
-  vec2 q[3];
-  q[0] = vec2(dot(r0, lp.u), dot(r0, lp.e2));
-  q[1] = vec2(dot(r1, lp.u), dot(r1, lp.e2));
-  q[2] = vec2(dot(r2, lp.u), dot(r2, lp.e2));
-  // The vertex alone on its side, and the two others.
-  int k = above.x == above.y ? 2 : (above.x == above.z ? 1 : 0);
-  int j0 = k == 0 ? 1 : 0;
-  int j1 = k == 2 ? 1 : 2;
-  vec2 q0 = edgeCrossing(q[k], z[k], q[j0], z[j0]);
-  vec2 q1 = edgeCrossing(q[k], z[k], q[j1], z[j1]);
-  return hiddenBySegment2D(lp, q0, q1);
+  // the crossings are chosen: the selections below then move 2D points, not 3D vectors.
+  vec4 z = vec4(dot(r0, lp.m), dot(r1, lp.m), dot(r2, lp.m), dot(r3, lp.m));
+  bvec4 above = greaterThanEqual(z, vec4(0.0f));
+  if (all(above) || !any(above)) return emptyInterval();
+  vec2 q0 = vec2(dot(r0, lp.u), dot(r0, lp.e2));
+  vec2 q1 = vec2(dot(r1, lp.u), dot(r1, lp.e2));
+  vec2 q2 = vec2(dot(r2, lp.u), dot(r2, lp.e2));
+  vec2 q3 = vec2(dot(r3, lp.u), dot(r3, lp.e2));
+  // The first crossing edge in the order 0-1, 1-2, 2-3, 3-0 and the last (exactly two cross),
+  // chosen before their crossings are computed: one edgeCrossing each.
+  bvec4 crosses = notEqual(above, bvec4(above.y, above.z, above.w, above.x));
+  vec3 a0 = crosses.x ? vec3(q0, z.x) : (crosses.y ? vec3(q1, z.y) : vec3(q2, z.z));
+  vec3 b0 = crosses.x ? vec3(q1, z.y) : (crosses.y ? vec3(q2, z.z) : vec3(q3, z.w));
+  vec3 a1 = crosses.w ? vec3(q3, z.w) : (crosses.z ? vec3(q2, z.z) : vec3(q1, z.y));
+  vec3 b1 = crosses.w ? vec3(q0, z.x) : (crosses.z ? vec3(q3, z.w) : vec3(q2, z.z));
+  vec2 first = edgeCrossing(vec2(a0), a0.z, vec2(b0), b0.z);
+  vec2 last = edgeCrossing(vec2(a1), a1.z, vec2(b1), b1.z);
+  return hiddenBySegment2D(lp, first, last);
+}
+
+// X relative to O, exact for X near the origin P, where it matters (LightPlane).
+vec3 fromO(LightPlane lp, vec3 X) { return (X - lp.origin) - lp.offset; }
+
+vec2 hiddenByTriangle(LightPlane lp, vec3 v0, vec3 v1, vec3 v2) {
+  vec3 r2 = fromO(lp, v2);
+  return hiddenByQuadFromO(lp, fromO(lp, v0), fromO(lp, v1), r2, r2);
 }
 
 // A sphere cuts the light plane in a disk (centre c2, radius rho). What it hides is the
@@ -267,75 +278,75 @@ vec2 hiddenBySphere(LightPlane lp, vec3 c, float r) {
   return vec2(max(tMin, lp.t0), min(tMax, lp.t1));
 }
 
-// A box's third half-edge vector, e2 = |e2| unit(e0 x e1) (types.glsl).
-vec3 boxThirdEdge(GpuOccluder o) {
-  return safeNormalize(cross(vec3(o.p1), vec3(o.p2))) * o.p1.w;
+// A box's third half-edge vector, e2 = lambda (e0 x e1) (types.glsl).
+vec3 boxThirdEdge(GpuOccluder o) { return cross(vec3(o.p1), vec3(o.p2)) * o.p1.w; }
+
+// Piece `piece` (0..2) of box o: its face across axis e_piece turned towards the point at
+// rel = X - c from its centre c, as a quad with corners relative to X. False when neither face of the pair faces X (X lies
+// between their planes), so that for X outside the box exactly the faces a ray from X can enter
+// through are given (at most three), and none for X inside it.
+bool boxFace(GpuOccluder o, vec3 rel, int piece, OUT(vec3) r0, OUT(vec3) r1, OUT(vec3) r2,
+             OUT(vec3) r3) {
+  vec3 e0 = vec3(o.p1);
+  vec3 e1 = vec3(o.p2);
+  vec3 e2 = boxThirdEdge(o);
+  // The face's half-edge vector and the two along it, in cyclic order.
+  vec3 f = piece == 0 ? e0 : (piece == 1 ? e1 : e2);
+  vec3 s = piece == 0 ? e1 : (piece == 1 ? e2 : e0);
+  vec3 t = piece == 0 ? e2 : (piece == 1 ? e0 : e1);
+  // X - c along f, in units of |f|^2: beyond +-1 the face at +-f is turned towards X.
+  float side = dot(rel, f);
+  if (!(abs(side) > dot(f, f))) return false;
+  // The corners relative to X: the face's centre c +- f less X, then +- s +- t.
+  vec3 centre = (side > 0.0f ? 1.0f : -1.0f) * f - rel;
+  vec3 low = centre - s;
+  vec3 high = centre + s;
+  r0 = low - t;
+  r1 = high - t;
+  r2 = high + t;
+  r3 = low + t;
+  return true;
 }
 
-// The interval that the box face with centre f and half-edge vectors s, t (corners f +- s +- t)
-// hides: a convex quad cuts the light plane in a segment, between the two edges that cross it
-// (as hiddenByTriangle; relative to O as there, f and the corners taken from the centre c).
-vec2 hiddenByBoxFace(LightPlane lp, vec3 rc, vec3 f, vec3 s, vec3 t) {
-  vec3 r[4];
-  r[0] = (rc + f) - s - t;
-  r[1] = (rc + f) + s - t;
-  r[2] = (rc + f) + s + t;
-  r[3] = (rc + f) - s + t;
-  float z[4];
-  for (int i = 0; i < 4; ++i) z[i] = dot(r[i], lp.m);
-  vec2 q[2];
-  q[0] = vec2(0.0f);
-  q[1] = vec2(0.0f);
-  int n = 0;
-  for (int i = 0; i < 4; ++i) {
-    int j = (i + 1) % 4;
-    if ((z[i] >= 0.0f) != (z[j] >= 0.0f) && n < 2) {
-      q[n] = edgeCrossing(vec2(dot(r[i], lp.u), dot(r[i], lp.e2)), z[i],
-                          vec2(dot(r[j], lp.u), dot(r[j], lp.e2)), z[j]);
-      ++n;
-    }
-  }
-  if (n < 2) return emptyInterval();
-  return hiddenBySegment2D(lp, q[0], q[1]);
-}
-
-// A box hides what its faces turned towards O hide: a ray from O that meets the (convex) box in
-// the strip between O and the line enters it there through such a face, so those faces' hidden
-// intervals, at most three, cover the box's, which is one interval (the box is convex): their
-// hull. O inside the box (no face turned towards it) is not shadowed by it.
-vec2 hiddenByBox(LightPlane lp, GpuOccluder o) {
-  vec3 rc = (vec3(o.p0) - lp.origin) - lp.offset;  // the centre relative to O
-  vec3 e[3];
-  e[0] = vec3(o.p1);
-  e[1] = vec3(o.p2);
-  e[2] = boxThirdEdge(o);
-  float lo = LINEA_T_INFINITE;
-  float hi = -LINEA_T_INFINITE;
-  for (int i = 0; i < 3; ++i) {
-    // O - c along e_i, in units of |e_i|^2: beyond +-1, the face at +-e_i turns towards O.
-    float side = -dot(rc, e[i]);
-    float h2 = dot(e[i], e[i]);
-    if (abs(side) > h2) {
-      vec3 f = side > 0.0f ? e[i] : -e[i];
-      vec2 h = hiddenByBoxFace(lp, rc, f, e[(i + 1) % 3], e[(i + 2) % 3]);
-      if (h.x < h.y) {
-        lo = min(lo, h.x);
-        hi = max(hi, h.y);
-      }
-    }
-  }
-  return lo < hi ? vec2(lo, hi) : emptyInterval();
-}
-
-// A triangle or a sphere (the light buffer lists boxes apart).
+// A triangle or a sphere.
 vec2 hiddenByTriangleOrSphere(LightPlane lp, GpuOccluder o) {
+#if LINEA_SPHERES
   if (int(o.p0.w) == LINEA_OCCLUDER_SPHERE) return hiddenBySphere(lp, vec3(o.p0), o.p1.x);
+#endif
   return hiddenByTriangle(lp, vec3(o.p0), vec3(o.p1), vec3(o.p2));
 }
 
+// What piece `piece` of an occluder hides: a triangle or a sphere is one piece (0); a box three,
+// its faces turned towards O (boxFace), empty for an axis along which none is.
+vec2 hiddenByPiece(LightPlane lp, GpuOccluder o, int piece) {
+  int kind = int(o.p0.w);
+#if LINEA_SPHERES
+  if (kind == LINEA_OCCLUDER_SPHERE) return hiddenBySphere(lp, vec3(o.p0), o.p1.x);
+#endif
+  vec3 r0 = fromO(lp, vec3(o.p0));
+  vec3 r1 = fromO(lp, vec3(o.p1));
+  vec3 r2 = fromO(lp, vec3(o.p2));
+  vec3 r3 = r2;
+  // One call of the quad test for both kinds: each inlined copy costs instructions.
+  if (kind == LINEA_OCCLUDER_BOX && !boxFace(o, -fromO(lp, vec3(o.p0)), piece, r0, r1, r2, r3))
+    return emptyInterval();
+  return hiddenByQuadFromO(lp, r0, r1, r2, r3);
+}
+
+// The pieces an occluder is tested as (hiddenByPiece).
+int occluderPieces(GpuOccluder o) { return int(o.p0.w) == LINEA_OCCLUDER_BOX ? 3 : 1; }
+
+// What an occluder hides. A box hides what its faces turned towards O hide: a segment from O to
+// the line that meets the (convex) box enters it through such a face, so the hidden intervals
+// of those faces cover the box's, which is one interval (the box is convex): their
+// hull, which also closes the cracks that rounding opens between them.
 vec2 hiddenByOccluder(LightPlane lp, GpuOccluder o) {
-  if (int(o.p0.w) == LINEA_OCCLUDER_BOX) return hiddenByBox(lp, o);
-  return hiddenByTriangleOrSphere(lp, o);
+  vec2 hidden = vec2(LINEA_T_INFINITE, -LINEA_T_INFINITE);
+  for (int piece = 0; piece < occluderPieces(o); ++piece) {
+    vec2 h = hiddenByPiece(lp, o, piece);
+    if (h.x < h.y) hidden = vec2(min(hidden.x, h.x), max(hidden.y, h.y));
+  }
+  return hidden.x < hidden.y ? hidden : emptyInterval();
 }
 
 // ---- Shadow rays (point lights, and --method points:N) ------------------------------------
@@ -407,7 +418,11 @@ bool segmentHitsBox(vec3 O, vec3 X, GpuOccluder o) {
 
 bool segmentHitsOccluder(vec3 O, vec3 X, GpuOccluder o) {
   int kind = int(o.p0.w);
+#if LINEA_SPHERES
   if (kind == LINEA_OCCLUDER_SPHERE) return segmentHitsSphere(O, X, vec3(o.p0), o.p1.x);
+#endif
+#if LINEA_BOX_CELLS
   if (kind == LINEA_OCCLUDER_BOX) return segmentHitsBox(O, X, o);
+#endif
   return segmentHitsTriangle(O, X, vec3(o.p0), vec3(o.p1), vec3(o.p2));
 }

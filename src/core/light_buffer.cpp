@@ -293,7 +293,10 @@ GpuOccluder sphereOccluder(const glm::vec3& center, float radius) {
 
 GpuOccluder boxOccluder(const glm::vec3& c, const glm::vec3& e0, const glm::vec3& e1,
                         const glm::vec3& e2) {
-  return {glm::vec4(c, float(shared::LINEA_OCCLUDER_BOX)), glm::vec4(e0, glm::length(e2)),
+  // e2 = lambda (e0 x e1) (types.glsl): a scale rather than |e2|, so that no shader normalises.
+  const float across = glm::length(glm::cross(e0, e1));
+  const float lambda = across > 0.0f ? glm::length(e2) / across : 0.0f;
+  return {glm::vec4(c, float(shared::LINEA_OCCLUDER_BOX)), glm::vec4(e0, lambda),
           glm::vec4(e1, 0.0f)};
 }
 

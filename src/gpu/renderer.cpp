@@ -289,8 +289,13 @@ struct Renderer::Impl {
   // warm, drawn once into one pixel then (a JIT compiling at the first draw does it there).
   const LightingVariant& lightingVariant(const LightingOutputs& outputs, bool warm) {
     const bool fraction = settings.visibleFraction && outputs.stats;
+    // Only the occluder kinds the scene has are tested (types.glsl): a scene without boxes gets
+    // a program that holds 24 fewer registers; without spheres, one that does not run their test
+    // beside every triangle's on llvmpipe.
+    const bool boxes = shadowsActive && bufferInfo.boxes > 0;
+    const bool spheres = shadowsActive && bufferInfo.spheres > 0;
     const int key = (shadowsActive ? 1 : 0) | (fraction ? 2 : 0) | (outputs.aovs ? 4 : 0) |
-                    (outputs.stats ? 8 : 0);
+                    (outputs.stats ? 8 : 0) | (boxes ? 16 : 0) | (spheres ? 32 : 0);
     auto it = lightingVariants.find(key);
     if (it != lightingVariants.end()) return it->second;
     LightingVariant v;
@@ -299,7 +304,9 @@ struct Renderer::Impl {
                      {{"LINEA_SHADOWS", shadowsActive ? "1" : "0"},
                       {"LINEA_VISIBLE_FRACTION", fraction ? "1" : "0"},
                       {"LINEA_AOV_OUTPUTS", outputs.aovs ? "1" : "0"},
-                      {"LINEA_STATS_OUTPUT", outputs.stats ? "1" : "0"}});
+                      {"LINEA_STATS_OUTPUT", outputs.stats ? "1" : "0"},
+                      {"LINEA_BOX_CELLS", boxes ? "1" : "0"},
+                      {"LINEA_SPHERES", spheres ? "1" : "0"}});
     const GLuint prog = v.program.get();
     v.eyeWorld = gl::GetUniformLocation(prog, "eyeWorld");
     v.linearLightCount = gl::GetUniformLocation(prog, "linearLightCount");

@@ -19,10 +19,11 @@ TEST(ShaderStats, LightingPassOnRdna2) {
   TempDir dir;
   const fs::path out = dir.path() / "stats.txt";
   const fs::path err = dir.path() / "stats.err";
-  const std::string cmd = "bash " +
-                          shellQuote(std::string(LINEA_SOURCE_DIR) + "/tools/shader-stats.sh") +
-                          " --family navi21 --program lighting-shadowed --program gbuffer >" +
-                          shellQuote(out.string()) + " 2>" + shellQuote(err.string());
+  const std::string cmd =
+      "bash " + shellQuote(std::string(LINEA_SOURCE_DIR) + "/tools/shader-stats.sh") +
+      " --family navi21 --program lighting-shadowed --program lighting-shadowed-boxes "
+      "--program gbuffer >" +
+      shellQuote(out.string()) + " 2>" + shellQuote(err.string());
   const int raw = std::system(cmd.c_str());
   ASSERT_TRUE(WIFEXITED(raw)) << cmd;
   const int status = WEXITSTATUS(raw);
@@ -53,6 +54,7 @@ TEST(ShaderStats, LightingPassOnRdna2) {
     byProgram[program] = s;
   }
   ASSERT_EQ(byProgram.count("lighting-shadowed"), 1u) << readText(out);
+  ASSERT_EQ(byProgram.count("lighting-shadowed-boxes"), 1u) << readText(out);
   ASSERT_EQ(byProgram.count("gbuffer"), 1u) << readText(out);
   const Stats& lighting = byProgram["lighting-shadowed"];
   // Issue 15: at most 3500 instructions (5047 before the lean shader). Its register goal, 80
@@ -60,6 +62,11 @@ TEST(ShaderStats, LightingPassOnRdna2) {
   EXPECT_LE(lighting.instructions, 3500);
   EXPECT_LE(lighting.vgprs, 96);
   EXPECT_GE(lighting.waves, 10);
+  // A scene with boxes (issue 12: one occluder each, walked in cells of their own) gets the
+  // program that walks them: within the same instruction budget; 120 VGPRs when it landed.
+  const Stats& boxes = byProgram["lighting-shadowed-boxes"];
+  EXPECT_LE(boxes.instructions, 3500);
+  EXPECT_LE(boxes.vgprs, 120);
 }
 
 }  // namespace
