@@ -9,6 +9,7 @@
 #include "gpu/context.h"
 #include "gpu/test_context.h"
 #include "scene/scene_defaults.h"
+#include "scene/shapes.h"
 
 namespace linea::gpu {
 namespace {
@@ -94,6 +95,56 @@ TEST(Renderer, FrameAgainstReferenceAndFinite) {
   EXPECT_GT(covered, 100);
   EXPECT_EQ(gpu.rgba8.size(), std::size_t(96 * 72 * 4));
   EXPECT_GE(gpu.times.total, 0.0);
+}
+
+// The lighting pass is built for the occluder kinds a scene has (types.glsl): each mix of
+// triangles, spheres and boxes, the program it gets, against the reference shading, whose
+// visibility comes from shadow rays against the scene's own triangles and spheres.
+TEST(Renderer, EachMixOfOccluderKindsMatchesTheReference) {
+  auto ctx = createTestContext();
+  for (int kinds = 0; kinds < 4; ++kinds) {
+    const bool spheres = kinds & 1, boxes = kinds & 2;
+    Scene s = floorUnderTube();
+    // A tilted card (two triangles, not a solid), always.
+    Mesh card;
+    card.positions = {
+        {-0.2f, 0.35f, 0.5f}, {0.4f, 0.45f, 0.5f}, {0.4f, 0.6f, 0.9f}, {-0.2f, 0.5f, 0.9f}};
+    card.normals.assign(4, glm::vec3(0, 1, 0));
+    card.indices = {0, 2, 1, 0, 3, 2};
+    s.meshes.push_back(card);
+    if (spheres) s.spheres.push_back({{-0.5f, 0.45f, -0.1f}, 0.15f, -1});
+    if (boxes) {
+      const shapes::MeshData box = shapes::box(glm::vec3(0.15f, 0.2f, 0.1f));
+      Mesh m;
+      for (const glm::vec3& p : box.positions)
+        m.positions.push_back(p + glm::vec3(0.4f, 0.3f, -0.4f));
+      m.normals = box.normals;
+      m.indices = box.indices;
+      s.meshes.push_back(m);
+    }
+    RenderSettings rs;
+    rs.width = 96;
+    rs.height = 72;
+    Renderer renderer(s, rs);
+    const Frame gpu = renderer.render();
+    EXPECT_EQ(renderer.lightBufferInfo().spheres, spheres ? 1u : 0u) << kinds;
+    EXPECT_EQ(renderer.lightBufferInfo().boxes, boxes ? 1u : 0u) << kinds;
+    rs.shadows = false;
+    const Frame open = Renderer(s, rs).render();
+    rs.shadows = true;
+    rs.reference = true;
+    const Frame ref = Renderer(s, rs).render();
+    float peak = 0.0f;
+    for (const auto& v : ref.diffuse) peak = std::max(peak, v.r);
+    ASSERT_GT(peak, 0.0f);
+    int shadowed = 0;
+    for (std::size_t i = 0; i < gpu.diffuse.size(); ++i) {
+      ASSERT_TRUE(std::isfinite(gpu.beauty[i].r)) << kinds << " " << i;
+      EXPECT_LT(std::abs(gpu.diffuse[i].r - ref.diffuse[i].r), peak / 256) << kinds << " " << i;
+      shadowed += open.diffuse[i].r - gpu.diffuse[i].r > peak / 20;
+    }
+    EXPECT_GT(shadowed, 50) << "the occluders shadow the floor, kinds " << kinds;
+  }
 }
 
 // linea view changes the settings of one renderer while it runs; each change must give the
