@@ -730,8 +730,9 @@ void benchRooms(BenchRun& run) {
      << " frames: the lighting pass's time with shadows over its time without, the occluders "
      << "tested per covered pixel and linear light, the pixels whose visible set overflowed or "
      << "whose walk was cut at the bound, and the CPU rebuild of every light buffer with the "
-     << "lights moved a little (as an animation would). The hotel room is rendered as the README "
-     << "shows it (its camera, two tubes added).\n\n";
+     << "lights moved a little (as an animation would), each with the sectors linea render "
+     << "chooses for it (defaultSectors, in the occluders column). The hotel room is rendered "
+     << "as the README shows it (its camera, two tubes added).\n\n";
   rooms.push_back({"cafeteria", run.generated("cafeteria"), 3.0, 3.0});
   if (std::filesystem::exists(run.options.hotelRoom)) {
     try {
@@ -752,6 +753,8 @@ void benchRooms(BenchRun& run) {
   for (const Room& room : rooms) {
     run.progress("rooms: " + room.name);
     gpu::RenderSettings rs = run.settings();
+    // As linea render lights it: the sectors it chooses for the scene.
+    rs.sectors = defaultSectors(room.scene.triangleCount() + room.scene.spheres.size());
     gpu::RenderSettings none = rs;
     none.shadows = false;
     const Measured shadowed = measureFrames(room.scene, rs, run.options.frames);
@@ -778,6 +781,7 @@ void benchRooms(BenchRun& run) {
                    {"linear_lights", room.scene.linearLights.size()},
                    {"occluders", shadowed.lightBuffer.occluders},
                    {"occluder_boxes", shadowed.lightBuffer.boxes},
+                   {"sectors", rs.sectors},
                    {"lighting_ms", shadowed.lighting},
                    {"lighting_no_shadows_ms", open.lighting},
                    {"shadows_over_no_shadows", ratio},
@@ -793,10 +797,11 @@ void benchRooms(BenchRun& run) {
              {"rebuild_ms", rebuildMs}})
       run.results.add("rooms", room.name, "", 0, metric, v);
     md << "| " << room.name << " | " << room.scene.linearLights.size() << " | "
-       << shadowed.lightBuffer.occluders << " (" << shadowed.lightBuffer.boxes << " boxes) | "
-       << fixed(shadowed.lighting) << " | " << fixed(open.lighting) << " | " << fixed(ratio)
-       << " | " << fixed(tested) << " | " << shadowed.overflowedPixels << " | "
-       << shadowed.truncatedPixels << " | " << fixed(rebuildMs, 3) << " |\n";
+       << shadowed.lightBuffer.occluders << " (" << shadowed.lightBuffer.boxes
+       << " boxes; S = " << rs.sectors << ") | " << fixed(shadowed.lighting) << " | "
+       << fixed(open.lighting) << " | " << fixed(ratio) << " | " << fixed(tested) << " | "
+       << shadowed.overflowedPixels << " | " << shadowed.truncatedPixels << " | "
+       << fixed(rebuildMs, 3) << " |\n";
     const std::string limit =
         "the walk of the light buffer's cells and the tests of what it lists, per pixel and "
         "light, against one closed-form shading";

@@ -94,7 +94,8 @@ options:
   --cheb-degree D          degree of the Chebyshev fit of cos^n (default 6, 1..16)
   --cheb-eps E             cut-off of the specular lobe, cos^n = E (default (1/256)^(D/6),
                            the paper's 1/256 at degree 6, smaller for higher degrees)
-  --sectors S              angular sectors of each linear light buffer (default 72, 1..4096);
+  --sectors S              angular sectors of each linear light buffer (1..4096; default 72,
+                           more for scenes of over ~9000 triangles and spheres, up to 720);
                            1 tests every occluder near the light's axis
   --no-shadows             no visibility: every light reaches every surface above its horizon
   --add-light A:B:I[:R]    add a linear light from A=x,y,z to B=x,y,z with intensity I per

@@ -37,9 +37,9 @@ struct RenderOptions {
   int pointsPerLight = 0;  // --method points:N; 0 = analytic
   int chebDegree = 6;
   double chebEps = 0.0;  // 0: chebEpsForDegree(chebDegree)
-  int sectors = 72;
+  int sectors = 0;       // 0: defaultSectors of the scene
   bool shadows = true;
-  bool drawLights = true;  // the linear lights' tubes (--hide-lights: off)
+  bool drawLights = true;            // the linear lights' tubes (--hide-lights: off)
   std::optional<Emission> emission;  // --emission: every linear light's model
   std::vector<AddedLight> addedLights;
   bool reference = false;

@@ -62,7 +62,7 @@ nlohmann::json frameJson(const Scene& scene, const gpu::Frame& f, const RenderOp
                    {"cheb_eps", o.chebEps > 0.0 ? o.chebEps : chebEpsForDegree(o.chebDegree)},
                    {"shadows", o.shadows},
                    {"draw_lights", o.drawLights},
-                   {"sectors", o.sectors},
+                   {"sectors", renderer.settings().sectors},  // defaultSectors unless named
                    {"emission", o.emission ? emissionName(*o.emission) : "scene"},
                    {"reference", o.reference},
                    {"exposure", f.exposure}};
@@ -129,7 +129,7 @@ int renderCommand(const std::vector<std::string>& args) {
   const double loadMs =
       std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
   printNotes(scene, o.scene);
-  gpu::RenderSettings rs = renderSettingsOf(o);
+  gpu::RenderSettings rs = renderSettingsOf(o, scene);
   rs.aovOutputs = !o.aovDir.empty();  // the lighting pass writes diffuse and specular for --aov
 
   return runOnGpu([&] {

@@ -4,6 +4,7 @@
 #include <cstdio>
 
 #include "core/chebyshev.h"
+#include "core/light_buffer.h"
 #include "io/image_io.h"
 #include "scene/nff_loader.h"
 #include "scene/scene_defaults.h"
@@ -39,7 +40,7 @@ Scene prepareScene(const RenderOptions& o) {
   return scene;
 }
 
-gpu::RenderSettings renderSettingsOf(const RenderOptions& o) {
+gpu::RenderSettings renderSettingsOf(const RenderOptions& o, const Scene& scene) {
   gpu::RenderSettings rs;
   rs.width = o.width;
   rs.height = o.height;
@@ -49,7 +50,8 @@ gpu::RenderSettings renderSettingsOf(const RenderOptions& o) {
   rs.pointsPerLight = o.pointsPerLight;
   rs.shadows = o.shadows;
   rs.drawLights = o.drawLights;
-  rs.sectors = o.sectors;
+  rs.sectors =
+      o.sectors > 0 ? o.sectors : defaultSectors(scene.triangleCount() + scene.spheres.size());
   rs.emission = o.emission;
   rs.reference = o.reference;
   rs.exposure = o.exposure;

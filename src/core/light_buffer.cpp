@@ -485,6 +485,11 @@ void buildLightCells(const LightBuffers& buffers, const glm::vec3& a, const glm:
 
 }  // namespace
 
+int defaultSectors(std::size_t occluders) {
+  const double steps = std::round(std::sqrt(double(occluders) / 4096.0));
+  return 72 * int(std::clamp(steps, 1.0, 10.0));
+}
+
 LightSegment pointLightSegment(const glm::vec3& x, const glm::vec3& axis, float halfLength) {
   const glm::vec3 u = glm::normalize(axis);
   return {x - halfLength * u, x + halfLength * u};

@@ -709,6 +709,7 @@ TEST_F(RenderCli, JsonReportAndAddLight) {
   EXPECT_EQ(j["scene"]["linear_lights"], 2);
   EXPECT_EQ(j["scene"]["point_lights"], 0);
   EXPECT_EQ(j["scene"]["materials"], 3);
+  EXPECT_EQ(j["settings"]["sectors"], 72);  // a small scene: the default count
 
   // Two more tubes, given with negative coordinates: counted, and every pixel at least as
   // bright (linear beauty, before exposure), the image as a whole clearly brighter.
@@ -763,7 +764,10 @@ TEST_F(RenderCli, SceneWithoutLightsGetsDefaultLightAndNote) {
 }
 
 // The real scenes: render at a small size, status 0, no NaN, not black.
-void renderRealScene(const std::string& scene, const std::vector<std::string>& extra) {
+// `sectors`: what the render chooses for the scene where none is named (defaultSectors: 72 for
+// small scenes, more for large ones: 144 for the Cornell box's 17k triangles, 360 for the hotel
+// room's 99k).
+void renderRealScene(const std::string& scene, const std::vector<std::string>& extra, int sectors) {
   SCOPED_TRACE(scene);
   ASSERT_TRUE(fs::exists(scene)) << scene;
   TempDir tmp;
@@ -781,6 +785,7 @@ void renderRealScene(const std::string& scene, const std::vector<std::string>& e
               static_cast<long long>(j["scene"]["triangles"].get<std::int64_t>()),
               static_cast<long long>(j["scene"]["linear_lights"].get<std::int64_t>()),
               j["times_ms"]["total"].get<double>());
+  EXPECT_EQ(j["settings"]["sectors"], sectors);
   const linea::ImageF png = linea::readImageF((tmp / "out.png").string());
   EXPECT_EQ(png.width, 160);
   EXPECT_EQ(png.height, 120);
@@ -801,13 +806,16 @@ void renderRealScene(const std::string& scene, const std::vector<std::string>& e
 }
 
 TEST_F(RenderCli, RealSceneCornellBox) {
-  renderRealScene(kShared + "/models-real/cornell-box-nvpro/cornellBox.gltf", {});
+  renderRealScene(kShared + "/models-real/cornell-box-nvpro/cornellBox.gltf", {}, 144);
 }
 
 TEST_F(RenderCli, RealSceneHotelRoomWithAddedTube) {
   // Millimetres; the room spans x 6791..13274, z -11129..-1134: a tube across its middle.
   renderRealScene(kShared + "/models-real/hotel-room/hotel-room.gltf",
-                  {"--add-light", "7500,2000,-6130:12500,2000,-6130:1000"});
+                  {"--add-light", "7500,2000,-6130:12500,2000,-6130:1000"}, 360);
+  // A named count is kept.
+  renderRealScene(kShared + "/models-real/hotel-room/hotel-room.gltf",
+                  {"--add-light", "7500,2000,-6130:12500,2000,-6130:1000", "--sectors", "36"}, 36);
 }
 
 // Every Khronos sample renders lit with the default settings: the default light lights what

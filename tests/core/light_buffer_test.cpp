@@ -297,5 +297,23 @@ TEST(LightBuffer, WalkOfAnOverlongCellIsBoundedAndFlagged) {
   EXPECT_LT(near.w, 1.5f);
 }
 
+// The sector count where none is named: the paper's 72 for rooms of a few thousand occluders,
+// more for large scenes, in steps of 72 that never shrink as the scene grows, bounded.
+TEST(LightBuffer, DefaultSectorsGrowWithTheSceneAndStayBounded) {
+  EXPECT_EQ(defaultSectors(0), 72);
+  EXPECT_EQ(defaultSectors(4560), 72);    // the cafeteria's triangles
+  EXPECT_EQ(defaultSectors(16384), 144);  // a level-6 Sierpinski tetrahedron
+  EXPECT_EQ(defaultSectors(99029), 360);  // the hotel room
+  EXPECT_EQ(defaultSectors(std::size_t(1) << 40), 720);
+  int previous = 0;
+  for (std::size_t n = 0; n < 2000000; n += 997) {
+    const int s = defaultSectors(n);
+    EXPECT_EQ(s % 72, 0) << n;
+    EXPECT_GE(s, previous) << n;
+    EXPECT_LE(s, 720) << n;
+    previous = s;
+  }
+}
+
 }  // namespace
 }  // namespace linea
