@@ -92,9 +92,10 @@ bool outsideLightTriangle(GpuCellEntry e, float tO, float lo, float hi, float re
 // skipped; the triangle shrinks to the visible set's span [vs.lo[0], spanHi] as occluders hide
 // its ends (spanHi is vs.hi[vs.count - 1], kept apart: a dynamically indexed read costs a
 // SIMD rasteriser a loop over its lanes). tO is the apex's axial position, reach its distance
-// to the axis (with margin). A box takes six steps of the walk, one per triangle of its faces
-// (boxFaceTriangle: those turned towards O), so that the walk has one triangle test and one
-// subtraction for every kind of occluder (each inlined copy costs registers and instructions).
+// to the axis (with margin). A box takes three steps of the walk, one per face turned towards O
+// (hiddenByPiece, boxFace), so that the walk has one quad test and one subtraction for every kind
+// of occluder (each inlined copy costs registers and instructions); the cracks that rounding
+// opens between a box's faces are dropped as a mesh's are (LINEA_MIN_VISIBLE_PIECE).
 int subtractCell(int cell, int slab, LightPlane lp, float tO, float reach, INOUT(VisibleSet) vs,
                  INOUT(float) spanHi, INOUT(bool) truncated) {
   GpuCell c = cellAt(cell);
@@ -254,10 +255,11 @@ bool pointLightVisible(vec3 O, GpuPointLight light, INOUT(int) tested) {
 #if LINEA_BOX_CELLS
   uint span = slabsFrom(slabOf(min(tO, tX))) & slabsThrough(slabOf(max(tO, tX)));
   uvec2 masks = sectorSlabMasks(source, sector);
-  // Triangles and spheres (x), then boxes (y), in their own cells.
+  // Boxes (y, in the cells after the others) first, as linearLightShadowed: large, they end the
+  // ray soonest. Then triangles and spheres (x).
   for (int kind = 0; kind < 2; ++kind) {
-    uint slabs = (kind == 0 ? masks.x : masks.y) & span;
-    int cells = base + kind * LINEA_SLABS * source.cells.y;
+    uint slabs = (kind == 0 ? masks.y : masks.x) & span;
+    int cells = base + (kind == 0 ? LINEA_SLABS * source.cells.y : 0);
     while (slabs != 0u) {
       int k = findLSB(slabs);
       slabs &= slabs - 1u;

@@ -67,9 +67,8 @@ struct GpuOccluder {
 // In t (0 at A, 1 at B) the slabs' edges are -inf, -16, -8, -4, -2, -1, -0.5, -0.25 | 0, 0.25,
 // 0.5, 0.75 | 1, 1.25, 1.5, 2, 3, 5, 9, 17, +inf (slabEdge); cell = first + 20 sector + slab,
 // each a run of entries sorted by axisDistance, listing triangles and spheres. The next 20 S
-// cells (cell + 20 S) list the boxes, which a walk tests in a loop of their own (a SIMD
-// rasteriser runs every branch of a loop's body: one test for all kinds would cost each entry
-// all three). Then come S mask cells, one per sector (first + 40 S + sector): bit k of `first`
+// cells (cell + 20 S) list the boxes, which a walk visits first (large, they hide the most and
+// shrink the light triangle soonest). Then come S mask cells, one per sector (first + 40 S + sector): bit k of `first`
 // (of `count`) is set when the sector's slab k lists any triangle or sphere (any box), so that a
 // walk visits only those (most of a room's cells are empty).
 const int LINEA_REGION_BEFORE = 0;  // t < 0, before A

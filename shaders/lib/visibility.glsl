@@ -282,9 +282,9 @@ vec2 hiddenBySphere(LightPlane lp, vec3 c, float r) {
 vec3 boxThirdEdge(GpuOccluder o) { return cross(vec3(o.p1), vec3(o.p2)) * o.p1.w; }
 
 // Piece `piece` (0..2) of box o: its face across axis e_piece turned towards the point at
-// rel = X - c from its centre c, as a quad with corners relative to X. False when neither face of the pair faces X (X lies
-// between their planes), so that for X outside the box exactly the faces a ray from X can enter
-// through are given (at most three), and none for X inside it.
+// rel = X - c from its centre c, as a quad with corners relative to X. False when neither face
+// of the pair faces X (X lies between their planes), so that for X outside the box exactly the
+// faces a ray from X can enter through are given (at most three), and none for X inside it.
 bool boxFace(GpuOccluder o, vec3 rel, int piece, OUT(vec3) r0, OUT(vec3) r1, OUT(vec3) r2,
              OUT(vec3) r3) {
   vec3 e0 = vec3(o.p1);
@@ -327,8 +327,9 @@ vec2 hiddenByPiece(LightPlane lp, GpuOccluder o, int piece) {
   vec3 r1 = fromO(lp, vec3(o.p1));
   vec3 r2 = fromO(lp, vec3(o.p2));
   vec3 r3 = r2;
-  // One call of the quad test for both kinds: each inlined copy costs instructions.
-  if (kind == LINEA_OCCLUDER_BOX && !boxFace(o, -fromO(lp, vec3(o.p0)), piece, r0, r1, r2, r3))
+  // One call of the quad test for both kinds: each inlined copy costs instructions. For a box
+  // r0 is its centre relative to O, so O - c = -r0.
+  if (kind == LINEA_OCCLUDER_BOX && !boxFace(o, -r0, piece, r0, r1, r2, r3))
     return emptyInterval();
   return hiddenByQuadFromO(lp, r0, r1, r2, r3);
 }
@@ -387,7 +388,7 @@ bool segmentHitsSphere(vec3 O, vec3 X, vec3 c, float r) {
 }
 
 // True when the segment from O to X enters the box strictly between them (slab test in the box's
-// frame, Kay & Kajiya 1986); never for O inside it, as hiddenByBox.
+// frame, Kay & Kajiya 1986); never for O inside it, as hiddenByOccluder.
 bool segmentHitsBox(vec3 O, vec3 X, GpuOccluder o) {
   vec3 rel = O - vec3(o.p0);
   vec3 dir = X - O;

@@ -229,7 +229,7 @@ TEST(Renderer, SetCameraMatchesASceneCamera) {
 // every covered pixel of the lit floor is shaded, and the picture is the one the same renderer
 // gives with the AOVs written too (which only adds outputs), pixel for pixel.
 TEST(Renderer, TiledLightingCoversEveryPixelAndAovsChangeNothing) {
-  auto ctx = createOsmesaContext();
+  auto ctx = createTestContext();
   Scene s = floorUnderTube();
   s.cameras.insert(s.cameras.begin(), lookAtCamera(glm::dvec3(0.0, 3.0, 0.01), glm::dvec3(0.0),
                                                    glm::dvec3(0, 1, 0), 1.2f));
@@ -261,7 +261,7 @@ TEST(Renderer, TiledLightingCoversEveryPixelAndAovsChangeNothing) {
 // Emission beyond the half-float range of its target (65504) stays finite: it saturates to
 // white instead of becoming Inf in the target and NaN in the tonemap.
 TEST(Renderer, EmissionBeyondHalfFloatStaysFiniteAndWhite) {
-  auto ctx = createOsmesaContext();
+  auto ctx = createTestContext();
   Scene s = floorUnderTube();
   s.materials[0].emission = glm::vec3(1e6f, 1e30f, 7e4f);
   RenderSettings rs;
@@ -283,7 +283,7 @@ TEST(Renderer, EmissionBeyondHalfFloatStaysFiniteAndWhite) {
 
 // draw() reads a frame's GPU times two draws later; finishDraws() gives the rest, oldest first.
 TEST(Renderer, DrawReturnsGpuTimesTwoFramesLater) {
-  auto ctx = createOsmesaContext();
+  auto ctx = createTestContext();
   const Scene s = floorUnderTube();
   RenderSettings rs;
   rs.width = 32;
@@ -307,7 +307,7 @@ TEST(Renderer, DrawReturnsGpuTimesTwoFramesLater) {
 
 // Moving lights refill the storage buffers in place; the frame is a fresh renderer's.
 TEST(Renderer, MovedLightsMatchAFreshRenderer) {
-  auto ctx = createOsmesaContext();
+  auto ctx = createTestContext();
   Scene s = floorUnderTube();
   Mesh card;  // an occluder, so that the light buffers hold cells to rebuild
   card.positions = {{-0.4f, 0.5f, -0.4f}, {0.4f, 0.5f, -0.4f}, {0.4f, 0.5f, 0.4f}};
