@@ -94,6 +94,7 @@ add_library(linea_core STATIC
   src/core/chebyshev.cpp
   src/core/light_buffer.cpp
   src/core/occluder_grid.cpp
+  src/core/tile_lists.cpp
   src/core/reference.cpp
   src/core/reference_shading.cpp
   src/core/reference_visibility.cpp)

@@ -43,6 +43,11 @@ uniform vec3 eyeWorld;
 uniform int linearLightCount;
 uniform int pointLightCount;
 uniform int cylinderFitOffset;  // table slot of the n + 1 fits (0: no cylinder light)
+// The screen tiles' occluder lists (src/core/tile_lists.h), where LINEA_LINEAR_WALK says so:
+// the two cells of tile (tx, ty) and light i at tileCellBase + 2 (lights (tilesX ty + tx) + i).
+uniform int tileCellBase;
+uniform int tileSize;
+uniform int tilesX;
 // Variants, one program each (src/gpu/renderer.cpp defines them): what stays the same over a
 // frame is a constant here, so that the compiler drops the paths the frame never takes rather
 // than keep registers for all of them.
@@ -130,10 +135,17 @@ void main() {
   // stand for it: those walking cell record 0).
   float firstVisible = 0.0;
   float firstUnshadowed = 0.0;
+#if (LINEA_LINEAR_WALK & 2) != 0
+  ivec2 tile = px / tileSize;
+  int tileCells = tileCellBase + 2 * linearLightCount * (tilesX * tile.y + tile.x);
+#else
+  int tileCells = -1;
+#endif
   for (int i = 0; i < linearLightCount; ++i) {
     GpuLinearLight light = linearLights[i];
     ChebFit lightFit = emissionOf(light) == LINEA_EMISSION_CYLINDER ? fitCylinder : fit;
-    vec4 terms = linearLightShadowed(P, N, R, light, lightFit, shadows);
+    vec4 terms = linearLightShadowedIn(P, N, R, light, lightFit, shadows,
+                                       tileCells >= 0 ? tileCells + 2 * i : -1);
     if (i == 0) {
       firstVisible = terms.x;
       firstUnshadowed = shadows && visibleFraction

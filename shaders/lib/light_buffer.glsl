@@ -85,9 +85,21 @@ bool outsideLightTriangle(GpuCellEntry e, float tO, float lo, float hi, float re
          reach * (lightTriangleReach(tO, lo, hi, e.tLo, e.tHi) + LINEA_CONE_SLACK);
 }
 
-// Subtracts what the occluders listed in one cell (slab `slab` of a sector) hide; returns how
-// many were tested. The list is sorted by distance to the axis, and no point of the light
-// triangle within the slab is farther from the axis than lightTriangleReach over the slab times
+// lightTriangleReach for a group of fragments (a screen tile: tile_lists.cpp) whose apexes lie
+// at axial positions in [tOLo, tOHi] and whose light triangles lie within [lo, hi] on the axis:
+// a bound of each one's peak over [ta, tb]. Left of every apex (tb < tOLo) a triangle's weight
+// (t - lo') / (tO - lo') falls as lo' >= lo and tO >= tOLo grow, so the group's is at lo and
+// tOLo; right of them the same mirrored; elsewhere 1.
+float groupTriangleReach(float tOLo, float tOHi, float lo, float hi, float ta, float tb) {
+  if (tb < tOLo) return tOLo > lo ? max((tb - lo) / (tOLo - lo), 0.0f) : 1.0f;
+  if (ta > tOHi) return hi > tOHi ? max((hi - ta) / (hi - tOHi), 0.0f) : 1.0f;
+  return 1.0f;
+}
+
+// Subtracts what the occluders listed in one cell hide; returns how many were tested. The cell
+// holds what lies within [ta, tb] on the axis (a slab of a sector, or all of a tile's list:
+// -LINEA_HUGE, LINEA_HUGE). The list is sorted by distance to the axis, and no point of the
+// light triangle within [ta, tb] is farther from the axis than lightTriangleReach over it times
 // its apex's: the first entry beyond that ends the walk. Entries the cone test rules out are
 // skipped; the triangle shrinks to the visible set's span [vs.lo[0], spanHi] as occluders hide
 // its ends (spanHi is vs.hi[vs.count - 1], kept apart: a dynamically indexed read costs a
@@ -96,13 +108,12 @@ bool outsideLightTriangle(GpuCellEntry e, float tO, float lo, float hi, float re
 // (hiddenByPiece, boxFace), so that the walk has one quad test and one subtraction for every kind
 // of occluder (each inlined copy costs registers and instructions); the cracks that rounding
 // opens between a box's faces are dropped as a mesh's are (LINEA_MIN_VISIBLE_PIECE).
-int subtractCell(int cell, int slab, LightPlane lp, float tO, float reach, INOUT(VisibleSet) vs,
-                 INOUT(float) spanHi, INOUT(bool) truncated) {
+int subtractCell(int cell, float ta, float tb, LightPlane lp, float tO, float reach,
+                 INOUT(VisibleSet) vs, INOUT(float) spanHi, INOUT(bool) truncated) {
   GpuCell c = cellAt(cell);
   uint count = min(c.count, uint(LINEA_MAX_CELL_WALK));
   float slabReach =
-      reach * (lightTriangleReach(tO, vs.lo[0], spanHi, slabEdge(slab), slabEdge(slab + 1)) +
-               LINEA_CONE_SLACK);
+      reach * (lightTriangleReach(tO, vs.lo[0], spanHi, ta, tb) + LINEA_CONE_SLACK);
   int tested = 0;
   uint k = 0u;
   int piece = 0;  // the box triangle of entry k tested next
@@ -169,8 +180,11 @@ bool cellBlocksSegment(int cell, int slab, vec3 O, vec3 X, float tO, float tX, f
 // One linear light with shadows: x = diffuse, y = specular integral (linear_light.glsl, over
 // the visible sub-intervals), z = occluders tested, w = 1 when the visible set overflowed, + 2
 // when a cell held more than LINEA_MAX_CELL_WALK entries and the walk stopped there.
-vec4 linearLightShadowed(vec3 P, vec3 N, vec3 R, GpuLinearLight light, ChebFit fit,
-                         bool shadows) {
+// tileCells >= 0 names the two cells of the fragment's screen tile for this light (boxes, then
+// the others: tile_lists.h), walked instead of the light's own (LINEA_LINEAR_WALK, types.glsl);
+// they list every occluder the tile's light triangles can meet, so the result is the same.
+vec4 linearLightShadowedIn(vec3 P, vec3 N, vec3 R, GpuLinearLight light, ChebFit fit,
+                           bool shadows, int tileCells) {
   vec3 A = vec3(light.a);
   vec3 B = vec3(light.b);
   if (!(length(B - A) > 0.0f)) return vec4(0.0f);
@@ -193,7 +207,18 @@ vec4 linearLightShadowed(vec3 P, vec3 N, vec3 R, GpuLinearLight light, ChebFit f
       int base = light.cells.x + LINEA_SLABS * sector;
       float tO = axialPosition(light, O);
       float spanHi = t1;
-#if LINEA_BOX_CELLS
+#if (LINEA_LINEAR_WALK & 2) != 0
+      if (tileCells >= 0) {
+        for (int kind = 0; kind < 2; ++kind) {
+          tested += subtractCell(tileCells + kind, -LINEA_HUGE, LINEA_HUGE, lp, tO, reach, vs,
+                                 spanHi, truncated);
+          if (vs.count == 0) break;
+        }
+      } else {
+#endif
+#if (LINEA_LINEAR_WALK & 1) == 0
+      // This program walks tile lists only.
+#elif LINEA_BOX_CELLS
       // The slabs the light triangle spans that list anything, from O's towards the light's far
       // end, as bits (LINEA_SLABS <= 32); the span shrinks with the visible set. The box cells
       // first (large, they hide the most and shrink the span soonest), then the others, in one
@@ -213,7 +238,8 @@ vec4 linearLightShadowed(vec3 P, vec3 N, vec3 R, GpuLinearLight light, ChebFit f
         int k = findLSB(slabs);
         slabs &= slabs - 1u;
         float before = spanHi;
-        tested += subtractCell(cells + k, k, lp, tO, reach, vs, spanHi, truncated);
+        tested += subtractCell(cells + k, slabEdge(k), slabEdge(k + 1), lp, tO, reach, vs, spanHi,
+                              truncated);
         if (vs.count == 0) break;
         if (spanHi < before) {
           span &= slabsThrough(slabOf(max(tO, spanHi)));
@@ -224,8 +250,12 @@ vec4 linearLightShadowed(vec3 P, vec3 N, vec3 R, GpuLinearLight light, ChebFit f
       // The slabs the light triangle spans, from O's towards the light's far end; the span
       // shrinks with the visible set.
       for (int k = slabOf(min(tO, t0)); k <= slabOf(max(tO, spanHi)); ++k) {
-        tested += subtractCell(base + k, k, lp, tO, reach, vs, spanHi, truncated);
+        tested += subtractCell(base + k, slabEdge(k), slabEdge(k + 1), lp, tO, reach, vs, spanHi,
+                              truncated);
         if (vs.count == 0) break;
+      }
+#endif
+#if (LINEA_LINEAR_WALK & 2) != 0
       }
 #endif
     }
@@ -236,6 +266,12 @@ vec4 linearLightShadowed(vec3 P, vec3 N, vec3 R, GpuLinearLight light, ChebFit f
     sum += linearLightSegment(frame, vs.lo[i], vs.hi[i], vs.lo[i] == t0 && t0 > 0.0f,
                               vs.hi[i] == t1 && t1 < 1.0f, fit);
   return vec4(sum, float(tested), (vs.overflowed ? 1.0f : 0.0f) + (truncated ? 2.0f : 0.0f));
+}
+
+// The same, walking the light's own cells.
+vec4 linearLightShadowed(vec3 P, vec3 N, vec3 R, GpuLinearLight light, ChebFit fit,
+                         bool shadows) {
+  return linearLightShadowedIn(P, N, R, light, fit, shadows, -1);
 }
 
 // Whether the point light is visible from O, and the occluders tested on the way. The light's

@@ -55,6 +55,12 @@ const int LINEA_OCCLUDER_BOX = 2;
 #ifndef LINEA_BOX_CELLS
 #define LINEA_BOX_CELLS 1
 #endif
+// How linear lights find their occluders, as bits: 1, the cells of their own light buffer; 2,
+// the lists of the fragment's screen tile (src/core/tile_lists.h); 3, either, as the caller
+// says (the C++ build). A program has only the walk it uses.
+#ifndef LINEA_LINEAR_WALK
+#define LINEA_LINEAR_WALK 3
+#endif
 struct GpuOccluder {
   vec4 p0;  // triangle: vertex 0; sphere, box: centre c. w: kind
   vec4 p1;  // triangle: vertex 1 (w: solid index + 1); sphere: x = radius; box: e0, w: lambda

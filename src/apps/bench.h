@@ -65,6 +65,7 @@ struct BenchResults {
 // Median times of `frames` frames after one warm-up frame, and the last frame itself.
 struct Measured {
   double gbuffer = 0, lighting = 0, tonemap = 0, wall = 0;
+  double tileLists = 0;        // CPU: the positions read back, the tile lists built and uploaded
   double occludersTested = 0;  // mean per covered pixel, all lights
   std::size_t overflowedPixels = 0;
   std::size_t truncatedPixels = 0;

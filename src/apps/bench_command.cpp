@@ -33,7 +33,7 @@ double median(std::vector<double> v) {
 Measured measureFrames(const Scene& scene, const gpu::RenderSettings& settings, int frames) {
   gpu::Renderer renderer(scene, settings);
   renderer.render();  // warm-up: caches, first-use allocations
-  std::vector<double> g, l, t, w, tested;
+  std::vector<double> g, l, t, w, tiles;
   Measured m;
   for (int i = 0; i < std::max(frames, 1); ++i) {
     const auto t0 = Clock::now();
@@ -42,14 +42,17 @@ Measured measureFrames(const Scene& scene, const gpu::RenderSettings& settings, 
     g.push_back(f.times.gbuffer);
     l.push_back(f.times.lighting);
     t.push_back(f.times.tonemap);
+    tiles.push_back(f.times.tileLists);
     m.occludersTested = f.meanOccludersTested;
     m.overflowedPixels = f.overflowedPixels;
     m.truncatedPixels = f.truncatedPixels;
     m.frame = std::move(f);
   }
   m.gbuffer = median(g);
-  m.lighting = median(l);
+  // The shadowed lighting's cost includes building its tile lists (CPU).
+  m.lighting = median(l) + median(tiles);
   m.tonemap = median(t);
+  m.tileLists = median(tiles);
   m.wall = median(w);
   m.lightBuffer = renderer.lightBufferInfo();
   return m;
@@ -102,8 +105,8 @@ void BenchRun::progress(const std::string& line) const {
 
 namespace {
 
-const char* const kSuites[] = {"table1", "table2", "table3", "curves", "cafeteria", "emission",
-                               "rooms"};
+const char* const kSuites[] = {"table1",    "table2",   "table3", "curves",
+                               "cafeteria", "emission", "rooms"};
 
 std::string benchUsage() {
   return R"(usage: linea bench [options]

@@ -16,6 +16,7 @@
 #include "core/light_buffer.h"
 #include "core/occluder_grid.h"
 #include "core/shared_math.h"
+#include "core/tile_lists.h"
 #include "scene/gltf_loader.h"
 #include "scene/occluders.h"
 #include "scene/scene_defaults.h"
@@ -253,6 +254,7 @@ void benchTable3(BenchRun& run) {
       run.progress(std::string("Table III: ") + name + ", S = " + std::to_string(S));
       gpu::RenderSettings rs = run.settings();
       rs.sectors = S;
+      rs.tileSize = defaultTileSize(S);  // as linea render --sectors S
       const Measured m = measureFrames(scene, rs, run.options.frames);
       if (S == 1) base = m.lighting;
       norm.push_back(m.lighting / base);
@@ -731,8 +733,12 @@ void benchRooms(BenchRun& run) {
      << "tested per covered pixel and linear light, the pixels whose visible set overflowed or "
      << "whose walk was cut at the bound, and the CPU rebuild of every light buffer with the "
      << "lights moved a little (as an animation would), each with the sectors linea render "
-     << "chooses for it (defaultSectors, in the occluders column). The hotel room is rendered "
-     << "as the README shows it (its camera, two tubes added).\n\n";
+     << "chooses for it (defaultSectors, in the occluders column). With tile lists (the "
+     << "default, `--tile-size`) the shadowed time is the lighting pass plus the CPU's building "
+     << "of the lists (positions read back, lists built and uploaded), which the ratio counts; "
+     << "the column before it is the same room with every pixel walking its light's cells "
+     << "(`--tile-size 0`). The hotel room is rendered as the README shows it (its camera, "
+     << "two tubes added).\n\n";
   rooms.push_back({"cafeteria", run.generated("cafeteria"), 3.0, 3.0});
   if (std::filesystem::exists(run.options.hotelRoom)) {
     try {
@@ -746,20 +752,25 @@ void benchRooms(BenchRun& run) {
     md << "(hotel room not found at " << run.options.hotelRoom << "; `--hotel-room PATH`)\n\n";
   }
   rooms.push_back({"desk", run.generated("desk"), 3.0, 0.0});
-  md << "| room | lights | occluders | lighting ms, shadows | no shadows | shadows / no shadows "
-        "| occluders tested per pixel and light | overflowed pixels | truncated pixels | "
-        "rebuild ms (CPU) |\n|---|---|---|---|---|---|---|---|---|---|\n";
+  md << "| room | lights | occluders | lighting ms, shadows, own cells | shadows, tile lists "
+        "(+ CPU) | no shadows | shadows / no shadows | occluders tested per pixel and light | "
+        "overflowed pixels | truncated pixels | rebuild ms (CPU) |\n"
+        "|---|---|---|---|---|---|---|---|---|---|---|\n";
   nlohmann::json out = nlohmann::json::array();
   for (const Room& room : rooms) {
     run.progress("rooms: " + room.name);
     gpu::RenderSettings rs = run.settings();
     // As linea render lights it: the sectors it chooses for the scene.
     rs.sectors = defaultSectors(room.scene.triangleCount() + room.scene.spheres.size());
+    rs.tileSize = defaultTileSize(rs.sectors);
     gpu::RenderSettings none = rs;
     none.shadows = false;
+    gpu::RenderSettings ownCells = rs;
+    ownCells.tileSize = 0;
     const Measured shadowed = measureFrames(room.scene, rs, run.options.frames);
+    const Measured walked = measureFrames(room.scene, ownCells, run.options.frames);
     const Measured open = measureFrames(room.scene, none, run.options.frames);
-    const double ratio = shadowed.lighting / std::max(open.lighting, 1e-6);
+    const double ratio = shadowed.lighting / std::max(open.lighting, 1e-6);  // with the lists
     const std::size_t lights = std::max<std::size_t>(1, room.scene.linearLights.size());
     const double tested = shadowed.occludersTested / double(lights);
     std::vector<double> rebuild;
@@ -782,7 +793,10 @@ void benchRooms(BenchRun& run) {
                    {"occluders", shadowed.lightBuffer.occluders},
                    {"occluder_boxes", shadowed.lightBuffer.boxes},
                    {"sectors", rs.sectors},
-                   {"lighting_ms", shadowed.lighting},
+                   {"lighting_ms", shadowed.lighting},  // the tile lists' CPU time included
+                   {"tile_lists_ms", shadowed.tileLists},
+                   {"tile_size", rs.tileSize},
+                   {"lighting_own_cells_ms", walked.lighting},
                    {"lighting_no_shadows_ms", open.lighting},
                    {"shadows_over_no_shadows", ratio},
                    {"occluders_tested_per_pixel_and_light", tested},
@@ -798,7 +812,9 @@ void benchRooms(BenchRun& run) {
       run.results.add("rooms", room.name, "", 0, metric, v);
     md << "| " << room.name << " | " << room.scene.linearLights.size() << " | "
        << shadowed.lightBuffer.occluders << " (" << shadowed.lightBuffer.boxes
-       << " boxes; S = " << rs.sectors << ") | " << fixed(shadowed.lighting) << " | "
+       << " boxes; S = " << rs.sectors << ") | " << fixed(walked.lighting) << " | "
+       << fixed(shadowed.lighting - shadowed.tileLists) << " + " << fixed(shadowed.tileLists)
+       << " (" << (rs.tileSize > 0 ? std::to_string(rs.tileSize) + " px tiles" : "none") << ") | "
        << fixed(open.lighting) << " | " << fixed(ratio) << " | " << fixed(tested) << " | "
        << shadowed.overflowedPixels << " | " << shadowed.truncatedPixels << " | "
        << fixed(rebuildMs, 3) << " |\n";

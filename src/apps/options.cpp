@@ -97,6 +97,10 @@ options:
   --sectors S              angular sectors of each linear light buffer (1..4096; default 72,
                            more for scenes of over ~9000 triangles and spheres, up to 720);
                            1 tests every occluder near the light's axis
+  --tile-size T            linear lights' occluders gathered once per screen tile of T x T
+                           pixels (0..256), then tested per pixel: the same image; 0 has every
+                           pixel walk its light's cells alone (default: 4 where the scene has
+                           72 sectors, else 0)
   --no-shadows             no visibility: every light reaches every surface above its horizon
   --add-light A:B:I[:R]    add a linear light from A=x,y,z to B=x,y,z with intensity I per
                            unit length (repeatable), drawn as a tube of radius R (default:
@@ -205,6 +209,8 @@ RenderOptions parseRenderOptions(const std::vector<std::string>& rawArgs,
       o.listDevices = true;
     } else if (a == "--sectors") {
       o.sectors = parseInt("--sectors", value(i), 1, 4096);
+    } else if (a == "--tile-size") {
+      o.tileSize = parseInt("--tile-size", value(i), 0, 256);
     } else if (a == "--no-shadows") {
       o.shadows = false;
     } else if (a == "--add-light") {
@@ -255,7 +261,8 @@ linea render does it, to fly through and change the quality while watching.
 
 options (as linea render's): --size WxH (window, default 960x600), --camera N, --look-from X,Y,Z
   --look-at X,Y,Z, --fov DEGREES, --exposure E (default: measured once at the start),
-  --method analytic|points:N, --cheb-degree D, --cheb-eps E, --sectors S, --no-shadows,
+  --method analytic|points:N, --cheb-degree D, --cheb-eps E, --sectors S, --tile-size T,
+  --no-shadows,
   --add-light A:B:I[:R], --hide-lights, --emission isotropic|cylinder
 walkthrough options:
   --animate A              off (default), slide or swing: move the tubes, rebuilding their

@@ -62,7 +62,8 @@ nlohmann::json frameJson(const Scene& scene, const gpu::Frame& f, const RenderOp
                    {"cheb_eps", o.chebEps > 0.0 ? o.chebEps : chebEpsForDegree(o.chebDegree)},
                    {"shadows", o.shadows},
                    {"draw_lights", o.drawLights},
-                   {"sectors", renderer.settings().sectors},  // defaultSectors unless named
+                   {"sectors", renderer.settings().sectors},     // defaultSectors unless named
+                   {"tile_size", renderer.settings().tileSize},  // defaultTileSize unless named
                    {"emission", o.emission ? emissionName(*o.emission) : "scene"},
                    {"reference", o.reference},
                    {"exposure", f.exposure}};
@@ -72,6 +73,7 @@ nlohmann::json frameJson(const Scene& scene, const gpu::Frame& f, const RenderOp
                    {"tonemap", f.times.tonemap},
                    {"readback", f.times.readback},
                    {"light_buffer_build", lb.buildMs},
+                   {"tile_lists", f.times.tileLists},
                    {"shader_warm_up", f.times.warmUp},
                    {"total", f.times.total}};
   j["shadows"] = {{"occluders", lb.occluders},
@@ -81,6 +83,7 @@ nlohmann::json frameJson(const Scene& scene, const gpu::Frame& f, const RenderOp
                   {"cells", lb.cells},
                   {"cell_entries", lb.entries},
                   {"light_buffer_bytes", lb.bytes},
+                  {"tile_list_entries", lb.tileEntries},
                   {"mean_occluders_tested", f.meanOccludersTested},
                   {"overflowed_pixels", f.overflowedPixels},
                   {"truncated_pixels", f.truncatedPixels}};

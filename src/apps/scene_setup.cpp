@@ -5,6 +5,7 @@
 
 #include "core/chebyshev.h"
 #include "core/light_buffer.h"
+#include "core/tile_lists.h"
 #include "io/image_io.h"
 #include "scene/nff_loader.h"
 #include "scene/scene_defaults.h"
@@ -52,6 +53,7 @@ gpu::RenderSettings renderSettingsOf(const RenderOptions& o, const Scene& scene)
   rs.drawLights = o.drawLights;
   rs.sectors =
       o.sectors > 0 ? o.sectors : defaultSectors(scene.triangleCount() + scene.spheres.size());
+  rs.tileSize = o.tileSize >= 0 ? o.tileSize : defaultTileSize(rs.sectors);
   rs.emission = o.emission;
   rs.reference = o.reference;
   rs.exposure = o.exposure;

@@ -9,6 +9,7 @@
 #include <glm/gtc/type_ptr.hpp>
 
 #include "core/reference_shading.h"
+#include "core/tile_lists.h"
 #include "gpu/gpu_layouts.h"
 #include "gpu/shader.h"
 #include "scene/lamps.h"
@@ -62,13 +63,19 @@ void checkFramebuffer(const Framebuffer& fb, const char* what) {
     throw GpuError(std::string(what) + " framebuffer incomplete (" + std::to_string(status) + ")");
 }
 
-// Reads one colour attachment as RGBA floats, flipped so that the first row is the top.
-std::vector<glm::vec4> readFloat(const Framebuffer& fb, int attachment, int w, int h) {
+// Reads one colour attachment as RGBA floats, in GL's order (the first row at the bottom).
+std::vector<glm::vec4> readFloatRows(const Framebuffer& fb, int attachment, int w, int h) {
   std::vector<glm::vec4> rows(static_cast<std::size_t>(w) * h);
   gl::NamedFramebufferReadBuffer(fb.get(), GL_COLOR_ATTACHMENT0 + attachment);
   gl::BindFramebuffer(GL_READ_FRAMEBUFFER, fb.get());
   gl::PixelStorei(GL_PACK_ALIGNMENT, 1);
   gl::ReadPixels(0, 0, w, h, GL_RGBA, GL_FLOAT, rows.data());
+  return rows;
+}
+
+// The same, flipped so that the first row is the top.
+std::vector<glm::vec4> readFloat(const Framebuffer& fb, int attachment, int w, int h) {
+  const std::vector<glm::vec4> rows = readFloatRows(fb, attachment, w, h);
   std::vector<glm::vec4> out(rows.size());
   for (int y = 0; y < h; ++y)
     std::copy_n(rows.begin() + static_cast<std::ptrdiff_t>(y) * w, w,
@@ -176,6 +183,8 @@ struct Renderer::Impl {
   LightBuffers shadowData;               // occluders (static) and every light's cells (rebuilt)
   bool shadowsActive = false;
   LightBufferInfo bufferInfo;
+  std::vector<GpuLinearLight> linearRecords;  // as uploaded: the scene's, then point lights'
+  TileLists tiles;                            // the last lighting pass's (tilesActive)
   double warmUpMs = 0.0;
   std::vector<float> shininessOfSlot;
   std::vector<int> slotOfMaterial;
@@ -186,6 +195,7 @@ struct Renderer::Impl {
   struct LightingVariant {
     Program program;
     GLint eyeWorld = -1, linearLightCount = -1, pointLightCount = -1, cylinderFitOffset = -1;
+    GLint tileCellBase = -1, tileSize = -1, tilesX = -1;
   };
   std::map<int, LightingVariant> lightingVariants;
   // What one lighting pass writes besides the beauty.
@@ -219,7 +229,7 @@ struct Renderer::Impl {
   Texture gPosition, gNormal, gDiffuse, gSpecular, gEmission, gDepth;
   Texture lDiffuse, lSpecular, lBeauty, lStats, ldr;
   Framebuffer gbufferFb, lightingFb, tonemapFb;
-  Query stamps[6];  // GL_TIMESTAMP before/after each pass
+  Query stamps[6];  // GL_TIMESTAMP before/after each pass (5: the lighting pass's start)
 
   static void validate(const RenderSettings& rs) {
     if (rs.width <= 0 || rs.height <= 0) throw GpuError("image size must be positive");
@@ -294,8 +304,10 @@ struct Renderer::Impl {
     // beside every triangle's on llvmpipe.
     const bool boxes = shadowsActive && bufferInfo.boxes > 0;
     const bool spheres = shadowsActive && bufferInfo.spheres > 0;
+    const bool tiled = tilesActive();
     const int key = (shadowsActive ? 1 : 0) | (fraction ? 2 : 0) | (outputs.aovs ? 4 : 0) |
-                    (outputs.stats ? 8 : 0) | (boxes ? 16 : 0) | (spheres ? 32 : 0);
+                    (outputs.stats ? 8 : 0) | (boxes ? 16 : 0) | (spheres ? 32 : 0) |
+                    (tiled ? 64 : 0);
     auto it = lightingVariants.find(key);
     if (it != lightingVariants.end()) return it->second;
     LightingVariant v;
@@ -306,12 +318,16 @@ struct Renderer::Impl {
                       {"LINEA_AOV_OUTPUTS", outputs.aovs ? "1" : "0"},
                       {"LINEA_STATS_OUTPUT", outputs.stats ? "1" : "0"},
                       {"LINEA_BOX_CELLS", boxes ? "1" : "0"},
-                      {"LINEA_SPHERES", spheres ? "1" : "0"}});
+                      {"LINEA_SPHERES", spheres ? "1" : "0"},
+                      {"LINEA_LINEAR_WALK", tiled ? "2" : "1"}});
     const GLuint prog = v.program.get();
     v.eyeWorld = gl::GetUniformLocation(prog, "eyeWorld");
     v.linearLightCount = gl::GetUniformLocation(prog, "linearLightCount");
     v.pointLightCount = gl::GetUniformLocation(prog, "pointLightCount");
     v.cylinderFitOffset = gl::GetUniformLocation(prog, "cylinderFitOffset");
+    v.tileCellBase = gl::GetUniformLocation(prog, "tileCellBase");
+    v.tileSize = gl::GetUniformLocation(prog, "tileSize");
+    v.tilesX = gl::GetUniformLocation(prog, "tilesX");
     const LightingVariant& built = lightingVariants.emplace(key, std::move(v)).first->second;
     if (warm) {
       const auto t0 = Clock::now();
@@ -320,6 +336,29 @@ struct Renderer::Impl {
       warmUpMs += msSince(t0);
     }
     return built;
+  }
+
+  // Linear lights find their occluders in lists per screen tile (core/tile_lists.h), built
+  // before each lighting pass from the G-buffer's positions.
+  bool tilesActive() const {
+    return shadowsActive && settings.tileSize > 0 && !lights.linear.empty();
+  }
+
+  // Reads the positions back, builds the tile lists and puts them after the light buffers'
+  // cells and entries (only they are uploaded: the light buffers stay). Returns the CPU time.
+  double prepareTileLists() {
+    const auto t0 = Clock::now();
+    const int w = settings.width, h = settings.height;
+    const std::vector<glm::vec4> positions = readFloatRows(gbufferFb, 0, w, h);
+    buildTileLists(shadowData, linearRecords, int(lights.linear.size()), {positions.data(), w, h},
+                   settings.tileSize, tiles);
+    const auto base = unsigned(shadowData.entries.size());
+    for (GpuCell& c : tiles.cells) c.first += base;
+    fillStorageAfter(cellBuffer, shadowData.cells, tiles.cells);
+    fillStorageAfter(entryBuffer, shadowData.entries, tiles.entries);
+    bufferInfo.tileEntries = tiles.entries.size();
+    checkGlError("tile lists");
+    return msSince(t0);
   }
 
   void gatherShadowOccluders() {
@@ -356,21 +395,23 @@ struct Renderer::Impl {
   // frame (it waits only when the GPU falls more than two frames behind).
   static constexpr int kDrawRing = 3;
   struct DrawStamps {
-    Query q[4];
+    Query q[5];  // before the G-buffer, lighting (after its tile lists) and tonemap passes, after
     std::int64_t serial = -1;  // the draw() they time; -1: free
+    double tileMs = 0.0;       // CPU
   };
   DrawStamps drawStamps[kDrawRing];
   std::int64_t drawSerial = 0;
 
   // The GPU times of a ring slot (waiting for them if need be); frees the slot.
   static FrameTimes readStamps(DrawStamps& d) {
-    GLuint64 ns[4] = {};
-    for (int i = 0; i < 4; ++i) gl::GetQueryObjectui64v(d.q[i].get(), GL_QUERY_RESULT, &ns[i]);
+    GLuint64 ns[5] = {};
+    for (int i = 0; i < 5; ++i) gl::GetQueryObjectui64v(d.q[i].get(), GL_QUERY_RESULT, &ns[i]);
     auto ms = [&](int a, int b) { return ns[b] > ns[a] ? double(ns[b] - ns[a]) * 1e-6 : 0.0; };
     FrameTimes t;
     t.gbuffer = ms(0, 1);
-    t.lighting = ms(1, 2);
+    t.lighting = ms(4, 2);
     t.tonemap = ms(2, 3);
+    t.tileLists = d.tileMs;
     t.gpuSerial = d.serial;
     d.serial = -1;
     return t;
@@ -387,7 +428,7 @@ struct Renderer::Impl {
     gl::QueryCounter(slot.q[0].get(), GL_TIMESTAMP);
     gbufferPass();
     gl::QueryCounter(slot.q[1].get(), GL_TIMESTAMP);
-    lightingPass(variant, outputs, settings.width, settings.height);
+    lightingPass(variant, outputs, settings.width, settings.height, &slot.q[4], &slot.tileMs);
     gl::QueryCounter(slot.q[2].get(), GL_TIMESTAMP);
     tonemapPass(lBeauty.get(), exposure);
     gl::QueryCounter(slot.q[3].get(), GL_TIMESTAMP);
@@ -560,6 +601,27 @@ struct Renderer::Impl {
     gl::NamedBufferSubData(b.buffer.get(), 0, static_cast<GLsizeiptr>(size), bytes);
   }
 
+  // Puts `tail` after `head` (which fillStorage put there): only the tail while the buffer
+  // holds both, as the tile lists change every frame and the light buffers seldom; both when
+  // it must grow (with half again as much headroom).
+  template <typename T>
+  static void fillStorageAfter(StorageBuffer& b, const std::vector<T>& head,
+                               const std::vector<T>& tail) {
+    const std::size_t headBytes = head.size() * sizeof(T);
+    const std::size_t size = std::max(headBytes + tail.size() * sizeof(T), sizeof(T));
+    if (!b.buffer.get() || size > b.capacity) {
+      b.capacity = size + size / 2;
+      b.buffer = Buffer::create();
+      gl::NamedBufferStorage(b.buffer.get(), static_cast<GLsizeiptr>(b.capacity), nullptr,
+                             GL_DYNAMIC_STORAGE_BIT);
+      if (headBytes > 0)
+        gl::NamedBufferSubData(b.buffer.get(), 0, static_cast<GLsizeiptr>(headBytes), head.data());
+    }
+    if (!tail.empty())
+      gl::NamedBufferSubData(b.buffer.get(), static_cast<GLintptr>(headBytes),
+                             static_cast<GLsizeiptr>(tail.size() * sizeof(T)), tail.data());
+  }
+
   void uploadOccluders() {
     bufferInfo = LightBufferInfo{};
     for (const GpuOccluder& o : shadowData.occluders) {
@@ -616,6 +678,7 @@ struct Renderer::Impl {
     bufferInfo.cells = shadowData.cells.size();
     bufferInfo.entries = shadowData.entries.size();
     bufferInfo.bytes = shadowData.bytes();
+    linearRecords = lin;
     fillStorage(linearLightBuffer, lin);
     fillStorage(pointLightBuffer, pts);
     fillStorage(cellBuffer, shadowData.cells);
@@ -761,7 +824,13 @@ struct Renderer::Impl {
   // long enough for a GPU watchdog (about 2 s on Windows and Linux drivers) to reset the device
   // on a slow GPU or a heavy scene.
   static constexpr int kLightingTile = 256;
-  void lightingPass(const LightingVariant& v, const LightingOutputs& outputs, int w, int h) {
+  // With tile lists, they are built first (their CPU time in *tileMs); `start` (a timestamp
+  // query) then marks where the pass itself begins.
+  void lightingPass(const LightingVariant& v, const LightingOutputs& outputs, int w, int h,
+                    const Query* start = nullptr, double* tileMs = nullptr) {
+    const double ms = tilesActive() ? prepareTileLists() : 0.0;
+    if (tileMs) *tileMs = ms;
+    if (start) gl::QueryCounter(start->get(), GL_TIMESTAMP);
     ensureLightingTargets(outputs);
     const GLuint prog = v.program.get();
     gl::BindFramebuffer(GL_FRAMEBUFFER, lightingFb.get());
@@ -790,6 +859,9 @@ struct Renderer::Impl {
     gl::ProgramUniform1i(prog, v.linearLightCount, int(lights.linear.size()));
     gl::ProgramUniform1i(prog, v.pointLightCount, int(lights.points.size()));
     gl::ProgramUniform1i(prog, v.cylinderFitOffset, cylinderFitOffset);
+    gl::ProgramUniform1i(prog, v.tileCellBase, int(shadowData.cells.size()));
+    gl::ProgramUniform1i(prog, v.tileSize, std::max(1, tiles.tileSize));
+    gl::ProgramUniform1i(prog, v.tilesX, tiles.tilesX);
     gl::BindVertexArray(emptyVao.get());
     gl::Enable(GL_SCISSOR_TEST);
     for (int y = 0; y < h; y += kLightingTile) {
@@ -857,7 +929,8 @@ struct Renderer::Impl {
     gl::QueryCounter(stamps[0].get(), GL_TIMESTAMP);
     gbufferPass();
     gl::QueryCounter(stamps[1].get(), GL_TIMESTAMP);
-    if (variant) lightingPass(*variant, outputs, f.width, f.height);
+    gl::QueryCounter(stamps[5].get(), GL_TIMESTAMP);  // issued even when no pass follows
+    if (variant) lightingPass(*variant, outputs, f.width, f.height, &stamps[5], &f.times.tileLists);
     gl::QueryCounter(stamps[2].get(), GL_TIMESTAMP);
     checkGlError("rendering");
     const auto tr = Clock::now();
@@ -909,11 +982,11 @@ struct Renderer::Impl {
                   f.rgba8.begin() + std::ptrdiff_t((f.height - 1 - y) * stride));
     checkGlError("readback");
     f.times.readback = msSince(tr) - f.times.referenceCpu;
-    GLuint64 ns[5] = {};
-    for (int i = 0; i < 5; ++i) gl::GetQueryObjectui64v(stamps[i].get(), GL_QUERY_RESULT, &ns[i]);
+    GLuint64 ns[6] = {};
+    for (int i = 0; i < 6; ++i) gl::GetQueryObjectui64v(stamps[i].get(), GL_QUERY_RESULT, &ns[i]);
     auto ms = [&](int a, int b) { return ns[b] > ns[a] ? double(ns[b] - ns[a]) * 1e-6 : 0.0; };
     f.times.gbuffer = ms(0, 1);
-    f.times.lighting = settings.reference ? 0.0 : ms(1, 2);
+    f.times.lighting = settings.reference ? 0.0 : ms(5, 2);
     f.times.tonemap = ms(3, 4);
     f.times.total = msSince(t0);
     f.times.warmUp = warmUpMs;

@@ -25,6 +25,9 @@ struct RenderSettings {
   bool shadows = true;               // visibility against every occluder (--no-shadows: off)
   bool drawLights = true;            // the linear lights' tubes, emission only (scene/lamps.h)
   int sectors = 72;                  // S, angular sectors of each linear light buffer
+  int tileSize = 4;                  // linear lights' occluders gathered per screen tile of this
+                                     // many pixels squared (core/tile_lists.h, defaultTileSize);
+                                     // 0: each fragment walks its light's own cells
   bool reference = false;            // shade the G-buffer on the CPU by adaptive quadrature
   bool visibleFraction = false;      // stats.w: the first light's visible fraction (an extra
                                      // unshadowed evaluation per fragment; linea view's debug view)
@@ -44,6 +47,7 @@ struct FrameTimes {
   double tonemap = 0.0;
   double referenceCpu = 0.0;  // --reference: CPU shading time (replaces the lighting pass)
   double readback = 0.0;
+  double tileLists = 0.0;  // CPU: reading the positions back, building the tile lists, uploading
   double total = 0.0;
   double warmUp = 0.0;  // compiling shaders at their first draw, before the frame (not in total)
   // draw(): gbuffer, lighting and tonemap are the GPU times of an earlier draw(), gpuSerial
@@ -61,8 +65,9 @@ struct LightBufferInfo {
   std::size_t boxes = 0;  // box meshes, each one occluder (scene/occluders.h, boxOf)
   std::size_t cells = 0;
   std::size_t entries = 0;
-  std::size_t bytes = 0;  // occluders, cells and entries as uploaded
-  double buildMs = 0.0;   // CPU time of the last build (all lights)
+  std::size_t bytes = 0;        // occluders, cells and entries as uploaded
+  double buildMs = 0.0;         // CPU time of the last build (all lights)
+  std::size_t tileEntries = 0;  // the last frame's tile lists (RenderSettings::tileSize)
 };
 
 // The renderer's targets after draw(), for a display pass of its own (linea view's debug

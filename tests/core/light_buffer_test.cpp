@@ -49,13 +49,10 @@ TEST(LightBuffer, CellsListEveryOccluderThatHidesAndShadingIsIdenticalToBruteFor
           glm::normalize(glm::normalize(glm::mix(s.a, s.b, U(rng)) - P) + 0.8f * randomUnit(rng));
       const vec3 R = randomUnit(rng);
       // Brute force, as the shader would do it with every occluder in one list.
-      const vec3 Q = shared::liftOffLightLine(P, N, s.a, s.b);
       float t0, t1;
-      if (!shared::tangentPlaneCut(Q, N, s.a, s.b, t0, t1)) continue;
-      const vec3 offset = shared::shadowOffset(Q, N, s.a, s.b);
-      const vec3 O = Q + offset;
+      vec3 O;
       shared::LightPlane lp;
-      if (!shared::lightPlaneFromShadow(Q, offset, s.a, s.b, t0, t1, lp)) continue;
+      if (!test::fragmentLightPlane(P, N, s.a, s.b, t0, t1, O, lp)) continue;
       ++fragments;
       shared::VisibleSet vs = shared::visibleSetOf(t0, t1);
       std::set<unsigned> hides;

@@ -7,6 +7,7 @@
 #include <glm/glm.hpp>
 
 #include "core/light_buffer.h"
+#include "core/shared_math.h"
 #include "random_directions.h"
 
 namespace linea::test {
@@ -51,6 +52,19 @@ inline RandomScene randomScene(std::mt19937& rng) {
                                       glm::cross(x, y) * (size * (0.05f + U(rng)))));
   }
   return s;
+}
+
+// A fragment's light plane as linearLightShadowed makes it (its shadow origin O, the tangent
+// plane's cut [t0, t1]); false where the light is below the tangent plane or O lies on the
+// light's line.
+inline bool fragmentLightPlane(const glm::vec3& P, const glm::vec3& N, const glm::vec3& a,
+                               const glm::vec3& b, float& t0, float& t1, glm::vec3& O,
+                               shared::LightPlane& lp) {
+  const glm::vec3 Q = shared::liftOffLightLine(P, N, a, b);
+  if (!shared::tangentPlaneCut(Q, N, a, b, t0, t1)) return false;
+  const glm::vec3 offset = shared::shadowOffset(Q, N, a, b);
+  O = Q + offset;
+  return shared::lightPlaneFromShadow(Q, offset, a, b, t0, t1, lp);
 }
 
 }  // namespace linea::test

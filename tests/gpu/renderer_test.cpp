@@ -100,28 +100,34 @@ TEST(Renderer, FrameAgainstReferenceAndFinite) {
 // The lighting pass is built for the occluder kinds a scene has (types.glsl): each mix of
 // triangles, spheres and boxes, the program it gets, against the reference shading, whose
 // visibility comes from shadow rays against the scene's own triangles and spheres.
+// The floor under the tube with a tilted card (two triangles, not a solid) over it, and a
+// sphere and a box where asked: occluders of each kind the lighting pass tests.
+Scene floorWithOccluders(bool spheres, bool boxes) {
+  Scene s = floorUnderTube();
+  Mesh card;
+  card.positions = {
+      {-0.2f, 0.35f, 0.5f}, {0.4f, 0.45f, 0.5f}, {0.4f, 0.6f, 0.9f}, {-0.2f, 0.5f, 0.9f}};
+  card.normals.assign(4, glm::vec3(0, 1, 0));
+  card.indices = {0, 2, 1, 0, 3, 2};
+  s.meshes.push_back(card);
+  if (spheres) s.spheres.push_back({{-0.5f, 0.45f, -0.1f}, 0.15f, -1});
+  if (boxes) {
+    const shapes::MeshData box = shapes::box(glm::vec3(0.15f, 0.2f, 0.1f));
+    Mesh m;
+    for (const glm::vec3& p : box.positions)
+      m.positions.push_back(p + glm::vec3(0.4f, 0.3f, -0.4f));
+    m.normals = box.normals;
+    m.indices = box.indices;
+    s.meshes.push_back(m);
+  }
+  return s;
+}
+
 TEST(Renderer, EachMixOfOccluderKindsMatchesTheReference) {
   auto ctx = createTestContext();
   for (int kinds = 0; kinds < 4; ++kinds) {
     const bool spheres = kinds & 1, boxes = kinds & 2;
-    Scene s = floorUnderTube();
-    // A tilted card (two triangles, not a solid), always.
-    Mesh card;
-    card.positions = {
-        {-0.2f, 0.35f, 0.5f}, {0.4f, 0.45f, 0.5f}, {0.4f, 0.6f, 0.9f}, {-0.2f, 0.5f, 0.9f}};
-    card.normals.assign(4, glm::vec3(0, 1, 0));
-    card.indices = {0, 2, 1, 0, 3, 2};
-    s.meshes.push_back(card);
-    if (spheres) s.spheres.push_back({{-0.5f, 0.45f, -0.1f}, 0.15f, -1});
-    if (boxes) {
-      const shapes::MeshData box = shapes::box(glm::vec3(0.15f, 0.2f, 0.1f));
-      Mesh m;
-      for (const glm::vec3& p : box.positions)
-        m.positions.push_back(p + glm::vec3(0.4f, 0.3f, -0.4f));
-      m.normals = box.normals;
-      m.indices = box.indices;
-      s.meshes.push_back(m);
-    }
+    const Scene s = floorWithOccluders(spheres, boxes);
     RenderSettings rs;
     rs.width = 96;
     rs.height = 72;
@@ -144,6 +150,37 @@ TEST(Renderer, EachMixOfOccluderKindsMatchesTheReference) {
       shadowed += open.diffuse[i].r - gpu.diffuse[i].r > peak / 20;
     }
     EXPECT_GT(shadowed, 50) << "the occluders shadow the floor, kinds " << kinds;
+  }
+}
+
+// The lighting pass with screen tiles' occluder lists (core/tile_lists.h) gives the image that
+// each pixel walking its light's own cells gives, for any tile size, the image's edge tiles
+// (70 x 45 is no multiple of a tile) included.
+TEST(Renderer, TileListsShadeAsEachPixelsOwnCells) {
+  auto ctx = createTestContext();
+  const Scene s = floorWithOccluders(true, true);
+  RenderSettings rs;
+  rs.width = 70;
+  rs.height = 45;
+  rs.exposure = 1.0f;
+  rs.tileSize = 0;
+  Renderer own(s, rs);
+  const Frame walked = own.render();
+  EXPECT_EQ(own.lightBufferInfo().tileEntries, 0u);
+  float peak = 0.0f;
+  for (const auto& v : walked.beauty) peak = std::max(peak, v.r);
+  ASSERT_GT(peak, 0.0f);
+  for (int tile : {1, 4, 16}) {
+    rs.tileSize = tile;
+    Renderer tiled(s, rs);
+    const Frame f = tiled.render();
+    EXPECT_GT(tiled.lightBufferInfo().tileEntries, 0u) << tile;
+    ASSERT_EQ(f.beauty.size(), walked.beauty.size());
+    float worst = 0.0f;
+    for (std::size_t i = 0; i < f.beauty.size(); ++i)
+      worst = std::max(worst, glm::length(f.beauty[i] - walked.beauty[i]));
+    EXPECT_LE(worst, 1e-6f * peak) << "tile size " << tile;
+    EXPECT_EQ(f.overflowedPixels, walked.overflowedPixels) << tile;
   }
 }
 
@@ -182,6 +219,10 @@ TEST(Renderer, SettingsChangedInPlaceMatchAFreshRenderer) {
   r.width = 40;
   r.height = 30;
   steps.emplace_back("40x30", r);
+  r.tileSize = 0;
+  steps.emplace_back("no tile lists", r);
+  r.tileSize = 16;
+  steps.emplace_back("16-pixel tiles", r);
   steps.emplace_back("back to the start", base);
   for (const auto& [what, settings] : steps) {
     changed.setSettings(settings);

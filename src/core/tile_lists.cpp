@@ -1,0 +1,351 @@
+#include "core/tile_lists.h"
+
+#include <algorithm>
+#include <atomic>
+#include <cmath>
+#include <limits>
+#include <thread>
+
+namespace linea {
+namespace {
+
+using shared::LINEA_CONE_SLACK;
+using shared::LINEA_LINE_CLEARANCE;
+using shared::LINEA_REACH_MARGIN;
+using shared::LINEA_SHADOW_BIAS;
+using shared::LINEA_SLABS;
+
+constexpr double kPi = 3.14159265358979323846;
+// The width in pixels of the groups of tiles whose lists come from the cells (buildTileLists).
+constexpr int kGroupPixels = 16;
+
+struct Box {
+  glm::vec3 lo{std::numeric_limits<float>::max()};
+  glm::vec3 hi{-std::numeric_limits<float>::max()};
+  bool empty() const { return lo.x > hi.x; }
+};
+
+// What the tile's fragments share for one light: the apexes' axial range, their largest
+// distance to the axis (with margin) and the sectors they fall in.
+struct TileCone {
+  float tOLo = 0.0f, tOHi = 0.0f;
+  float reach = 0.0f;
+  int firstSector = 0, sectors = 0;  // sectors firstSector.. (mod S)
+  // The wedge of the angles the apexes span (narrower than whole sectors): inside where the
+  // offset from A has dot >= 0 with both normals. Only when it spans less than pi.
+  bool wedge = false;
+  glm::dvec3 a, nLo, nHi;
+  double slack = 0.0;  // of the wedge test, in length
+};
+
+// The cone of the tile whose points lie in lo..hi; with sectors, also the sectors to walk.
+TileCone tileCone(const GpuLinearLight& light, glm::vec3 lo, glm::vec3 hi, bool sectors) {
+  const glm::vec3 a(light.a), b(light.b);
+  growForShadowOrigins(lo, hi, a, b);
+  const glm::dvec3 A(a), ab(glm::dvec3(b) - A), e1(light.e1), e2(light.e2);
+  const double ab2 = glm::dot(ab, ab);
+  const glm::dvec3 centre = 0.5 * (glm::dvec3(lo) + glm::dvec3(hi)) - A;
+  const double cx = glm::dot(centre, e1), cy = glm::dot(centre, e2);
+  TileCone c;
+  double tLo = std::numeric_limits<double>::max(), tHi = -tLo, reach2 = 0.0;
+  // The box's projection onto the plane across the axis is the hull of its corners' (distance
+  // to the axis and t are convex and linear: their extremes are at corners). The hull misses the
+  // axis when every corner lies on the centre's side of the line across it; then the angles it
+  // spans are the corners' around the centre's (ordered by their tangents, all within pi / 2),
+  // else every sector.
+  bool everySector = !(cx * cx + cy * cy > 0.0);
+  double tanLo = 0.0, tanHi = 0.0;
+  glm::dvec2 pLo(cx, cy), pHi(cx, cy);
+  for (int k = 0; k < 8; ++k) {
+    const glm::dvec3 p =
+        glm::dvec3(k & 1 ? hi.x : lo.x, k & 2 ? hi.y : lo.y, k & 4 ? hi.z : lo.z) - A;
+    const double x = glm::dot(p, e1), y = glm::dot(p, e2), t = glm::dot(p, ab) / ab2;
+    tLo = std::min(tLo, t);
+    tHi = std::max(tHi, t);
+    reach2 = std::max(reach2, x * x + y * y);
+    const double along = cx * x + cy * y;
+    if (!(along > 0.0)) {
+      everySector = true;
+      continue;
+    }
+    const double tangent = (cx * y - cy * x) / along;
+    if (tangent < tanLo) tanLo = tangent, pLo = {x, y};
+    if (tangent > tanHi) tanHi = tangent, pHi = {x, y};
+  }
+  c.tOLo = float(tLo);
+  c.tOHi = float(tHi);
+  c.reach = float(std::sqrt(reach2) * (1.0 + LINEA_REACH_MARGIN));
+  const int S = light.cells.y;
+  c.sectors = S;
+  if (everySector) return c;
+  // A light triangle lies in the half-plane from the axis through its apex, so only what
+  // reaches into the wedge between the extreme corners' half-planes can meet one; the normals
+  // point inside.
+  c.wedge = true;
+  c.a = A;
+  c.nLo = (-pLo.y * e1 + pLo.x * e2) / glm::length(pLo);
+  c.nHi = (pHi.y * e1 - pHi.x * e2) / glm::length(pHi);
+  c.slack = 1e-4 * std::sqrt(ab2) + 1e-6 * glm::length(A);
+  if (!sectors) return c;
+  // Padded as the cells pad an occluder's angles (kSectorAnglePad).
+  const double scale = double(S) / (2.0 * kPi);
+  const int first = int(std::floor((std::atan2(pLo.y, pLo.x) - kSectorAnglePad + kPi) * scale));
+  int last = int(std::floor((std::atan2(pHi.y, pHi.x) + kSectorAnglePad + kPi) * scale));
+  if (last < first) last += S;  // across the angle pi
+  c.sectors = std::min(S, last - first + 1);
+  c.firstSector = ((first % S) + S) % S;
+  return c;
+}
+
+// The extent of the occluder along unit n, from the point o.
+void extentAlong(const GpuOccluder& oc, const glm::dvec3& o, const glm::dvec3& n, double& lo,
+                 double& hi) {
+  const int kind = int(oc.p0.w);
+  const double c = glm::dot(glm::dvec3(oc.p0) - o, n);
+  if (kind == shared::LINEA_OCCLUDER_SPHERE) {
+    lo = c - double(oc.p1.x);
+    hi = c + double(oc.p1.x);
+    return;
+  }
+  if (kind == shared::LINEA_OCCLUDER_BOX) {
+    const double r = std::abs(glm::dot(glm::dvec3(oc.p1), n)) +
+                     std::abs(glm::dot(glm::dvec3(oc.p2), n)) +
+                     std::abs(glm::dot(glm::dvec3(shared::boxThirdEdge(oc)), n));
+    lo = c - r;
+    hi = c + r;
+    return;
+  }
+  const double c1 = glm::dot(glm::dvec3(oc.p1) - o, n), c2 = glm::dot(glm::dvec3(oc.p2) - o, n);
+  lo = std::min(c, std::min(c1, c2));
+  hi = std::max(c, std::max(c1, c2));
+}
+
+// The cone test of the tile's light triangles (groupTriangleReach) for an entry.
+bool withinCone(const GpuCellEntry& e, const TileCone& c) {
+  return e.axisDistance <=
+         c.reach * (shared::groupTriangleReach(c.tOLo, c.tOHi, 0.0f, 1.0f, e.tLo, e.tHi) +
+                    LINEA_CONE_SLACK);
+}
+
+bool outsideWedge(const GpuOccluder& oc, const TileCone& c) {
+  double lo, hi;
+  extentAlong(oc, c.a, c.nLo, lo, hi);
+  if (hi < -c.slack) return true;
+  extentAlong(oc, c.a, c.nHi, lo, hi);
+  return hi < -c.slack;
+}
+
+// The entries of a larger tile's list (sorted, each occluder once) that the tile can reach.
+void filterList(const LightBuffers& buffers, const TileCone& c,
+                const std::vector<GpuCellEntry>& from, std::vector<GpuCellEntry>& list) {
+  list.clear();
+  for (const GpuCellEntry& e : from) {
+    if (e.axisDistance > c.reach * (1.0f + LINEA_CONE_SLACK)) break;
+    if (withinCone(e, c) && !(c.wedge && outsideWedge(buffers.occluders[e.occluder], c)))
+      list.push_back(e);
+  }
+}
+
+// Gathers one kind's entries (kind 0: the box cells, 1: the others) of the cells the tile's
+// light triangles can reach into `list`, each occluder once (the least distance and the widest
+// extent of its entries), sorted by distance to the axis.
+void gatherKind(const LightBuffers& buffers, const GpuLinearLight& light, const TileCone& c,
+                int kind, std::vector<int>& slotOf, std::vector<GpuCellEntry>& list,
+                std::vector<unsigned>& ruledOut) {
+  list.clear();
+  ruledOut.clear();
+  const int S = light.cells.y;
+  const int first = light.cells.x;
+  const int slabLo = shared::slabOf(std::min(c.tOLo, 0.0f));
+  const int slabHi = shared::slabOf(std::max(c.tOHi, 1.0f));
+  for (int n = 0; n < c.sectors; ++n) {
+    const int sector = (c.firstSector + n) % S;
+    const GpuCell& mask = buffers.cells[std::size_t(first + 2 * LINEA_SLABS * S + sector)];
+    const unsigned bits = kind == 0 ? mask.count : mask.first;
+    const int base = first + LINEA_SLABS * sector + (kind == 0 ? LINEA_SLABS * S : 0);
+    for (int k = slabLo; k <= slabHi; ++k) {
+      if (!(bits >> unsigned(k) & 1u)) continue;
+      const GpuCell& cell = buffers.cells[std::size_t(base + k)];
+      const float slabReach =
+          c.reach * (shared::groupTriangleReach(c.tOLo, c.tOHi, 0.0f, 1.0f, shared::slabEdge(k),
+                                                shared::slabEdge(k + 1)) +
+                     LINEA_CONE_SLACK);
+      for (unsigned i = 0; i < cell.count; ++i) {
+        const GpuCellEntry& e = buffers.entries[cell.first + i];
+        if (e.axisDistance > slabReach) break;
+        if (!withinCone(e, c)) continue;
+        int& slot = slotOf[e.occluder];
+        if (slot == -2) continue;  // outside the wedge
+        if (slot == -1 && c.wedge && outsideWedge(buffers.occluders[e.occluder], c)) {
+          slot = -2;
+          ruledOut.push_back(e.occluder);
+          continue;
+        }
+        if (slot < 0) {
+          slot = int(list.size());
+          list.push_back(e);
+          continue;
+        }
+        GpuCellEntry& m = list[std::size_t(slot)];
+        m.axisDistance = std::min(m.axisDistance, e.axisDistance);
+        m.tLo = std::min(m.tLo, e.tLo);
+        m.tHi = std::max(m.tHi, e.tHi);
+      }
+    }
+  }
+  for (const GpuCellEntry& e : list) slotOf[e.occluder] = -1;
+  for (unsigned o : ruledOut) slotOf[o] = -1;
+  std::sort(list.begin(), list.end(), [](const GpuCellEntry& x, const GpuCellEntry& y) {
+    return x.axisDistance < y.axisDistance ||
+           (x.axisDistance == y.axisDistance && x.occluder < y.occluder);
+  });
+}
+
+}  // namespace
+
+int defaultTileSize(int sectors) {
+  return sectors <= 72 ? kDefaultTileSize : 0;
+}
+
+void growForShadowOrigins(glm::vec3& lo, glm::vec3& hi, const glm::vec3& a, const glm::vec3& b) {
+  // |O - P| <= clearance (the lift) + LINEA_SHADOW_BIAS (max |P_i| + |mid - P|) (the offset
+  // along the unit normal); both terms are convex in P, so their largest over the box is at a
+  // corner. Float rounding of O and of the fragment's distances adds a few ulps of |P| and L.
+  const glm::vec3 mid = 0.5f * (a + b);
+  const float L = glm::length(b - a);
+  float scale = 0.0f, extent = 0.0f;
+  for (int k = 0; k < 8; ++k) {
+    const glm::vec3 p(k & 1 ? hi.x : lo.x, k & 2 ? hi.y : lo.y, k & 4 ? hi.z : lo.z);
+    const glm::vec3 q = glm::abs(p);
+    const float m = std::max(std::max(q.x, q.y), q.z);
+    extent = std::max(extent, m);
+    scale = std::max(scale, m + glm::length(mid - p));
+  }
+  const float pad =
+      1.01f * (LINEA_LINE_CLEARANCE * L + LINEA_SHADOW_BIAS * scale) + 4e-6f * (extent + L);
+  lo -= glm::vec3(pad);
+  hi += glm::vec3(pad);
+}
+
+TileLists buildTileLists(const LightBuffers& buffers, const std::vector<GpuLinearLight>& lights,
+                         int linearLights, const PositionImage& image, int tileSize) {
+  TileLists out;
+  buildTileLists(buffers, lights, linearLights, image, tileSize, out);
+  return out;
+}
+
+void buildTileLists(const LightBuffers& buffers, const std::vector<GpuLinearLight>& lights,
+                    int linearLights, const PositionImage& image, int tileSize, TileLists& out) {
+  out.entries.clear();
+  out.tileSize = std::max(1, tileSize);
+  out.tilesX = (image.width + out.tileSize - 1) / out.tileSize;
+  out.tilesY = (image.height + out.tileSize - 1) / out.tileSize;
+  out.lights = std::clamp(linearLights, 0, int(lights.size()));
+  const std::size_t tiles = std::size_t(out.tilesX) * std::size_t(out.tilesY);
+  out.cells.assign(2 * tiles * std::size_t(out.lights), GpuCell{0u, 0u});
+  if (out.lights == 0 || tiles == 0 || !image.pixels) return;
+
+  std::vector<Box> bounds(tiles);
+  for (int y = 0; y < image.height; ++y) {
+    Box* row = &bounds[std::size_t(y / out.tileSize) * std::size_t(out.tilesX)];
+    const glm::vec4* px = image.pixels + std::size_t(y) * std::size_t(image.width);
+    for (int x = 0; x < image.width; ++x) {
+      const glm::vec4& p = px[x];
+      if (p.w == 0.0f || !std::isfinite(p.x) || !std::isfinite(p.y) || !std::isfinite(p.z))
+        continue;
+      Box& b = row[x / out.tileSize];
+      b.lo = glm::min(b.lo, glm::vec3(p));
+      b.hi = glm::max(b.hi, glm::vec3(p));
+    }
+  }
+  auto boundsOf = [&](int tx, int ty) -> const Box& {
+    return bounds[std::size_t(ty) * std::size_t(out.tilesX) + std::size_t(tx)];
+  };
+
+  // Two levels: the cells are walked once per group of G x G tiles (about kGroupPixels
+  // across), whose list each of its tiles filters with its own, tighter bounds. Walking the
+  // cells costs far more per tile than filtering a short list (a group spans a few sectors and
+  // slabs whose entries repeat).
+  const int G = std::max(1, kGroupPixels / out.tileSize);
+  const int groupsX = (out.tilesX + G - 1) / G, groupsY = (out.tilesY + G - 1) / G;
+  struct Rows {
+    std::vector<GpuCellEntry> entries;
+  };
+  // Each row of groups' entries, in order; kept from one frame to the next (a frame's lists
+  // are megabytes, and fresh memory costs a page fault per 4 KiB).
+  thread_local std::vector<Rows> scratch;
+  scratch.resize(std::size_t(groupsY));
+  std::vector<Rows>& rows = scratch;  // the workers must see this thread's copy
+  for (Rows& r : rows) r.entries.clear();
+  std::atomic<int> next{0};
+  auto work = [&] {
+    std::vector<int> slotOf(buffers.occluders.size(), -1);
+    std::vector<GpuCellEntry> group, list;
+    std::vector<unsigned> ruledOut;
+    std::vector<TileCone> cones;
+    for (int gy; (gy = next++) < groupsY;) {
+      Rows& r = rows[std::size_t(gy)];
+      for (int gx = 0; gx < groupsX; ++gx) {
+        const int tx0 = gx * G, ty0 = gy * G;
+        const int tx1 = std::min(out.tilesX, tx0 + G), ty1 = std::min(out.tilesY, ty0 + G);
+        Box gb;
+        for (int ty = ty0; ty < ty1; ++ty)
+          for (int tx = tx0; tx < tx1; ++tx) {
+            gb.lo = glm::min(gb.lo, boundsOf(tx, ty).lo);
+            gb.hi = glm::max(gb.hi, boundsOf(tx, ty).hi);
+          }
+        if (gb.empty()) continue;
+        for (int l = 0; l < out.lights; ++l) {
+          const GpuLinearLight& light = lights[std::size_t(l)];
+          if (light.cells.y < 1) continue;
+          const TileCone gc = tileCone(light, gb.lo, gb.hi, true);
+          cones.clear();
+          for (int ty = ty0; ty < ty1; ++ty)
+            for (int tx = tx0; tx < tx1; ++tx) {
+              const Box& b = boundsOf(tx, ty);
+              cones.push_back(G > 1 && !b.empty() ? tileCone(light, b.lo, b.hi, false) : gc);
+            }
+          for (int kind = 0; kind < 2; ++kind) {
+            gatherKind(buffers, light, gc, kind, slotOf, group, ruledOut);
+            const TileCone* cone = cones.data();
+            for (int ty = ty0; ty < ty1; ++ty)
+              for (int tx = tx0; tx < tx1; ++tx, ++cone) {
+                if (boundsOf(tx, ty).empty()) continue;
+                const std::vector<GpuCellEntry>* kept = &group;
+                if (G > 1) {
+                  filterList(buffers, *cone, group, list);
+                  kept = &list;
+                }
+                // first is local to the row until the rows are joined.
+                out.cells[out.cellOf(tx, ty, l) + std::size_t(kind)] = {unsigned(r.entries.size()),
+                                                                        unsigned(kept->size())};
+                r.entries.insert(r.entries.end(), kept->begin(), kept->end());
+              }
+          }
+        }
+      }
+    }
+  };
+  const unsigned workers =
+      std::max(1u, std::min(unsigned(groupsY), std::thread::hardware_concurrency()));
+  std::vector<std::thread> threads;
+  for (unsigned w = 1; w < workers; ++w) threads.emplace_back(work);
+  work();
+  for (std::thread& t : threads) t.join();
+
+  std::size_t total = 0;
+  for (const Rows& r : rows) total += r.entries.size();
+  out.entries.reserve(total);
+  for (int gy = 0; gy < groupsY; ++gy) {
+    const auto base = unsigned(out.entries.size());
+    for (int ty = gy * G; ty < std::min(out.tilesY, gy * G + G); ++ty)
+      for (int tx = 0; tx < out.tilesX; ++tx)
+        for (int l = 0; l < out.lights; ++l)
+          for (int kind = 0; kind < 2; ++kind)
+            out.cells[out.cellOf(tx, ty, l) + std::size_t(kind)].first += base;
+    const Rows& r = rows[std::size_t(gy)];
+    out.entries.insert(out.entries.end(), r.entries.begin(), r.entries.end());
+  }
+}
+
+}  // namespace linea

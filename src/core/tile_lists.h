@@ -1,0 +1,66 @@
+// Occluder lists shared by a screen tile (no GL): for each tile of tileSize x tileSize pixels and
+// each linear light, the occluders that any of the tile's light triangles can meet, gathered
+// once from the light's cells with bounds that hold for every fragment of the tile. The
+// lighting pass then walks the tile's two short lists (boxes, then triangles and spheres, each
+// sorted by distance to the axis) instead of its own sector's cells: the same per-fragment tests
+// on a superset of what its own walk would test, so the same image; every fragment of a tile
+// walks the same lists (what a SIMD rasteriser and a GPU's waves want), and a tile that nothing
+// can shadow walks none. Traversal: linearLightShadowedIn (shaders/lib/light_buffer.glsl).
+#pragma once
+
+#include <cstddef>
+#include <vector>
+
+#include <glm/glm.hpp>
+
+#include "core/light_buffer.h"
+
+namespace linea {
+
+// What a tile's fragments need of the G-buffer: their positions, rows from the bottom (as GL
+// reads them back), w = 0 where nothing was drawn.
+struct PositionImage {
+  const glm::vec4* pixels = nullptr;
+  int width = 0, height = 0;
+};
+
+struct TileLists {
+  int tileSize = 16;
+  int tilesX = 0, tilesY = 0;
+  int lights = 0;
+  // Two cells per tile and light, at 2 (lights (tilesX ty + tx) + light): the boxes, then the
+  // triangles and spheres. Their `first` indexes `entries`.
+  std::vector<GpuCell> cells;
+  std::vector<GpuCellEntry> entries;
+
+  std::size_t cellOf(int tx, int ty, int light) const {
+    return 2 * (std::size_t(lights) * (std::size_t(tilesX) * std::size_t(ty) + std::size_t(tx)) +
+                std::size_t(light));
+  }
+};
+
+// The tile edge in pixels where a scene lights with S sectors and the user names none: 4 at
+// S <= 72, else none (0). A tile's lists cost what their length is, for every pixel of it,
+// and the length is what the tile's wedge of angles around the axis reaches; a pixel's own walk
+// reaches its sector. At 320x240 a 4-pixel tile spans a few degrees: less than a sector of 72
+// (5 degrees), more than one of 360. Measured on llvmpipe (320x240, lighting plus the lists'
+// CPU time, `linea bench --suites rooms`): the cafeteria (S = 72) 573 -> 410 + 30 ms, the desk
+// 105 -> 84 + 7 ms; the hotel room (S = 360) 262 -> 351 + 101 ms. 8-pixel tiles: 503 + 13,
+// 89 + 5 and 527 + 62 ms.
+int defaultTileSize(int sectors);
+inline constexpr int kDefaultTileSize = 4;
+
+// The lists of the first `linearLights` records of `lights` (those with cells in `buffers`),
+// for the image's tiles. tileSize >= 1.
+TileLists buildTileLists(const LightBuffers& buffers, const std::vector<GpuLinearLight>& lights,
+                         int linearLights, const PositionImage& image, int tileSize);
+// The same into `out`, whose memory is reused (a walkthrough builds them every frame).
+void buildTileLists(const LightBuffers& buffers, const std::vector<GpuLinearLight>& lights,
+                    int linearLights, const PositionImage& image, int tileSize, TileLists& out);
+
+// The box around what a tile's shadow origins O can be for the light a->b: the tile's points
+// lo..hi grown by the most that the lift off the light's line and the shadow offset move one
+// (liftOffLightLine, shadowOffset), with rounding to spare.
+void growForShadowOrigins(glm::vec3& lo, glm::vec3& hi, const glm::vec3& a, const glm::vec3& b);
+
+}  // namespace linea

@@ -1,0 +1,169 @@
+// Screen tiles' occluder lists (src/core/tile_lists) against brute force: on random scenes and
+// random position images, every occluder that hides part of a fragment's light is in its tile's
+// lists, and shading from the tile's lists is identical to shading from the fragment's own cells.
+#include <algorithm>
+#include <random>
+#include <set>
+
+#include <gtest/gtest.h>
+
+#include "core/chebyshev.h"
+#include "core/light_buffer.h"
+#include "core/shared_math.h"
+#include "core/tile_lists.h"
+#include "random_directions.h"
+#include "random_scene.h"
+
+namespace linea {
+namespace {
+
+using glm::vec2;
+using glm::vec3;
+using glm::vec4;
+
+vec3 randomUnit(std::mt19937& rng) {
+  return vec3(test::randomUnit(rng));
+}
+
+// Positions as a G-buffer holds them (rows from the bottom, w = 0 where nothing was drawn): in
+// each block of 4 x 4 pixels a small patch somewhere around the light, or one point, or every
+// pixel anywhere (depth discontinuities, tiles around the axis); some pixels uncovered.
+std::vector<vec4> randomPositions(std::mt19937& rng, const test::RandomScene& s, int w, int h) {
+  std::uniform_real_distribution<float> U(0.0f, 1.0f);
+  std::vector<vec4> image(std::size_t(w) * std::size_t(h), vec4(0.0f));
+  for (int by = 0; by < h; by += 4) {
+    for (int bx = 0; bx < w; bx += 4) {
+      const float kind = U(rng);
+      const vec3 centre =
+          glm::mix(s.a, s.b, -1.0f + 3.0f * U(rng)) + randomUnit(rng) * (3.0f * U(rng));
+      const vec3 du = randomUnit(rng) * 0.02f, dv = randomUnit(rng) * 0.02f;
+      for (int y = by; y < std::min(h, by + 4); ++y)
+        for (int x = bx; x < std::min(w, bx + 4); ++x) {
+          if (U(rng) < 0.05f) continue;  // background
+          // Anywhere; all at one point (the tightest bounds: the cone test must hold exactly);
+          // a small patch.
+          const vec3 p = kind < 0.2f ? glm::mix(s.a, s.b, -1.0f + 3.0f * U(rng)) +
+                                           randomUnit(rng) * (3.0f * U(rng))
+                         : kind < 0.4f ? centre
+                                       : centre + float(x - bx) * du + float(y - by) * dv;
+          image[std::size_t(y) * std::size_t(w) + std::size_t(x)] = vec4(p, 1.0f);
+        }
+    }
+  }
+  return image;
+}
+
+TEST(TileLists, ListEveryOccluderThatHidesAndShadeAsTheFragmentsOwnCells) {
+  std::mt19937 rng(77);
+  std::uniform_real_distribution<float> U(0.0f, 1.0f);
+  const ChebFit fit = fitSpecularLobe(16.0f, {});
+  const int sectorCounts[] = {1, 8, 72};
+  const int w = 37, h = 29;  // not a multiple of any tile size
+  long fragments = 0, hiding = 0, listed = 0, tested = 0, testedOwn = 0;
+  for (int scene = 0; scene < 4; ++scene) {
+    const test::RandomScene s = test::randomScene(rng);
+    LightBuffers buffers;
+    buffers.occluders = s.occluders;
+    std::vector<GpuLinearLight> lights;
+    for (int S : sectorCounts)
+      lights.push_back(
+          gpuLinearLight(s.a, s.b, vec3(1), appendLinearLightCells(buffers, s.a, s.b, S), S));
+    const std::vector<vec4> image = randomPositions(rng, s, w, h);
+    const int tileSize = scene % 2 == 0 ? 4 : 8;  // 8: groups of one tile, 4: of 4 x 4
+    const TileLists tiles =
+        buildTileLists(buffers, lights, int(lights.size()), {image.data(), w, h}, tileSize);
+    ASSERT_EQ(tiles.tilesX, (w + tileSize - 1) / tileSize);
+    ASSERT_EQ(tiles.tilesY, (h + tileSize - 1) / tileSize);
+    ASSERT_EQ(tiles.cells.size(), 2u * std::size_t(tiles.tilesX * tiles.tilesY) * lights.size());
+    // The lighting pass's buffers: the light buffer's cells and entries, then the tiles'.
+    std::vector<GpuCell> cells = buffers.cells;
+    std::vector<GpuCellEntry> entries = buffers.entries;
+    for (GpuCell c : tiles.cells) {
+      ASSERT_LE(std::size_t(c.first) + c.count, tiles.entries.size());
+      c.first += unsigned(buffers.entries.size());
+      cells.push_back(c);
+    }
+    entries.insert(entries.end(), tiles.entries.begin(), tiles.entries.end());
+    const shared::ShadowBufferBinding bind(
+        {lights.data(), buffers.occluders.data(), cells.data(), entries.data()});
+
+    for (int y = 0; y < h; ++y) {
+      for (int x = 0; x < w; ++x) {
+        const vec4 px = image[std::size_t(y) * std::size_t(w) + std::size_t(x)];
+        if (px.w == 0.0f) continue;
+        const vec3 P(px);
+        const vec3 N =
+            glm::normalize(glm::normalize(glm::mix(s.a, s.b, U(rng)) - P) + 0.8f * randomUnit(rng));
+        const vec3 R = randomUnit(rng);
+        float t0, t1;
+        vec3 O;
+        shared::LightPlane lp;
+        if (!test::fragmentLightPlane(P, N, s.a, s.b, t0, t1, O, lp)) continue;
+        ++fragments;
+        std::set<unsigned> hides;
+        for (std::size_t i = 0; i < s.occluders.size(); ++i) {
+          const vec2 hidden = shared::hiddenByOccluder(lp, s.occluders[i]);
+          if (hidden.x < hidden.y && hidden.y > t0 && hidden.x < t1) hides.insert(unsigned(i));
+        }
+        hiding += !hides.empty();
+        for (std::size_t k = 0; k < lights.size(); ++k) {
+          const std::size_t cell = tiles.cellOf(x / tileSize, y / tileSize, int(k));
+          std::set<unsigned> inList;
+          for (int kind = 0; kind < 2; ++kind) {
+            const GpuCell c = tiles.cells[cell + std::size_t(kind)];
+            for (unsigned e = c.first; e < c.first + c.count; ++e)
+              inList.insert(tiles.entries[e].occluder);
+            listed += c.count;
+          }
+          for (unsigned i : hides)
+            ASSERT_TRUE(inList.count(i))
+                << "occluder " << i << " missed with S = " << sectorCounts[k] << " at pixel " << x
+                << "," << y;
+          const vec4 own = shared::linearLightShadowed(P, N, R, lights[k], fit, true);
+          const vec4 got = shared::linearLightShadowedIn(P, N, R, lights[k], fit, true,
+                                                         int(buffers.cells.size() + cell));
+          tested += long(got.z);
+          testedOwn += long(own.z);
+          ASSERT_EQ(got.w, own.w) << "overflow or truncation differs at " << x << "," << y;
+          ASSERT_EQ(got.x, own.x) << "S = " << sectorCounts[k] << " at " << x << "," << y;
+          ASSERT_EQ(got.y, own.y) << "S = " << sectorCounts[k] << " at " << x << "," << y;
+        }
+      }
+    }
+  }
+  std::printf(
+      "%ld fragment-lights, %ld shadowed; listed per tile %.1f; tested %.1f (own cells "
+      "%.1f)\n",
+      fragments * 3, hiding, double(listed) / double(3 * fragments),
+      double(tested) / double(3 * fragments), double(testedOwn) / double(3 * fragments));
+  EXPECT_GT(hiding, fragments / 4);
+  EXPECT_LT(listed, 3 * fragments * long(150)) << "the lists must not hold every occluder";
+}
+
+TEST(TileLists, EmptyTilesListNothingAndTheGridCoversTheImage) {
+  std::mt19937 rng(5);
+  const test::RandomScene s = test::randomScene(rng);
+  LightBuffers buffers;
+  buffers.occluders = s.occluders;
+  const std::vector<GpuLinearLight> lights = {
+      gpuLinearLight(s.a, s.b, vec3(1), appendLinearLightCells(buffers, s.a, s.b, 72), 72)};
+  const std::vector<vec4> nothing(10 * 7, vec4(0.0f));
+  const TileLists tiles = buildTileLists(buffers, lights, 1, {nothing.data(), 10, 7}, 4);
+  EXPECT_EQ(tiles.tilesX, 3);
+  EXPECT_EQ(tiles.tilesY, 2);
+  ASSERT_EQ(tiles.cells.size(), 2u * 6u);
+  for (const GpuCell& c : tiles.cells) EXPECT_EQ(c.count, 0u);
+  EXPECT_TRUE(tiles.entries.empty());
+  // No linear light: no cells at all.
+  EXPECT_TRUE(buildTileLists(buffers, lights, 0, {nothing.data(), 10, 7}, 4).cells.empty());
+}
+
+TEST(TileLists, DefaultTileSizeFollowsTheSectors) {
+  EXPECT_EQ(defaultTileSize(1), kDefaultTileSize);
+  EXPECT_EQ(defaultTileSize(72), kDefaultTileSize);
+  EXPECT_EQ(defaultTileSize(144), 0);
+  EXPECT_EQ(defaultTileSize(720), 0);
+}
+
+}  // namespace
+}  // namespace linea
