@@ -77,6 +77,13 @@ float lightTriangleReach(float tO, float lo, float hi, float ta, float tb) {
   return max(alpha, 0.0f);
 }
 
+// The pieces of an entry's occluder to test (hiddenByPiece), as bits: those its entry names (a
+// tile's list leaves out the faces of a box that no point of the tile faces), else all.
+uint entryPieces(GpuCellEntry e, GpuOccluder o) {
+  uint named = e.occluder >> LINEA_ENTRY_PIECES_SHIFT;
+  return named != 0u ? named : (1u << uint(occluderPieces(o))) - 1u;
+}
+
 // Relative slack of the cone test against rounding (t and the distances are float).
 const float LINEA_CONE_SLACK = 1e-4f;
 
@@ -116,10 +123,10 @@ int subtractCell(int cell, float ta, float tb, LightPlane lp, float tO, float re
       reach * (lightTriangleReach(tO, vs.lo[0], spanHi, ta, tb) + LINEA_CONE_SLACK);
   int tested = 0;
   uint k = 0u;
-  int piece = 0;  // the box triangle of entry k tested next
+  uint pieces = 0u;  // entry k's pieces still to test, as bits (0: entry k not begun)
   while (k < count) {
     GpuCellEntry e = cellEntryAt(int(c.first + k));
-    if (piece == 0) {
+    if (pieces == 0u) {
       if (e.axisDistance > slabReach) break;
       if (outsideLightTriangle(e, tO, vs.lo[0], spanHi, reach)) {
         ++k;
@@ -127,14 +134,16 @@ int subtractCell(int cell, float ta, float tb, LightPlane lp, float tO, float re
       }
       ++tested;
     }
-    GpuOccluder o = occluderAt(int(e.occluder));
+    GpuOccluder o = occluderAt(int(e.occluder & LINEA_ENTRY_INDEX));
 #if LINEA_BOX_CELLS
+    if (pieces == 0u) pieces = entryPieces(e, o);
+    int piece = findLSB(pieces);
+    pieces &= pieces - 1u;
     vec2 h = hiddenByPiece(lp, o, piece);
-    piece = piece + 1 < occluderPieces(o) ? piece + 1 : 0;
 #else
-    vec2 h = hiddenByTriangleOrSphere(lp, o);  // the scene has no boxes: piece stays 0
+    vec2 h = hiddenByTriangleOrSphere(lp, o);  // the scene has no boxes: pieces stays 0
 #endif
-    if (piece == 0) ++k;
+    if (pieces == 0u) ++k;
     if (h.x < h.y) {
       subtractHidden(vs, h.x, h.y);
       if (vs.count == 0) break;
@@ -172,7 +181,7 @@ bool cellBlocksSegment(int cell, int slab, vec3 O, vec3 X, float tO, float tX, f
     if (e.axisDistance > slabReach) break;
     if (outsideLightTriangle(e, tO, tX, tX, reach)) continue;
     ++tested;
-    if (segmentHitsOccluder(O, X, occluderAt(int(e.occluder)))) return true;
+    if (segmentHitsOccluder(O, X, occluderAt(int(e.occluder & LINEA_ENTRY_INDEX)))) return true;
   }
   return false;
 }

@@ -88,12 +88,17 @@ struct GpuCell {
   uint count;
 };
 struct GpuCellEntry {
-  uint occluder;       // index into the occluder array
+  uint occluder;       // index into the occluder array (LINEA_ENTRY_INDEX bits); in a tile's
+                       // list (src/core/tile_lists.h) the bits above name the pieces of the
+                       // occluder worth testing (light_buffer.glsl, entryPieces)
   float axisDistance;  // a lower bound of the occluder's distance to the light's axis within
                        // the cell
   float tLo, tHi;      // the occluder's extent along the axis within the cell (t: 0 at A, 1 at
                        // B), padded: what the light triangle's cone test needs
 };
+
+const uint LINEA_ENTRY_INDEX = 0x1FFFFFFFu;
+const uint LINEA_ENTRY_PIECES_SHIFT = 29u;
 
 // Bindings shared by the lighting pass and the renderer.
 const int LINEA_SSBO_LINEAR_LIGHTS = 0;

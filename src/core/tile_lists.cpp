@@ -36,6 +36,7 @@ struct TileCone {
   bool wedge = false;
   glm::dvec3 a, nLo, nHi;
   double slack = 0.0;  // of the wedge test, in length
+  glm::dvec3 lo, hi;   // the box of the apexes (growForShadowOrigins)
 };
 
 // The cone of the tile whose points lie in lo..hi; with sectors, also the sectors to walk.
@@ -47,6 +48,8 @@ TileCone tileCone(const GpuLinearLight& light, glm::vec3 lo, glm::vec3 hi, bool 
   const glm::dvec3 centre = 0.5 * (glm::dvec3(lo) + glm::dvec3(hi)) - A;
   const double cx = glm::dot(centre, e1), cy = glm::dot(centre, e2);
   TileCone c;
+  c.lo = glm::dvec3(lo);
+  c.hi = glm::dvec3(hi);
   double tLo = std::numeric_limits<double>::max(), tHi = -tLo, reach2 = 0.0;
   // The box's projection onto the plane across the axis is the hull of its corners' (distance
   // to the axis and t are convex and linear: their extremes are at corners). The hull misses the
@@ -133,6 +136,37 @@ bool outsideWedge(const GpuOccluder& oc, const TileCone& c) {
   if (hi < -c.slack) return true;
   extentAlong(oc, c.a, c.nHi, lo, hi);
   return hi < -c.slack;
+}
+
+// The faces of box o that some apex of the tile can face, as the bits of hiddenByPiece's pieces:
+// piece i is the face across e_i turned towards O, none where O lies between the pair's planes
+// (boxFace), which holds for the whole tile when its box lies within them, with a margin for the
+// fragment's float arithmetic.
+unsigned boxPieces(const GpuOccluder& o, const TileCone& c) {
+  const glm::dvec3 centre = 0.5 * (c.lo + c.hi) - glm::dvec3(o.p0);
+  const glm::dvec3 half = 0.5 * (c.hi - c.lo);
+  const glm::dvec3 edges[3] = {glm::dvec3(o.p1), glm::dvec3(o.p2),
+                               glm::dvec3(shared::boxThirdEdge(o))};
+  unsigned pieces = 0;
+  for (unsigned i = 0; i < 3; ++i) {
+    const glm::dvec3& f = edges[i];
+    const double ff = glm::dot(f, f);
+    const double side = glm::dot(centre, f), spread = glm::dot(half, glm::abs(f));
+    const double margin =
+        1e-4 * ff + 1e-5 * (glm::length(centre) + glm::length(half)) * std::sqrt(ff);
+    if (std::abs(side) + spread > ff - margin) pieces |= 1u << i;
+  }
+  return pieces;
+}
+
+// Names in each box entry the pieces worth testing (entryPieces, light_buffer.glsl); none (the
+// tile's box reaches inside the box) leaves 0, which means every piece.
+void markPieces(const LightBuffers& buffers, const TileCone& c, std::vector<GpuCellEntry>& list) {
+  for (GpuCellEntry& e : list) {
+    const GpuOccluder& o = buffers.occluders[e.occluder];
+    if (int(o.p0.w) == shared::LINEA_OCCLUDER_BOX)
+      e.occluder |= boxPieces(o, c) << shared::LINEA_ENTRY_PIECES_SHIFT;
+  }
 }
 
 // The entries of a larger tile's list (sorted, each occluder once) that the tile can reach.
@@ -311,15 +345,15 @@ void buildTileLists(const LightBuffers& buffers, const std::vector<GpuLinearLigh
             for (int ty = ty0; ty < ty1; ++ty)
               for (int tx = tx0; tx < tx1; ++tx, ++cone) {
                 if (boundsOf(tx, ty).empty()) continue;
-                const std::vector<GpuCellEntry>* kept = &group;
-                if (G > 1) {
+                if (G > 1)
                   filterList(buffers, *cone, group, list);
-                  kept = &list;
-                }
+                else
+                  list = group;
+                if (kind == 0) markPieces(buffers, *cone, list);
                 // first is local to the row until the rows are joined.
                 out.cells[out.cellOf(tx, ty, l) + std::size_t(kind)] = {unsigned(r.entries.size()),
-                                                                        unsigned(kept->size())};
-                r.entries.insert(r.entries.end(), kept->begin(), kept->end());
+                                                                        unsigned(list.size())};
+                r.entries.insert(r.entries.end(), list.begin(), list.end());
               }
           }
         }

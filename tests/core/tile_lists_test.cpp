@@ -112,7 +112,7 @@ TEST(TileLists, ListEveryOccluderThatHidesAndShadeAsTheFragmentsOwnCells) {
           for (int kind = 0; kind < 2; ++kind) {
             const GpuCell c = tiles.cells[cell + std::size_t(kind)];
             for (unsigned e = c.first; e < c.first + c.count; ++e)
-              inList.insert(tiles.entries[e].occluder);
+              inList.insert(tiles.entries[e].occluder & shared::LINEA_ENTRY_INDEX);
             listed += c.count;
           }
           for (unsigned i : hides)
