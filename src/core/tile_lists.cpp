@@ -37,7 +37,17 @@ struct TileCone {
   glm::dvec3 a, nLo, nHi;
   double slack = 0.0;  // of the wedge test, in length
   glm::dvec3 lo, hi;   // the box of the apexes (growForShadowOrigins)
+  // The points whose hull holds every light triangle of the tile: the box's corners, A and B.
+  glm::dvec3 hull[10];
+  double scale = 0.0;  // of the hull's coordinates, for the margin of the plane tests
+  // The outward normals of the light triangle's two sloping sides at the box's centre (in its
+  // light plane, across A -> centre and centre -> B); none where the centre is on the axis.
+  bool roof = false;
+  glm::dvec3 roofA, roofB;
+  glm::dvec2 roofAHull, roofBHull;  // the hull's extents along them
 };
+
+glm::dvec2 hullExtent(const TileCone& c, const glm::dvec3& n);
 
 // The cone of the tile whose points lie in lo..hi; with sectors, also the sectors to walk.
 TileCone tileCone(const GpuLinearLight& light, glm::vec3 lo, glm::vec3 hi, bool sectors) {
@@ -50,6 +60,24 @@ TileCone tileCone(const GpuLinearLight& light, glm::vec3 lo, glm::vec3 hi, bool 
   TileCone c;
   c.lo = glm::dvec3(lo);
   c.hi = glm::dvec3(hi);
+  for (int k = 0; k < 8; ++k)
+    c.hull[k] = glm::dvec3(k & 1 ? hi.x : lo.x, k & 2 ? hi.y : lo.y, k & 4 ? hi.z : lo.z);
+  c.hull[8] = glm::dvec3(a);
+  c.hull[9] = glm::dvec3(b);
+  for (const glm::dvec3& p : c.hull)
+    c.scale = std::max(c.scale, std::max(std::abs(p.x), std::max(std::abs(p.y), std::abs(p.z))));
+  {
+    const glm::dvec3 B(b), M = 0.5 * (c.lo + c.hi);
+    const glm::dvec3 n = glm::cross(B - A, M - A);
+    if (glm::dot(n, n) > 0.0) {
+      c.roof = true;
+      // Unit (extentAlong takes n so): away from B, (n x (M - A)) . (B - A) < 0, and from A.
+      c.roofA = glm::normalize(glm::cross(n, M - A));
+      c.roofB = glm::normalize(glm::cross(B - M, n));
+      c.roofAHull = hullExtent(c, c.roofA);
+      c.roofBHull = hullExtent(c, c.roofB);
+    }
+  }
   double tLo = std::numeric_limits<double>::max(), tHi = -tLo, reach2 = 0.0;
   // The box's projection onto the plane across the axis is the hull of its corners' (distance
   // to the axis and t are convex and linear: their extremes are at corners). The hull misses the
@@ -169,14 +197,60 @@ void markPieces(const LightBuffers& buffers, const TileCone& c, std::vector<GpuC
   }
 }
 
+// The extent along n of the tile's hull (every light triangle of the tile lies in it).
+glm::dvec2 hullExtent(const TileCone& c, const glm::dvec3& n) {
+  glm::dvec2 e(std::numeric_limits<double>::max(), -std::numeric_limits<double>::max());
+  for (const glm::dvec3& p : c.hull) {
+    const double x = glm::dot(p, n);
+    e = {std::min(e.x, x), std::max(e.y, x)};
+  }
+  return e;
+}
+
+// Whether the extents [lo, hi] and `hull` along n (of length nLength) are apart by more than
+// rounding: a plane across n separates the occluder from every light triangle of the tile.
+bool apart(double lo, double hi, glm::dvec2 hull, const TileCone& c, double nLength) {
+  const double margin = 1e-5 * (c.scale + std::max(std::abs(lo), std::abs(hi)) / nLength) * nLength;
+  return lo > hull.y + margin || hi < hull.x - margin;
+}
+
+// Separating-axis tests between the occluder and the tile's hull on the occluder's own face
+// normals (a triangle's, a box's three) and on the sloping sides of the light triangle at the
+// tile's centre (roofA, roofB).
+bool separatedFromHull(const GpuOccluder& o, const TileCone& c) {
+  const int kind = int(o.p0.w);
+  const glm::dvec3 p0(o.p0);
+  if (kind == shared::LINEA_OCCLUDER_TRIANGLE) {
+    const glm::dvec3 n = glm::cross(glm::dvec3(o.p1) - p0, glm::dvec3(o.p2) - p0);
+    const double d = glm::dot(p0, n);
+    if (apart(d, d, hullExtent(c, n), c, glm::length(n))) return true;
+  } else if (kind == shared::LINEA_OCCLUDER_BOX) {
+    const glm::dvec3 edges[3] = {glm::dvec3(o.p1), glm::dvec3(o.p2),
+                                 glm::dvec3(shared::boxThirdEdge(o))};
+    for (const glm::dvec3& f : edges) {
+      const double d = glm::dot(p0, f), ff = glm::dot(f, f);
+      if (apart(d - ff, d + ff, hullExtent(c, f), c, std::sqrt(ff))) return true;
+    }
+  }
+  if (!c.roof) return false;
+  double lo, hi;
+  extentAlong(o, glm::dvec3(0.0), c.roofA, lo, hi);
+  if (apart(lo, hi, c.roofAHull, c, 1.0)) return true;
+  extentAlong(o, glm::dvec3(0.0), c.roofB, lo, hi);
+  return apart(lo, hi, c.roofBHull, c, 1.0);
+}
+
 // The entries of a larger tile's list (sorted, each occluder once) that the tile can reach.
 void filterList(const LightBuffers& buffers, const TileCone& c,
                 const std::vector<GpuCellEntry>& from, std::vector<GpuCellEntry>& list) {
   list.clear();
   for (const GpuCellEntry& e : from) {
     if (e.axisDistance > c.reach * (1.0f + LINEA_CONE_SLACK)) break;
-    if (withinCone(e, c) && !(c.wedge && outsideWedge(buffers.occluders[e.occluder], c)))
-      list.push_back(e);
+    if (!withinCone(e, c)) continue;
+    const GpuOccluder& o = buffers.occluders[e.occluder];
+    if (c.wedge && outsideWedge(o, c)) continue;
+    if (separatedFromHull(o, c)) continue;
+    list.push_back(e);
   }
 }
 
@@ -345,10 +419,7 @@ void buildTileLists(const LightBuffers& buffers, const std::vector<GpuLinearLigh
             for (int ty = ty0; ty < ty1; ++ty)
               for (int tx = tx0; tx < tx1; ++tx, ++cone) {
                 if (boundsOf(tx, ty).empty()) continue;
-                if (G > 1)
-                  filterList(buffers, *cone, group, list);
-                else
-                  list = group;
+                filterList(buffers, *cone, group, list);
                 if (kind == 0) markPieces(buffers, *cone, list);
                 // first is local to the row until the rows are joined.
                 out.cells[out.cellOf(tx, ty, l) + std::size_t(kind)] = {unsigned(r.entries.size()),
