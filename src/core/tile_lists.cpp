@@ -414,7 +414,9 @@ void buildTileLists(const LightBuffers& buffers, const std::vector<GpuLinearLigh
               cones.push_back(G > 1 && !b.empty() ? tileCone(light, b.lo, b.hi, false) : gc);
             }
           for (int kind = 0; kind < 2; ++kind) {
-            gatherKind(buffers, light, gc, kind, slotOf, group, ruledOut);
+            gatherKind(buffers, light, gc, kind, slotOf, list, ruledOut);
+            // The group's separating planes first: each of its tiles then filters less.
+            filterList(buffers, gc, list, group);
             const TileCone* cone = cones.data();
             for (int ty = ty0; ty < ty1; ++ty)
               for (int tx = tx0; tx < tx1; ++tx, ++cone) {
