@@ -254,7 +254,6 @@ void benchTable3(BenchRun& run) {
       run.progress(std::string("Table III: ") + name + ", S = " + std::to_string(S));
       gpu::RenderSettings rs = run.settings();
       rs.sectors = S;
-      rs.tileSize = defaultTileSize(S);  // as linea render --sectors S
       const Measured m = measureFrames(scene, rs, run.options.frames);
       if (S == 1) base = m.lighting;
       norm.push_back(m.lighting / base);
@@ -762,7 +761,6 @@ void benchRooms(BenchRun& run) {
     gpu::RenderSettings rs = run.settings();
     // As linea render lights it: the sectors it chooses for the scene.
     rs.sectors = defaultSectors(room.scene.triangleCount() + room.scene.spheres.size());
-    rs.tileSize = defaultTileSize(rs.sectors);
     gpu::RenderSettings none = rs;
     none.shadows = false;
     gpu::RenderSettings ownCells = rs;
@@ -795,7 +793,7 @@ void benchRooms(BenchRun& run) {
                    {"sectors", rs.sectors},
                    {"lighting_ms", shadowed.lighting},  // the tile lists' CPU time included
                    {"tile_lists_ms", shadowed.tileLists},
-                   {"tile_size", rs.tileSize},
+                   {"tile_size", shadowed.lightBuffer.tileSize},
                    {"lighting_own_cells_ms", walked.lighting},
                    {"lighting_no_shadows_ms", open.lighting},
                    {"shadows_over_no_shadows", ratio},
@@ -814,8 +812,11 @@ void benchRooms(BenchRun& run) {
        << shadowed.lightBuffer.occluders << " (" << shadowed.lightBuffer.boxes
        << " boxes; S = " << rs.sectors << ") | " << fixed(walked.lighting) << " | "
        << fixed(shadowed.lighting - shadowed.tileLists) << " + " << fixed(shadowed.tileLists)
-       << " (" << (rs.tileSize > 0 ? std::to_string(rs.tileSize) + " px tiles" : "none") << ") | "
-       << fixed(open.lighting) << " | " << fixed(ratio) << " | " << fixed(tested) << " | "
+       << " ("
+       << (shadowed.lightBuffer.tileSize > 0
+               ? std::to_string(shadowed.lightBuffer.tileSize) + " px tiles"
+               : "none")
+       << ") | " << fixed(open.lighting) << " | " << fixed(ratio) << " | " << fixed(tested) << " | "
        << shadowed.overflowedPixels << " | " << shadowed.truncatedPixels << " | "
        << fixed(rebuildMs, 3) << " |\n";
     const std::string limit =

@@ -62,8 +62,8 @@ nlohmann::json frameJson(const Scene& scene, const gpu::Frame& f, const RenderOp
                    {"cheb_eps", o.chebEps > 0.0 ? o.chebEps : chebEpsForDegree(o.chebDegree)},
                    {"shadows", o.shadows},
                    {"draw_lights", o.drawLights},
-                   {"sectors", renderer.settings().sectors},     // defaultSectors unless named
-                   {"tile_size", renderer.settings().tileSize},  // defaultTileSize unless named
+                   {"sectors", renderer.settings().sectors},  // defaultSectors unless named
+                   {"tile_size", lb.tileSize},                // defaultTileSize unless named
                    {"emission", o.emission ? emissionName(*o.emission) : "scene"},
                    {"reference", o.reference},
                    {"exposure", f.exposure}};

@@ -53,7 +53,7 @@ gpu::RenderSettings renderSettingsOf(const RenderOptions& o, const Scene& scene)
   rs.drawLights = o.drawLights;
   rs.sectors =
       o.sectors > 0 ? o.sectors : defaultSectors(scene.triangleCount() + scene.spheres.size());
-  rs.tileSize = o.tileSize >= 0 ? o.tileSize : defaultTileSize(rs.sectors);
+  rs.tileSize = o.tileSize;  // -1: the renderer's default for the sectors and the GL renderer
   rs.emission = o.emission;
   rs.reference = o.reference;
   rs.exposure = o.exposure;

@@ -311,8 +311,8 @@ void gatherKind(const LightBuffers& buffers, const GpuLinearLight& light, const 
 
 }  // namespace
 
-int defaultTileSize(int sectors) {
-  return sectors <= 72 ? kDefaultTileSize : 0;
+int defaultTileSize(int sectors, bool softwareRasteriser) {
+  return softwareRasteriser && sectors <= 72 ? kDefaultTileSize : 0;
 }
 
 void growForShadowOrigins(glm::vec3& lo, glm::vec3& hi, const glm::vec3& a, const glm::vec3& b) {

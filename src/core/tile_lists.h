@@ -39,15 +39,18 @@ struct TileLists {
   }
 };
 
-// The tile edge in pixels where a scene lights with S sectors and the user names none: 4 at
-// S <= 72, else none (0). A tile's lists cost what their length is, for every pixel of it,
-// and the length is what the tile's wedge of angles around the axis reaches; a pixel's own walk
-// reaches its sector. At 320x240 a 4-pixel tile spans a few degrees: less than a sector of 72
-// (5 degrees), more than one of 360. Measured on llvmpipe (320x240, lighting plus the lists'
-// CPU time, `linea bench --suites rooms`): the cafeteria (S = 72) 573 -> 410 + 30 ms, the desk
-// 105 -> 84 + 7 ms; the hotel room (S = 360) 262 -> 351 + 101 ms. 8-pixel tiles: 503 + 13,
-// 89 + 5 and 527 + 62 ms.
-int defaultTileSize(int sectors);
+// The tile edge in pixels where the user names none, for a scene lit with S sectors on a
+// software rasteriser or not: 4 on a software rasteriser at S <= 72, else none (0: each pixel
+// walks its own cells). A tile's lists cost their length for every pixel of it, and the length
+// is what the tile's wedge of angles around the axis reaches; a pixel's own walk reaches its
+// sector. At 320x240 a 4-pixel tile spans a few degrees: less than a sector of 72 (5 degrees),
+// more than one of 360. Measured on llvmpipe (320x240, lighting plus the lists' CPU time,
+// `linea bench --suites rooms`): the cafeteria (S = 72) 505 -> 249 + 40 ms, the desk 84 -> 63 +
+// 11 ms; the hotel room (S = 360) lights faster with lists (314 -> 269 ms) but builds them in
+// 500 ms. A GPU gets none: the lists are built on the CPU from the positions read back, which
+// stalls a GPU's pipeline and grows with the image (the cafeteria at 1920x1080 would take the
+// CPU about a second); there they are for a compute pass to build.
+int defaultTileSize(int sectors, bool softwareRasteriser);
 inline constexpr int kDefaultTileSize = 4;
 
 // The lists of the first `linearLights` records of `lights` (those with cells in `buffers`),

@@ -10,6 +10,7 @@
 
 #include "core/reference_shading.h"
 #include "core/tile_lists.h"
+#include "gpu/egl_device_choice.h"
 #include "gpu/gpu_layouts.h"
 #include "gpu/shader.h"
 #include "scene/lamps.h"
@@ -183,6 +184,7 @@ struct Renderer::Impl {
   LightBuffers shadowData;               // occluders (static) and every light's cells (rebuilt)
   bool shadowsActive = false;
   LightBufferInfo bufferInfo;
+  bool softwareGl = false;  // GL_RENDERER is a software rasteriser (defaultTileSize)
   std::vector<GpuLinearLight> linearRecords;  // as uploaded: the scene's, then point lights'
   TileLists tiles;                            // the last lighting pass's (tilesActive)
   double warmUpMs = 0.0;
@@ -238,6 +240,8 @@ struct Renderer::Impl {
 
   Impl(const Scene& s, const RenderSettings& rs) : scene(s), settings(rs) {
     validate(settings);
+    const GLubyte* glRenderer = gl::GetString(GL_RENDERER);
+    softwareGl = glRenderer && isSoftwareRenderer(reinterpret_cast<const char*>(glRenderer));
     sceneLinear = withEmission(scene.linearLights, settings.emission);
     lights = lightsForMethod(sceneLinear, scene.pointLights, settings.pointsPerLight);
     bounds = scene.bounds();
@@ -340,8 +344,10 @@ struct Renderer::Impl {
 
   // Linear lights find their occluders in lists per screen tile (core/tile_lists.h), built
   // before each lighting pass from the G-buffer's positions.
-  bool tilesActive() const {
-    return shadowsActive && settings.tileSize > 0 && !lights.linear.empty();
+  bool tilesActive() const { return shadowsActive && tileSize() > 0 && !lights.linear.empty(); }
+  int tileSize() const {
+    return settings.tileSize >= 0 ? settings.tileSize
+                                  : defaultTileSize(settings.sectors, softwareGl);
   }
 
   // Reads the positions back, builds the tile lists and puts them after the light buffers'
@@ -351,12 +357,13 @@ struct Renderer::Impl {
     const int w = settings.width, h = settings.height;
     const std::vector<glm::vec4> positions = readFloatRows(gbufferFb, 0, w, h);
     buildTileLists(shadowData, linearRecords, int(lights.linear.size()), {positions.data(), w, h},
-                   settings.tileSize, tiles);
+                   tileSize(), tiles);
     const auto base = unsigned(shadowData.entries.size());
     for (GpuCell& c : tiles.cells) c.first += base;
     fillStorageAfter(cellBuffer, shadowData.cells, tiles.cells);
     fillStorageAfter(entryBuffer, shadowData.entries, tiles.entries);
     bufferInfo.tileEntries = tiles.entries.size();
+    bufferInfo.tileSize = tiles.tileSize;
     checkGlError("tile lists");
     return msSince(t0);
   }
@@ -829,6 +836,7 @@ struct Renderer::Impl {
   void lightingPass(const LightingVariant& v, const LightingOutputs& outputs, int w, int h,
                     const Query* start = nullptr, double* tileMs = nullptr) {
     const double ms = tilesActive() ? prepareTileLists() : 0.0;
+    if (!tilesActive()) bufferInfo.tileSize = 0, bufferInfo.tileEntries = 0;
     if (tileMs) *tileMs = ms;
     if (start) gl::QueryCounter(start->get(), GL_TIMESTAMP);
     ensureLightingTargets(outputs);

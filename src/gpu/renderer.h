@@ -25,9 +25,10 @@ struct RenderSettings {
   bool shadows = true;               // visibility against every occluder (--no-shadows: off)
   bool drawLights = true;            // the linear lights' tubes, emission only (scene/lamps.h)
   int sectors = 72;                  // S, angular sectors of each linear light buffer
-  int tileSize = 4;                  // linear lights' occluders gathered per screen tile of this
-                                     // many pixels squared (core/tile_lists.h, defaultTileSize);
-                                     // 0: each fragment walks its light's own cells
+  int tileSize = -1;                 // linear lights' occluders gathered per screen tile of this
+                                     // many pixels squared (core/tile_lists.h); 0: each fragment
+                                     // walks its light's own cells; -1: defaultTileSize for the
+                                     // sectors and the GL renderer (LightBufferInfo::tileSize)
   bool reference = false;            // shade the G-buffer on the CPU by adaptive quadrature
   bool visibleFraction = false;      // stats.w: the first light's visible fraction (an extra
                                      // unshadowed evaluation per fragment; linea view's debug view)
@@ -67,7 +68,8 @@ struct LightBufferInfo {
   std::size_t entries = 0;
   std::size_t bytes = 0;        // occluders, cells and entries as uploaded
   double buildMs = 0.0;         // CPU time of the last build (all lights)
-  std::size_t tileEntries = 0;  // the last frame's tile lists (RenderSettings::tileSize)
+  int tileSize = 0;             // the tile size in use (RenderSettings::tileSize resolved)
+  std::size_t tileEntries = 0;  // the last frame's tile lists
 };
 
 // The renderer's targets after draw(), for a display pass of its own (linea view's debug

@@ -561,6 +561,8 @@ TEST_F(RenderCli, BadInputFailsCleanly) {
       {"method points:0", {good, "--method", "points:0"}, {"--method"}},
       {"method foo", {good, "--method", "foo"}, {"--method"}},
       {"cheb-degree 0", {good, "--cheb-degree", "0"}, {"--cheb-degree"}},
+      {"tile-size -1", {good, "--tile-size", "-1"}, {"--tile-size"}},
+      {"tile-size 257", {good, "--tile-size", "257"}, {"--tile-size"}},
       {"camera 5 of 1", {good, "--camera", "5"}, {good, "--camera"}},
       {"add-light malformed", {good, "--add-light", "1,2:3"}, {"--add-light"}},
       {"exposure negative", {good, "--exposure", "-1"}, {"--exposure"}},
@@ -710,6 +712,12 @@ TEST_F(RenderCli, JsonReportAndAddLight) {
   EXPECT_EQ(j["scene"]["point_lights"], 0);
   EXPECT_EQ(j["scene"]["materials"], 3);
   EXPECT_EQ(j["settings"]["sectors"], 72);  // a small scene: the default count
+  // Screen tiles' lists by default on a software rasteriser at 72 sectors (defaultTileSize).
+  if (j["renderer"].get<std::string>().find("llvmpipe") != std::string::npos) {
+    EXPECT_EQ(j["settings"]["tile_size"], 4);
+    EXPECT_GT(j["shadows"]["tile_list_entries"].get<std::int64_t>(), 0);
+    EXPECT_GE(j["times_ms"]["tile_lists"].get<double>(), 0.0);
+  }
 
   // Two more tubes, given with negative coordinates: counted, and every pixel at least as
   // bright (linear beauty, before exposure), the image as a whole clearly brighter.
@@ -786,6 +794,9 @@ void renderRealScene(const std::string& scene, const std::vector<std::string>& e
               static_cast<long long>(j["scene"]["linear_lights"].get<std::int64_t>()),
               j["times_ms"]["total"].get<double>());
   EXPECT_EQ(j["settings"]["sectors"], sectors);
+  if (sectors > 72) {
+    EXPECT_EQ(j["settings"]["tile_size"], 0);  // each pixel's own cells
+  }
   const linea::ImageF png = linea::readImageF((tmp / "out.png").string());
   EXPECT_EQ(png.width, 160);
   EXPECT_EQ(png.height, 120);

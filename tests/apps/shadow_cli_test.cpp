@@ -205,6 +205,25 @@ TEST(Shadows, SectorCountDoesNotChangeTheImage) {
   if (HasFailure()) dir.keep();
 }
 
+// Screen tiles' occluder lists (core/tile_lists.h) only leave out occluders that cannot hide
+// anything from any pixel of the tile: every tile size gives the very same image as none (each
+// pixel walking its own cells), tiles cut by the image's edge included.
+TEST(Shadows, TileSizeDoesNotChangeTheImage) {
+  TempDir dir;
+  const Written s = shadowScene(dir);
+  const auto own = renderAovs(dir.path(), s.path, "t0", kW, kH, {"--tile-size", "0"});
+  ASSERT_TRUE(own);
+  for (const char* T : {"1", "3", "4", "16", "64"}) {
+    const auto other =
+        renderAovs(dir.path(), s.path, std::string("t") + T, kW, kH, {"--tile-size", T});
+    ASSERT_TRUE(other);
+    std::size_t d = 0, sp = 0;
+    EXPECT_TRUE(sameBits(own->diffuse, other->diffuse, &d)) << "tile size " << T << ": " << d;
+    EXPECT_TRUE(sameBits(own->specular, other->specular, &sp)) << "tile size " << T << ": " << sp;
+  }
+  if (HasFailure()) dir.keep();
+}
+
 // No acne: a lit plane alone, a convex polyhedron alone and a tessellated sphere shadowing as
 // its exact sphere alone are exactly what they are without shadows.
 TEST(Shadows, FlatAndConvexSurfacesDoNotShadowThemselves) {

@@ -158,11 +158,13 @@ TEST(TileLists, EmptyTilesListNothingAndTheGridCoversTheImage) {
   EXPECT_TRUE(buildTileLists(buffers, lights, 0, {nothing.data(), 10, 7}, 4).cells.empty());
 }
 
-TEST(TileLists, DefaultTileSizeFollowsTheSectors) {
-  EXPECT_EQ(defaultTileSize(1), kDefaultTileSize);
-  EXPECT_EQ(defaultTileSize(72), kDefaultTileSize);
-  EXPECT_EQ(defaultTileSize(144), 0);
-  EXPECT_EQ(defaultTileSize(720), 0);
+TEST(TileLists, DefaultTileSizeFollowsTheSectorsAndTheRasteriser) {
+  EXPECT_EQ(defaultTileSize(1, true), kDefaultTileSize);
+  EXPECT_EQ(defaultTileSize(72, true), kDefaultTileSize);
+  EXPECT_EQ(defaultTileSize(144, true), 0);
+  EXPECT_EQ(defaultTileSize(720, true), 0);
+  // A GPU walks each pixel's own cells until a compute pass builds the lists.
+  EXPECT_EQ(defaultTileSize(72, false), 0);
 }
 
 }  // namespace
