@@ -191,7 +191,8 @@ bool cellBlocksSegment(int cell, int slab, vec3 O, vec3 X, float tO, float tX, f
 // when a cell held more than LINEA_MAX_CELL_WALK entries and the walk stopped there.
 // tileCells >= 0 names the two cells of the fragment's screen tile for this light (boxes, then
 // the others: tile_lists.h), walked instead of the light's own (LINEA_LINEAR_WALK, types.glsl);
-// they list every occluder the tile's light triangles can meet, so the result is the same.
+// they list every occluder the tile's light triangles can meet, so the result is the same but
+// where the visible set overflows (the piece dropped then depends on the order of the cuts).
 vec4 linearLightShadowedIn(vec3 P, vec3 N, vec3 R, GpuLinearLight light, ChebFit fit,
                            bool shadows, int tileCells) {
   vec3 A = vec3(light.a);

@@ -49,7 +49,8 @@ Measured measureFrames(const Scene& scene, const gpu::RenderSettings& settings, 
     m.frame = std::move(f);
   }
   m.gbuffer = median(g);
-  // The shadowed lighting's cost includes building its tile lists (CPU).
+  // The lighting's cost includes building its tile lists (CPU), in every suite: on a software
+  // rasteriser the CPU is what runs the pass.
   m.lighting = median(l) + median(tiles);
   m.tonemap = median(t);
   m.tileLists = median(tiles);

@@ -232,7 +232,9 @@ void benchTable3(BenchRun& run) {
      << "0.943, 0.924, 0.912, 0.913 (its best, with a 25^3 or 50^3 grid as well: 0.399 and "
      << "0.0114).\n\n"
      << "The shadow part is the lighting time less the lighting time without shadows (measured in "
-     << "the same run): what sectors can change.\n\n"
+     << "the same run): what sectors can change. Every pixel walks its own cells here, as in "
+     << "the paper (`--tile-size 0`): screen tiles' lists, linea's default at 72 sectors on a "
+     << "software rasteriser, are measured in the rooms suite.\n\n"
      << "| scene | S | lighting ms | time / time(S=1) | speed-up | shadow part ms | shadow "
         "part speed-up | occluders tested | build ms | buffer bytes |\n"
         "|---|---|---|---|---|---|---|---|---|---|\n";
@@ -254,6 +256,7 @@ void benchTable3(BenchRun& run) {
       run.progress(std::string("Table III: ") + name + ", S = " + std::to_string(S));
       gpu::RenderSettings rs = run.settings();
       rs.sectors = S;
+      rs.tileSize = 0;  // the paper's method: each pixel walks its own cells
       const Measured m = measureFrames(scene, rs, run.options.frames);
       if (S == 1) base = m.lighting;
       norm.push_back(m.lighting / base);
@@ -644,13 +647,14 @@ void benchCafeteria(BenchRun& run) {
   gpu::RenderSettings rs = run.settings();
   gpu::Renderer renderer(scene, rs);
   renderer.render();
-  std::vector<double> g, l, t, w, rebuild;
+  std::vector<double> g, l, tl, t, w, rebuild;
   for (int i = 0; i < run.options.frames; ++i) {
     const auto t0 = Clock::now();
     const gpu::Frame f = renderer.render();
     w.push_back(msSince(t0));
     g.push_back(f.times.gbuffer);
     l.push_back(f.times.lighting);
+    tl.push_back(f.times.tileLists);
     t.push_back(f.times.tonemap);
   }
   // Rebuild all 12 buffers with the tubes moved a little, as an animation would.
@@ -665,17 +669,16 @@ void benchCafeteria(BenchRun& run) {
   }
   const gpu::LightBufferInfo& info = renderer.lightBufferInfo();
   const double rebuildMs = median(rebuild);
-  run.results.json["cafeteria"] = {{"gbuffer_ms", median(g)},
-                                   {"lighting_ms", median(l)},
-                                   {"tonemap_ms", median(t)},
-                                   {"wall_ms", median(w)},
-                                   {"rebuild_12_buffers_ms", rebuildMs},
-                                   {"occluders", info.occluders},
-                                   {"entries", info.entries},
-                                   {"bytes", info.bytes}};
+  run.results.json["cafeteria"] = {
+      {"gbuffer_ms", median(g)},     {"lighting_ms", median(l)},
+      {"tile_lists_ms", median(tl)}, {"tonemap_ms", median(t)},
+      {"wall_ms", median(w)},        {"rebuild_12_buffers_ms", rebuildMs},
+      {"occluders", info.occluders}, {"entries", info.entries},
+      {"bytes", info.bytes}};
   for (const auto& [metric, v] :
        std::vector<std::pair<std::string, double>>{{"gbuffer_ms", median(g)},
                                                    {"lighting_ms", median(l)},
+                                                   {"tile_lists_ms", median(tl)},
                                                    {"tonemap_ms", median(t)},
                                                    {"wall_ms", median(w)},
                                                    {"rebuild_12_buffers_ms", rebuildMs}})
@@ -683,11 +686,12 @@ void benchCafeteria(BenchRun& run) {
   std::ostringstream md;
   md << "## The cafeteria frame\n\n12 linear lights, " << info.occluders << " occluders, "
      << run.options.width << "x" << run.options.height << ", median of " << run.options.frames
-     << " frames:\n\n| G-buffer ms | lighting ms | tonemap ms | wall ms per frame | rebuild of "
-     << "the 12 light buffers (CPU) ms | light buffer MiB |\n|---|---|---|---|---|---|\n| "
-     << fixed(median(g)) << " | " << fixed(median(l)) << " | " << fixed(median(t)) << " | "
-     << fixed(median(w)) << " | " << fixed(rebuildMs, 3) << " | "
-     << fixed(double(info.bytes) / (1024.0 * 1024.0), 2) << " |\n\n";
+     << " frames:\n\n| G-buffer ms | tile lists ms (CPU) | lighting ms | tonemap ms | wall ms per "
+     << "frame | rebuild of the 12 light buffers (CPU) ms | light buffer MiB |\n"
+     << "|---|---|---|---|---|---|---|\n| " << fixed(median(g)) << " | " << fixed(median(tl))
+     << " | " << fixed(median(l)) << " | " << fixed(median(t)) << " | " << fixed(median(w)) << " | "
+     << fixed(rebuildMs, 3) << " | " << fixed(double(info.bytes) / (1024.0 * 1024.0), 2)
+     << " |\n\n";
   run.results.goals.push_back(
       {"rebuilding the 12 cafeteria light buffers takes under 2 ms", fixed(rebuildMs, 3) + " ms",
        rebuildMs < 2.0,
@@ -732,12 +736,12 @@ void benchRooms(BenchRun& run) {
      << "tested per covered pixel and linear light, the pixels whose visible set overflowed or "
      << "whose walk was cut at the bound, and the CPU rebuild of every light buffer with the "
      << "lights moved a little (as an animation would), each with the sectors linea render "
-     << "chooses for it (defaultSectors, in the occluders column). With tile lists (the "
-     << "default, `--tile-size`) the shadowed time is the lighting pass plus the CPU's building "
-     << "of the lists (positions read back, lists built and uploaded), which the ratio counts; "
-     << "the column before it is the same room with every pixel walking its light's cells "
-     << "(`--tile-size 0`). The hotel room is rendered as the README shows it (its camera, "
-     << "two tubes added).\n\n";
+     << "chooses for it (defaultSectors, in the occluders column). With screen tiles' lists "
+     << "(linea's default on a software rasteriser at up to 72 sectors, `--tile-size`) the "
+     << "shadowed time is the lighting pass plus the CPU's building of the lists (positions read "
+     << "back, lists built and uploaded), which the ratio counts; the column before it is the "
+     << "same room with every pixel walking its light's cells (`--tile-size 0`). The hotel room "
+     << "is rendered as the README shows it (its camera, two tubes added).\n\n";
   rooms.push_back({"cafeteria", run.generated("cafeteria"), 3.0, 3.0});
   if (std::filesystem::exists(run.options.hotelRoom)) {
     try {

@@ -99,8 +99,8 @@ options:
                            1 tests every occluder near the light's axis
   --tile-size T            linear lights' occluders gathered once per screen tile of T x T
                            pixels (0..256), then tested per pixel: the same image; 0 has every
-                           pixel walk its light's cells alone (default: 4 where the scene has
-                           72 sectors, else 0)
+                           pixel walk its light's cells alone (default: 4 on a software
+                           rasteriser where the scene has at most 72 sectors, else 0)
   --no-shadows             no visibility: every light reaches every surface above its horizon
   --add-light A:B:I[:R]    add a linear light from A=x,y,z to B=x,y,z with intensity I per
                            unit length (repeatable), drawn as a tube of radius R (default:

@@ -38,8 +38,8 @@ struct RenderOptions {
   int chebDegree = 6;
   double chebEps = 0.0;  // 0: chebEpsForDegree(chebDegree)
   int sectors = 0;       // 0: defaultSectors of the scene
-  int tileSize = -1;     // --tile-size: screen tiles' occluder lists (0: none; -1:
-                         // defaultTileSize of the sectors)
+  int tileSize = -1;     // --tile-size: screen tiles' occluder lists (0: none; -1: the
+                         // renderer's defaultTileSize for the sectors and the rasteriser)
   bool shadows = true;
   bool drawLights = true;            // the linear lights' tubes (--hide-lights: off)
   std::optional<Emission> emission;  // --emission: every linear light's model

@@ -40,8 +40,8 @@ struct TileCone {
   // The points whose hull holds every light triangle of the tile: the box's corners, A and B.
   glm::dvec3 hull[10];
   double scale = 0.0;  // of the hull's coordinates, for the margin of the plane tests
-  // The outward normals of the light triangle's two sloping sides at the box's centre (in its
-  // light plane, across A -> centre and centre -> B); none where the centre is on the axis.
+  // Unit normals of the light triangle's two sloping sides at the box's centre (in its light
+  // plane, across A -> centre and centre -> B); none where the centre is on the axis.
   bool roof = false;
   glm::dvec3 roofA, roofB;
   glm::dvec2 roofAHull, roofBHull;  // the hull's extents along them
@@ -71,7 +71,8 @@ TileCone tileCone(const GpuLinearLight& light, glm::vec3 lo, glm::vec3 hi, bool 
     const glm::dvec3 n = glm::cross(B - A, M - A);
     if (glm::dot(n, n) > 0.0) {
       c.roof = true;
-      // Unit (extentAlong takes n so): away from B, (n x (M - A)) . (B - A) < 0, and from A.
+      // Unit, as extentAlong takes them; normal to A -> M and to M -> B in the light plane
+      // (which way each points does not matter: apart tests both sides).
       c.roofA = glm::normalize(glm::cross(n, M - A));
       c.roofB = glm::normalize(glm::cross(B - M, n));
       c.roofAHull = hullExtent(c, c.roofA);
@@ -225,11 +226,15 @@ bool separatedFromHull(const GpuOccluder& o, const TileCone& c) {
     const double d = glm::dot(p0, n);
     if (apart(d, d, hullExtent(c, n), c, glm::length(n))) return true;
   } else if (kind == shared::LINEA_OCCLUDER_BOX) {
+    // Along each edge's direction, the box's full extent: its edges need not be exactly
+    // orthogonal (boxOf accepts a tolerance), so every edge's projection counts.
     const glm::dvec3 edges[3] = {glm::dvec3(o.p1), glm::dvec3(o.p2),
                                  glm::dvec3(shared::boxThirdEdge(o))};
     for (const glm::dvec3& f : edges) {
-      const double d = glm::dot(p0, f), ff = glm::dot(f, f);
-      if (apart(d - ff, d + ff, hullExtent(c, f), c, std::sqrt(ff))) return true;
+      const glm::dvec3 n = glm::normalize(f);
+      double lo, hi;
+      extentAlong(o, glm::dvec3(0.0), n, lo, hi);
+      if (apart(lo, hi, hullExtent(c, n), c, 1.0)) return true;
     }
   }
   if (!c.roof) return false;
@@ -316,9 +321,11 @@ int defaultTileSize(int sectors, bool softwareRasteriser) {
 }
 
 void growForShadowOrigins(glm::vec3& lo, glm::vec3& hi, const glm::vec3& a, const glm::vec3& b) {
-  // |O - P| <= clearance (the lift) + LINEA_SHADOW_BIAS (max |P_i| + |mid - P|) (the offset
-  // along the unit normal); both terms are convex in P, so their largest over the box is at a
-  // corner. Float rounding of O and of the fragment's distances adds a few ulps of |P| and L.
+  // |O - P| <= clearance (the lift to Q) + LINEA_SHADOW_BIAS (max |Q_i| + |mid - Q|) (the
+  // offset along the unit normal, taken at Q); at P the second term is that within 2 bias
+  // clearance, which the factor 1.01 covers. Both terms are convex in P, so their largest over
+  // the box is at a corner. Float rounding of O and of the fragment's distances adds a few ulps
+  // of |P| and L.
   const glm::vec3 mid = 0.5f * (a + b);
   const float L = glm::length(b - a);
   float scale = 0.0f, extent = 0.0f;

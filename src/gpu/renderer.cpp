@@ -284,7 +284,7 @@ struct Renderer::Impl {
     gl::Scissor(0, 0, 1, 1);
     gbufferPass();
     const LightingOutputs outputs = renderOutputs();
-    lightingPass(lightingVariant(outputs, false), outputs, 1, 1);
+    lightingPass(lightingVariant(outputs, false), outputs, 1, 1, /*warm=*/true);
     gl::Enable(GL_SCISSOR_TEST);
     gl::Scissor(0, 0, 1, 1);
     tonemapPass(lBeauty.get(), 1.0f);
@@ -335,7 +335,7 @@ struct Renderer::Impl {
     const LightingVariant& built = lightingVariants.emplace(key, std::move(v)).first->second;
     if (warm) {
       const auto t0 = Clock::now();
-      lightingPass(built, outputs, 1, 1);
+      lightingPass(built, outputs, 1, 1, /*warm=*/true);
       gl::Finish();
       warmUpMs += msSince(t0);
     }
@@ -352,18 +352,23 @@ struct Renderer::Impl {
 
   // Reads the positions back, builds the tile lists and puts them after the light buffers'
   // cells and entries (only they are uploaded: the light buffers stay). Returns the CPU time.
-  double prepareTileLists() {
+  // For a warm-up pass (one pixel of a G-buffer drawn for it alone) the lists are empty: no
+  // read-back, nothing built.
+  double prepareTileLists(bool warmUpPass) {
     const auto t0 = Clock::now();
     const int w = settings.width, h = settings.height;
-    const std::vector<glm::vec4> positions = readFloatRows(gbufferFb, 0, w, h);
-    buildTileLists(shadowData, linearRecords, int(lights.linear.size()), {positions.data(), w, h},
-                   tileSize(), tiles);
+    const std::vector<glm::vec4> positions =
+        warmUpPass ? std::vector<glm::vec4>() : readFloatRows(gbufferFb, 0, w, h);
+    buildTileLists(shadowData, linearRecords, int(lights.linear.size()),
+                   {warmUpPass ? nullptr : positions.data(), w, h}, tileSize(), tiles);
     const auto base = unsigned(shadowData.entries.size());
     for (GpuCell& c : tiles.cells) c.first += base;
     fillStorageAfter(cellBuffer, shadowData.cells, tiles.cells);
     fillStorageAfter(entryBuffer, shadowData.entries, tiles.entries);
-    bufferInfo.tileEntries = tiles.entries.size();
-    bufferInfo.tileSize = tiles.tileSize;
+    if (!warmUpPass) {
+      bufferInfo.tileEntries = tiles.entries.size();
+      bufferInfo.tileSize = tiles.tileSize;
+    }
     checkGlError("tile lists");
     return msSince(t0);
   }
@@ -435,7 +440,8 @@ struct Renderer::Impl {
     gl::QueryCounter(slot.q[0].get(), GL_TIMESTAMP);
     gbufferPass();
     gl::QueryCounter(slot.q[1].get(), GL_TIMESTAMP);
-    lightingPass(variant, outputs, settings.width, settings.height, &slot.q[4], &slot.tileMs);
+    lightingPass(variant, outputs, settings.width, settings.height, false, &slot.q[4],
+                 &slot.tileMs);
     gl::QueryCounter(slot.q[2].get(), GL_TIMESTAMP);
     tonemapPass(lBeauty.get(), exposure);
     gl::QueryCounter(slot.q[3].get(), GL_TIMESTAMP);
@@ -831,11 +837,11 @@ struct Renderer::Impl {
   // long enough for a GPU watchdog (about 2 s on Windows and Linux drivers) to reset the device
   // on a slow GPU or a heavy scene.
   static constexpr int kLightingTile = 256;
-  // With tile lists, they are built first (their CPU time in *tileMs); `start` (a timestamp
-  // query) then marks where the pass itself begins.
+  // With tile lists, they are built first (their CPU time in *tileMs; empty for a warm-up pass,
+  // `warm`); `start` (a timestamp query) then marks where the pass itself begins.
   void lightingPass(const LightingVariant& v, const LightingOutputs& outputs, int w, int h,
-                    const Query* start = nullptr, double* tileMs = nullptr) {
-    const double ms = tilesActive() ? prepareTileLists() : 0.0;
+                    bool warm, const Query* start = nullptr, double* tileMs = nullptr) {
+    const double ms = tilesActive() ? prepareTileLists(warm) : 0.0;
     if (!tilesActive()) bufferInfo.tileSize = 0, bufferInfo.tileEntries = 0;
     if (tileMs) *tileMs = ms;
     if (start) gl::QueryCounter(start->get(), GL_TIMESTAMP);
@@ -938,7 +944,8 @@ struct Renderer::Impl {
     gbufferPass();
     gl::QueryCounter(stamps[1].get(), GL_TIMESTAMP);
     gl::QueryCounter(stamps[5].get(), GL_TIMESTAMP);  // issued even when no pass follows
-    if (variant) lightingPass(*variant, outputs, f.width, f.height, &stamps[5], &f.times.tileLists);
+    if (variant)
+      lightingPass(*variant, outputs, f.width, f.height, false, &stamps[5], &f.times.tileLists);
     gl::QueryCounter(stamps[2].get(), GL_TIMESTAMP);
     checkGlError("rendering");
     const auto tr = Clock::now();

@@ -66,7 +66,7 @@ struct LightBufferInfo {
   std::size_t boxes = 0;  // box meshes, each one occluder (scene/occluders.h, boxOf)
   std::size_t cells = 0;
   std::size_t entries = 0;
-  std::size_t bytes = 0;        // occluders, cells and entries as uploaded
+  std::size_t bytes = 0;        // the light buffers' occluders, cells and entries (not the tiles')
   double buildMs = 0.0;         // CPU time of the last build (all lights)
   int tileSize = 0;             // the tile size in use (RenderSettings::tileSize resolved)
   std::size_t tileEntries = 0;  // the last frame's tile lists

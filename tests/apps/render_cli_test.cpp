@@ -716,7 +716,7 @@ TEST_F(RenderCli, JsonReportAndAddLight) {
   if (j["renderer"].get<std::string>().find("llvmpipe") != std::string::npos) {
     EXPECT_EQ(j["settings"]["tile_size"], 4);
     EXPECT_GT(j["shadows"]["tile_list_entries"].get<std::int64_t>(), 0);
-    EXPECT_GE(j["times_ms"]["tile_lists"].get<double>(), 0.0);
+    EXPECT_GT(j["times_ms"]["tile_lists"].get<double>(), 0.0);
   }
 
   // Two more tubes, given with negative coordinates: counted, and every pixel at least as

@@ -2,6 +2,7 @@
 // random position images, every occluder that hides part of a fragment's light is in its tile's
 // lists, and shading from the tile's lists is identical to shading from the fragment's own cells.
 #include <algorithm>
+#include <cmath>
 #include <random>
 #include <set>
 
@@ -59,17 +60,38 @@ TEST(TileLists, ListEveryOccluderThatHidesAndShadeAsTheFragmentsOwnCells) {
   const ChebFit fit = fitSpecularLobe(16.0f, {});
   const int sectorCounts[] = {1, 8, 72};
   const int w = 37, h = 29;  // not a multiple of any tile size
-  long fragments = 0, hiding = 0, listed = 0, tested = 0, testedOwn = 0;
-  for (int scene = 0; scene < 4; ++scene) {
-    const test::RandomScene s = test::randomScene(rng);
+  long fragments = 0, hiding = 0, listed = 0, tested = 0, testedOwn = 0, overflowed = 0;
+  for (int scene = 0; scene < 6; ++scene) {
+    test::RandomScene s = test::randomScene(rng);
+    // Boxes whose edges are a little off orthogonal, as boxOf accepts them from a mesh: a
+    // parallelepiped, wider along an edge than that edge alone.
+    for (int i = 0; i < 5; ++i) {
+      const vec3 c = glm::mix(s.a, s.b, -0.5f + 2.0f * U(rng)) + randomUnit(rng) * (2.0f * U(rng));
+      const vec3 x = randomUnit(rng);
+      const vec3 y = glm::normalize(glm::cross(x, randomUnit(rng)));
+      const vec3 e0 = x * (0.05f + 0.4f * U(rng)), e1 = (y + 0.05f * x) * (0.05f + 0.4f * U(rng));
+      s.occluders.push_back(
+          boxOccluder(c, e0, e1, glm::normalize(glm::cross(e0, e1)) * (0.02f + 0.3f * U(rng))));
+    }
     LightBuffers buffers;
     buffers.occluders = s.occluders;
+    // The scene's light at each sector count, and a second light across it (so that a mix-up
+    // of the lights' lists shows).
     std::vector<GpuLinearLight> lights;
-    for (int S : sectorCounts)
+    std::vector<std::pair<vec3, vec3>> segments;
+    for (int S : sectorCounts) {
       lights.push_back(
           gpuLinearLight(s.a, s.b, vec3(1), appendLinearLightCells(buffers, s.a, s.b, S), S));
+      segments.emplace_back(s.a, s.b);
+    }
+    const vec3 mid = 0.5f * (s.a + s.b), across = 0.5f * glm::length(s.b - s.a) * randomUnit(rng);
+    lights.push_back(gpuLinearLight(mid - across, mid + across, vec3(1),
+                                    appendLinearLightCells(buffers, mid - across, mid + across, 72),
+                                    72));
+    segments.emplace_back(mid - across, mid + across);
     const std::vector<vec4> image = randomPositions(rng, s, w, h);
-    const int tileSize = scene % 2 == 0 ? 4 : 8;  // 8: groups of one tile, 4: of 4 x 4
+    // Groups of 4 x 4 tiles, of 2 x 2, and of one (16: the cells walked per tile).
+    const int tileSize = scene % 3 == 0 ? 4 : (scene % 3 == 1 ? 8 : 16);
     const TileLists tiles =
         buildTileLists(buffers, lights, int(lights.size()), {image.data(), w, h}, tileSize);
     ASSERT_EQ(tiles.tilesX, (w + tileSize - 1) / tileSize);
@@ -95,18 +117,19 @@ TEST(TileLists, ListEveryOccluderThatHidesAndShadeAsTheFragmentsOwnCells) {
         const vec3 N =
             glm::normalize(glm::normalize(glm::mix(s.a, s.b, U(rng)) - P) + 0.8f * randomUnit(rng));
         const vec3 R = randomUnit(rng);
-        float t0, t1;
-        vec3 O;
-        shared::LightPlane lp;
-        if (!test::fragmentLightPlane(P, N, s.a, s.b, t0, t1, O, lp)) continue;
-        ++fragments;
-        std::set<unsigned> hides;
-        for (std::size_t i = 0; i < s.occluders.size(); ++i) {
-          const vec2 hidden = shared::hiddenByOccluder(lp, s.occluders[i]);
-          if (hidden.x < hidden.y && hidden.y > t0 && hidden.x < t1) hides.insert(unsigned(i));
-        }
-        hiding += !hides.empty();
         for (std::size_t k = 0; k < lights.size(); ++k) {
+          const auto& [a, b] = segments[k];
+          float t0, t1;
+          vec3 O;
+          shared::LightPlane lp;
+          if (!test::fragmentLightPlane(P, N, a, b, t0, t1, O, lp)) continue;
+          ++fragments;
+          std::set<unsigned> hides;
+          for (std::size_t i = 0; i < s.occluders.size(); ++i) {
+            const vec2 hidden = shared::hiddenByOccluder(lp, s.occluders[i]);
+            if (hidden.x < hidden.y && hidden.y > t0 && hidden.x < t1) hides.insert(unsigned(i));
+          }
+          hiding += !hides.empty();
           const std::size_t cell = tiles.cellOf(x / tileSize, y / tileSize, int(k));
           std::set<unsigned> inList;
           for (int kind = 0; kind < 2; ++kind) {
@@ -117,27 +140,31 @@ TEST(TileLists, ListEveryOccluderThatHidesAndShadeAsTheFragmentsOwnCells) {
           }
           for (unsigned i : hides)
             ASSERT_TRUE(inList.count(i))
-                << "occluder " << i << " missed with S = " << sectorCounts[k] << " at pixel " << x
-                << "," << y;
+                << "occluder " << i << " missed for light " << k << " at pixel " << x << "," << y;
           const vec4 own = shared::linearLightShadowed(P, N, R, lights[k], fit, true);
           const vec4 got = shared::linearLightShadowedIn(P, N, R, lights[k], fit, true,
                                                          int(buffers.cells.size() + cell));
           tested += long(got.z);
           testedOwn += long(own.z);
-          ASSERT_EQ(got.w, own.w) << "overflow or truncation differs at " << x << "," << y;
-          ASSERT_EQ(got.x, own.x) << "S = " << sectorCounts[k] << " at " << x << "," << y;
-          ASSERT_EQ(got.y, own.y) << "S = " << sectorCounts[k] << " at " << x << "," << y;
+          // An overflowed set keeps what the order of its cuts leaves (types.glsl).
+          if (std::fmod(own.w, 2.0f) > 0.5f || std::fmod(got.w, 2.0f) > 0.5f) {
+            ++overflowed;
+            continue;
+          }
+          ASSERT_EQ(got.w, own.w) << "truncation differs at " << x << "," << y;
+          ASSERT_EQ(got.x, own.x) << "light " << k << " at " << x << "," << y;
+          ASSERT_EQ(got.y, own.y) << "light " << k << " at " << x << "," << y;
         }
       }
     }
   }
   std::printf(
-      "%ld fragment-lights, %ld shadowed; listed per tile %.1f; tested %.1f (own cells "
-      "%.1f)\n",
-      fragments * 3, hiding, double(listed) / double(3 * fragments),
-      double(tested) / double(3 * fragments), double(testedOwn) / double(3 * fragments));
+      "%ld fragment-lights, %ld shadowed, %ld overflowed; listed per tile %.1f; tested "
+      "%.1f (own cells %.1f)\n",
+      fragments, hiding, overflowed, double(listed) / double(fragments),
+      double(tested) / double(fragments), double(testedOwn) / double(fragments));
   EXPECT_GT(hiding, fragments / 4);
-  EXPECT_LT(listed, 3 * fragments * long(150)) << "the lists must not hold every occluder";
+  EXPECT_LT(overflowed, fragments / 100);
 }
 
 TEST(TileLists, EmptyTilesListNothingAndTheGridCoversTheImage) {

@@ -179,7 +179,7 @@ TEST(Renderer, TileListsShadeAsEachPixelsOwnCells) {
     float worst = 0.0f;
     for (std::size_t i = 0; i < f.beauty.size(); ++i)
       worst = std::max(worst, glm::length(f.beauty[i] - walked.beauty[i]));
-    EXPECT_LE(worst, 1e-6f * peak) << "tile size " << tile;
+    EXPECT_EQ(worst, 0.0f) << "tile size " << tile << " (peak " << peak << ")";
     EXPECT_EQ(f.overflowedPixels, walked.overflowedPixels) << tile;
   }
 }
