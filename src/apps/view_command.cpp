@@ -270,6 +270,7 @@ class Viewer {
             {"cheb_degree", s.cheb.degree},
             {"shadows", s.shadows},
             {"sectors", s.sectors},
+            {"tile_size", renderer_.lightBufferInfo().tileSize},
             {"emission", s.emission ? emissionName(*s.emission) : "scene"},
             {"exposure", exposure_},
             {"view", gpu::debugViewName(view_)},
@@ -408,7 +409,10 @@ class Viewer {
     l.push_back("frame " + fixed(frameMs_, 1) + " ms (" +
                 fixed(frameMs_ > 0.0 ? 1000.0 / frameMs_ : 0.0, 1) + " fps)   GPU: G-buffer " +
                 fixed(rec.gpu.gbuffer, 2) + "  lighting " + fixed(rec.gpu.lighting, 2) +
-                "  tonemap " + fixed(rec.gpu.tonemap, 2) + " ms");
+                "  tonemap " + fixed(rec.gpu.tonemap, 2) + " ms" +
+                (rec.gpu.tileLists > 0.0
+                     ? "   CPU: tile lists " + fixed(rec.gpu.tileLists, 2) + " ms"
+                     : std::string()));
     l.push_back("light buffers: " + std::to_string(lb.occluders) + " occluders, " +
                 std::to_string(lb.entries) + " entries, " + fixed(double(lb.bytes) / 1e6, 1) +
                 " MB, built in " + fixed(lb.buildMs, 2) + " ms" +
@@ -417,9 +421,10 @@ class Viewer {
                      : std::string()));
     l.push_back("method " + methodName() + "   shadows " + (s.shadows ? "on" : "off") +
                 "   Chebyshev degree " + std::to_string(s.cheb.degree) + "   sectors " +
-                std::to_string(s.sectors) + "   emission " +
-                (s.emission ? emissionName(*s.emission) : "scene") + "   exposure " +
-                fixed(exposure_, 3));
+                std::to_string(s.sectors) + "   tiles " +
+                (lb.tileSize > 0 ? std::to_string(lb.tileSize) + " px" : std::string("off")) +
+                "   emission " + (s.emission ? emissionName(*s.emission) : "scene") +
+                "   exposure " + fixed(exposure_, 3));
     std::string view = std::string("view: ") + gpu::debugViewName(view_);
     if (view_ == gpu::DebugView::occluderHeat)
       view += " (0 black .. " + fixed(heatMax_, 0) + " white)";

@@ -377,6 +377,11 @@ struct Renderer::Impl {
     shadowData = LightBuffers{};
     if (settings.shadows)
       shadowData.occluders = gatherOccluders(scene, &shadowData.solids, /*boxes=*/true);
+    // A light buffer entry names its occluder in LINEA_ENTRY_INDEX's bits (types.glsl).
+    if (shadowData.occluders.size() > std::size_t(shared::LINEA_ENTRY_INDEX))
+      throw GpuError("the scene has " + std::to_string(shadowData.occluders.size()) +
+                     " occluders; at most " + std::to_string(shared::LINEA_ENTRY_INDEX) +
+                     " can cast shadows");
     shadowsActive = !shadowData.occluders.empty();
     uploadOccluders();
   }
