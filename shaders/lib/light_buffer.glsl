@@ -186,13 +186,100 @@ bool cellBlocksSegment(int cell, int slab, vec3 O, vec3 X, float tO, float tX, f
   return false;
 }
 
+// Subtracts from vs what the occluders listed in the fragment's cells hide (the light's own cells
+// around O, or its tile's two lists: linearLightShadowedIn); returns how many were tested.
+int subtractCells(GpuLinearLight light, int sector, float tO, float reach, LightPlane lp,
+                  int tileCells, INOUT(VisibleSet) vs, INOUT(bool) truncated) {
+  if (vs.count == 0) return 0;
+  int tested = 0;
+  // The set is one interval, [lp.t0, lp.t1].
+  float spanHi = lp.t1;
+#if (LINEA_LINEAR_WALK & 2) != 0
+  if (tileCells >= 0) {
+    for (int kind = 0; kind < 2; ++kind) {
+      tested += subtractCell(tileCells + kind, -LINEA_HUGE, LINEA_HUGE, lp, tO, reach, vs, spanHi,
+                             truncated);
+      if (vs.count == 0) break;
+    }
+    return tested;
+  }
+#endif
+  int base = light.cells.x + LINEA_SLABS * sector;
+#if (LINEA_LINEAR_WALK & 1) == 0
+  // This program walks tile lists only.
+#elif LINEA_BOX_CELLS
+  // The slabs the light triangle spans that list anything, from O's towards the light's far
+  // end, as bits (LINEA_SLABS <= 32); the span shrinks with the visible set. The box cells
+  // first (large, they hide the most and shrink the span soonest), then the others, in one
+  // loop: the walk is compiled once.
+  uint span = slabsFrom(slabOf(min(tO, lp.t0))) & slabsThrough(slabOf(max(tO, spanHi)));
+  uvec2 masks = sectorSlabMasks(light, sector);
+  uint slabs = masks.y & span;
+  uint later = masks.x & span;
+  int cells = base + LINEA_SLABS * light.cells.y;
+  for (int n = 0; n < 2 * LINEA_SLABS; ++n) {
+    if (slabs == 0u) {
+      slabs = later & span;
+      if (slabs == 0u) break;
+      later = 0u;
+      cells = base;
+    }
+    int k = findLSB(slabs);
+    slabs &= slabs - 1u;
+    float before = spanHi;
+    tested += subtractCell(cells + k, slabEdge(k), slabEdge(k + 1), lp, tO, reach, vs, spanHi,
+                           truncated);
+    if (vs.count == 0) break;
+    if (spanHi < before) {
+      span &= slabsThrough(slabOf(max(tO, spanHi)));
+      slabs &= span;
+    }
+  }
+#else
+  // The slabs the light triangle spans, from O's towards the light's far end; the span shrinks
+  // with the visible set.
+  for (int k = slabOf(min(tO, lp.t0)); k <= slabOf(max(tO, spanHi)); ++k) {
+    tested += subtractCell(base + k, slabEdge(k), slabEdge(k + 1), lp, tO, reach, vs, spanHi,
+                           truncated);
+    if (vs.count == 0) break;
+  }
+#endif
+  return tested;
+}
+
+// Subtracts from vs, the visible set of [t0, t1], what the occluders hide from Q (the lifted
+// fragment, normal N) through its cells; returns how many were tested. What depends on the window
+// (the light plane's range) is found here, per walk, so that nothing of it is held while the
+// visible pieces are integrated.
+int subtractShadows(vec3 Q, vec3 N, GpuLinearLight light, float t0, float t1, int tileCells,
+                    INOUT(VisibleSet) vs, INOUT(bool) truncated) {
+  vec3 A = vec3(light.a);
+  vec3 B = vec3(light.b);
+  vec3 offset = shadowOffset(Q, N, A, B);
+  LightPlane lp;
+  if (!lightPlaneFromShadow(Q, offset, A, B, t0, t1, lp)) return 0;
+  int region;
+  float axisDistance;
+  int sector = lightSectorOf(light, Q + offset, region, axisDistance);
+  float reach = axisDistance * (1.0f + LINEA_REACH_MARGIN);
+  float tO = axialPosition(light, Q + offset);
+  return subtractCells(light, sector, tO, reach, lp, tileCells, vs, truncated);
+}
+
+// The most walks of a fragment's cells for one light (linearLightShadowedIn). A fragment that
+// would need more keeps what its last walk found: darker than exact, and flagged.
+const int LINEA_MAX_SHADOW_WALKS = 32;
+
 // One linear light with shadows: x = diffuse, y = specular integral (linear_light.glsl, over
-// the visible sub-intervals), z = occluders tested, w = 1 when the visible set overflowed, + 2
-// when a cell held more than LINEA_MAX_CELL_WALK entries and the walk stopped there.
+// the visible sub-intervals), z = occluders tested, w = 1 when the visible pieces did not fit in
+// LINEA_MAX_SHADOW_WALKS walks, + 2 when a cell held more than LINEA_MAX_CELL_WALK entries and the
+// walk stopped there.
 // tileCells >= 0 names the two cells of the fragment's screen tile for this light (boxes, then
 // the others: tile_lists.h), walked instead of the light's own (LINEA_LINEAR_WALK, types.glsl);
-// they list every occluder the tile's light triangles can meet, so the result is the same but
-// where the visible set overflows (the piece dropped then depends on the order of the cuts).
+// they list every occluder the tile's light triangles can meet, so the result is the same.
+// Exact beyond the visible set's capacity: a set that fills ends early (VisibleSet, types.glsl)
+// and holds the exact visible pieces of [t0, end]; they are integrated, and the cells are walked
+// again for [end, t1]. Only a fragment with more than LINEA_MAX_VISIBLE pieces walks twice.
 vec4 linearLightShadowedIn(vec3 P, vec3 N, vec3 R, GpuLinearLight light, ChebFit fit,
                            bool shadows, int tileCells) {
   vec3 A = vec3(light.a);
@@ -202,80 +289,23 @@ vec4 linearLightShadowedIn(vec3 P, vec3 N, vec3 R, GpuLinearLight light, ChebFit
   float t0;
   float t1;
   if (!tangentPlaneCut(Q, N, A, B, t0, t1)) return vec4(0.0f);
-  VisibleSet vs = visibleSetOf(t0, t1);
-  int tested = 0;
-  bool truncated = false;
-  if (shadows) {
-    vec3 offset = shadowOffset(Q, N, A, B);
-    vec3 O = Q + offset;
-    LightPlane lp;
-    if (lightPlaneFromShadow(Q, offset, A, B, t0, t1, lp)) {
-      int region;
-      float axisDistance;
-      int sector = lightSectorOf(light, O, region, axisDistance);
-      float reach = axisDistance * (1.0f + LINEA_REACH_MARGIN);
-      int base = light.cells.x + LINEA_SLABS * sector;
-      float tO = axialPosition(light, O);
-      float spanHi = t1;
-#if (LINEA_LINEAR_WALK & 2) != 0
-      if (tileCells >= 0) {
-        for (int kind = 0; kind < 2; ++kind) {
-          tested += subtractCell(tileCells + kind, -LINEA_HUGE, LINEA_HUGE, lp, tO, reach, vs,
-                                 spanHi, truncated);
-          if (vs.count == 0) break;
-        }
-      } else {
-#endif
-#if (LINEA_LINEAR_WALK & 1) == 0
-      // This program walks tile lists only.
-#elif LINEA_BOX_CELLS
-      // The slabs the light triangle spans that list anything, from O's towards the light's far
-      // end, as bits (LINEA_SLABS <= 32); the span shrinks with the visible set. The box cells
-      // first (large, they hide the most and shrink the span soonest), then the others, in one
-      // loop: the walk is compiled once.
-      uint span = slabsFrom(slabOf(min(tO, t0))) & slabsThrough(slabOf(max(tO, spanHi)));
-      uvec2 masks = sectorSlabMasks(light, sector);
-      uint slabs = masks.y & span;
-      uint later = masks.x & span;
-      int cells = base + LINEA_SLABS * light.cells.y;
-      for (int n = 0; n < 2 * LINEA_SLABS; ++n) {
-        if (slabs == 0u) {
-          slabs = later & span;
-          if (slabs == 0u) break;
-          later = 0u;
-          cells = base;
-        }
-        int k = findLSB(slabs);
-        slabs &= slabs - 1u;
-        float before = spanHi;
-        tested += subtractCell(cells + k, slabEdge(k), slabEdge(k + 1), lp, tO, reach, vs, spanHi,
-                              truncated);
-        if (vs.count == 0) break;
-        if (spanHi < before) {
-          span &= slabsThrough(slabOf(max(tO, spanHi)));
-          slabs &= span;
-        }
-      }
-#else
-      // The slabs the light triangle spans, from O's towards the light's far end; the span
-      // shrinks with the visible set.
-      for (int k = slabOf(min(tO, t0)); k <= slabOf(max(tO, spanHi)); ++k) {
-        tested += subtractCell(base + k, slabEdge(k), slabEdge(k + 1), lp, tO, reach, vs, spanHi,
-                              truncated);
-        if (vs.count == 0) break;
-      }
-#endif
-#if (LINEA_LINEAR_WALK & 2) != 0
-      }
-#endif
-    }
-  }
   vec2 sum = vec2(0.0f);
-  LinearLightFrame frame = linearLightFrameOf(P, N, R, A, B, emissionOf(light), fit);
-  for (int i = 0; i < vs.count; ++i)
-    sum += linearLightSegment(frame, vs.lo[i], vs.hi[i], vs.lo[i] == t0 && t0 > 0.0f,
-                              vs.hi[i] == t1 && t1 < 1.0f, fit);
-  return vec4(sum, float(tested), (vs.overflowed ? 1.0f : 0.0f) + (truncated ? 2.0f : 0.0f));
+  int tested = 0;
+  bool overflowed = false;
+  bool truncated = false;
+  float from = t0;
+  for (int walks = 1; walks <= LINEA_MAX_SHADOW_WALKS; ++walks) {
+    VisibleSet vs = visibleSetOf(from, t1);
+    if (shadows) tested += subtractShadows(Q, N, light, from, t1, tileCells, vs, truncated);
+    LinearLightFrame frame = linearLightFrameOf(P, N, R, A, B, emissionOf(light), fit);
+    for (int i = 0; i < vs.count; ++i)
+      sum += linearLightSegment(frame, vs.lo[i], vs.hi[i], vs.lo[i] == t0 && t0 > 0.0f,
+                                vs.hi[i] == t1 && t1 < 1.0f, fit);
+    if (!vs.overflowed) break;
+    overflowed = walks == LINEA_MAX_SHADOW_WALKS;
+    from = vs.end;
+  }
+  return vec4(sum, float(tested), (overflowed ? 1.0f : 0.0f) + (truncated ? 2.0f : 0.0f));
 }
 
 // The same, walking the light's own cells.

@@ -107,14 +107,16 @@ const int LINEA_SSBO_OCCLUDERS = 2;
 const int LINEA_SSBO_CELLS = 3;
 const int LINEA_SSBO_CELL_ENTRIES = 4;
 
-// The visible part of a light's parameter range [0, 1]: at most LINEA_MAX_VISIBLE sorted,
-// disjoint intervals. When a subtraction would split an interval and the set is full, the
-// shorter piece is dropped (hidden too) and overflowed is set: the result can only be darker
-// than exact, by at most that piece.
-const int LINEA_MAX_VISIBLE = 8;
+// The visible part of a window [t0, t1] of a light's parameter range: at most
+// LINEA_MAX_VISIBLE - 1 sorted, disjoint intervals (the last slot takes a split's extra piece).
+// When a subtraction fills the last slot, the set gives up its last piece and ends where that
+// piece began (end < t1, overflowed set): what it holds stays exact over [t0, end], and the rest
+// of the window is for another walk to take (linearLightShadowedIn, light_buffer.glsl).
+const int LINEA_MAX_VISIBLE = 4;
 struct VisibleSet {
   int count;
   bool overflowed;
+  float end;
   float lo[LINEA_MAX_VISIBLE];
   float hi[LINEA_MAX_VISIBLE];
 };

@@ -38,6 +38,7 @@ VisibleSet visibleSetOf(float t0, float t1) {
   VisibleSet vs;
   vs.count = t1 > t0 ? 1 : 0;
   vs.overflowed = false;
+  vs.end = t1;
   for (int i = 0; i < LINEA_MAX_VISIBLE; ++i) {
     vs.lo[i] = 0.0f;
     vs.hi[i] = 0.0f;
@@ -48,8 +49,9 @@ VisibleSet visibleSetOf(float t0, float t1) {
 }
 
 // Removes (h0, h1) from the set. A single interval can split at most one visible interval in
-// two, so the count grows by at most one; when the set is full the shorter piece is dropped
-// (see VisibleSet in types.glsl).
+// two, so the count grows by at most one: the set holds at most LINEA_MAX_VISIBLE - 1 pieces
+// between cuts, and one that reaches LINEA_MAX_VISIBLE gives up its last piece and ends where
+// that began (see VisibleSet in types.glsl; with constant indices, outside the loop).
 void subtractHidden(INOUT(VisibleSet) vs, float h0, float h1) {
   if (!(h1 > h0)) return;
   // In place: a split writes one slot past the interval being read, so each interval is read
@@ -71,26 +73,21 @@ void subtractHidden(INOUT(VisibleSet) vs, float h0, float h1) {
       ++vs.count;
       continue;
     }
-    bool left = h0 - lo >= LINEA_MIN_VISIBLE_PIECE;
-    bool right = hi - h1 >= LINEA_MIN_VISIBLE_PIECE;
-    if (left && right && n == LINEA_MAX_VISIBLE) {
-      vs.overflowed = true;
-      if (h0 - lo >= hi - h1) {
-        right = false;
-      } else {
-        left = false;
-      }
-    }
-    if (left) {
+    if (h0 - lo >= LINEA_MIN_VISIBLE_PIECE) {
       vs.lo[vs.count] = lo;
       vs.hi[vs.count] = h0;
       ++vs.count;
     }
-    if (right) {
+    if (hi - h1 >= LINEA_MIN_VISIBLE_PIECE) {
       vs.lo[vs.count] = h1;
       vs.hi[vs.count] = hi;
       ++vs.count;
     }
+  }
+  if (vs.count == LINEA_MAX_VISIBLE) {
+    vs.overflowed = true;
+    vs.end = vs.lo[LINEA_MAX_VISIBLE - 1];
+    vs.count = LINEA_MAX_VISIBLE - 1;
   }
 }
 

@@ -838,7 +838,8 @@ void benchRooms(BenchRun& run) {
                                  std::to_string(shadowed.overflowedPixels) + " overflowed, " +
                                      std::to_string(shadowed.truncatedPixels) + " truncated",
                                  shadowed.overflowedPixels == 0 && shadowed.truncatedPixels == 0,
-                                 "a visible set holds 8 pieces (types.glsl)"});
+                                 "a fragment walks its cells at most 32 times, 3 visible pieces "
+                                 "each; a cell at most 65536 entries (light_buffer.glsl)"});
   }
   md << "\n";
   run.results.json["rooms"] = out;

@@ -144,9 +144,9 @@ int renderCommand(const std::vector<std::string>& args) {
     const gpu::Frame f = renderer.render();
     if (f.overflowedPixels > 0)
       std::fprintf(stderr,
-                   "linea: note: %s: %zu pixel(s) saw more than %d visible pieces of a light; "
-                   "the shortest extra pieces were treated as hidden\n",
-                   o.scene.c_str(), f.overflowedPixels, shared::LINEA_MAX_VISIBLE);
+                   "linea: note: %s: %zu pixel(s) saw more visible pieces of a light than %d "
+                   "walks of its cells take; the rest of that light was treated as hidden\n",
+                   o.scene.c_str(), f.overflowedPixels, shared::LINEA_MAX_SHADOW_WALKS);
 
     if (f.truncatedPixels > 0)
       std::fprintf(stderr,

@@ -104,8 +104,7 @@ GridShadow gridShadow(const OccluderGrid& g, const std::vector<GpuOccluder>& occ
                       const vec3& P, const vec3& N, const vec3& A, const vec3& B,
                       std::vector<int>& stamp, int pass) {
   GridShadow r;
-  r.visible.count = 0;
-  r.visible.overflowed = false;
+  r.visible = shared::visibleSetOf(0.0f, 0.0f);
   if (!(glm::length(B - A) > 0.0f)) return r;
   const vec3 Q = shared::liftOffLightLine(P, N, A, B);
   float t0, t1;

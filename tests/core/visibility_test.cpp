@@ -43,30 +43,47 @@ TEST(VisibleSet, SubtractionSplitsTrimsAndEmpties) {
   EXPECT_EQ(shared::visibleSetOf(0.5f, 0.5f).count, 0);
 }
 
-TEST(VisibleSet, OverflowDropsTheShorterPieceAndSaysSo) {
+TEST(VisibleSet, AFullSetEndsAtItsLastPieceAndStaysExactBeforeIt) {
+  const int M = shared::LINEA_MAX_VISIBLE;
   shared::VisibleSet vs = shared::visibleSetOf(0.0f, 1.0f);
-  // Seven thin cuts fill the set with eight intervals.
-  for (int k = 1; k < shared::LINEA_MAX_VISIBLE; ++k) {
-    const float c = float(k) / shared::LINEA_MAX_VISIBLE;
+  // M - 2 thin cuts at k / M leave M - 1 intervals, as many as the set holds between cuts.
+  for (int k = 1; k <= M - 2; ++k) {
+    const float c = float(k) / float(M);
     shared::subtractHidden(vs, c - 0.001f, c + 0.001f);
   }
-  ASSERT_EQ(vs.count, shared::LINEA_MAX_VISIBLE);
+  ASSERT_EQ(vs.count, M - 1);
   EXPECT_FALSE(vs.overflowed);
-  const float before = shared::visibleLength(vs);
-  // One more split of the last interval [0.876, 1]: the piece [0.876, 0.9) is shorter than
-  // (0.91, 1] and is dropped.
+  EXPECT_EQ(vs.end, 1.0f);
+  const float lastLo = float(M - 2) / float(M) + 0.001f;
+  EXPECT_FLOAT_EQ(vs.lo[M - 2], lastLo);
+  // A split of the last interval gives up its right part: the set ends at 0.91.
   shared::subtractHidden(vs, 0.9f, 0.91f);
   EXPECT_TRUE(vs.overflowed);
-  ASSERT_EQ(vs.count, shared::LINEA_MAX_VISIBLE);
-  EXPECT_FLOAT_EQ(vs.lo[vs.count - 1], 0.91f);
-  EXPECT_FLOAT_EQ(vs.hi[vs.count - 1], 1.0f);
-  // Never brighter than exact: the visible length lost is at least the hidden one.
-  EXPECT_LE(shared::visibleLength(vs), before - 0.01f + 1e-6f);
+  ASSERT_EQ(vs.count, M - 1);
+  EXPECT_FLOAT_EQ(vs.lo[M - 2], lastLo);
+  EXPECT_FLOAT_EQ(vs.hi[M - 2], 0.9f);
+  EXPECT_FLOAT_EQ(vs.end, 0.91f);
+  // A split of the first gives up the last interval: the set ends where that began.
+  shared::subtractHidden(vs, 0.01f, 0.02f);
+  ASSERT_EQ(vs.count, M - 1);
+  EXPECT_FLOAT_EQ(vs.hi[0], 0.01f);
+  EXPECT_FLOAT_EQ(vs.lo[1], 0.02f);
+  EXPECT_FLOAT_EQ(vs.end, lastLo);
+  EXPECT_FLOAT_EQ(vs.hi[M - 2], lastLo - 0.002f);
+  // A cut beyond the end changes nothing.
+  shared::subtractHidden(vs, 0.95f, 0.97f);
+  EXPECT_FLOAT_EQ(vs.end, lastLo);
+  ASSERT_EQ(vs.count, M - 1);
+  EXPECT_FLOAT_EQ(vs.hi[M - 2], lastLo - 0.002f);
+  // Over [0, end] the set is what an unbounded subtraction leaves: end less M - 2 cuts of 0.002
+  // (the last of them ends at end) and 0.01-0.02.
+  EXPECT_NEAR(shared::visibleLength(vs), lastLo - float(M - 2) * 0.002f - 0.01f, 1e-6f);
 }
 
 TEST(VisibleSet, ResultDoesNotDependOnTheOrder) {
   std::mt19937 rng(7);
   std::uniform_real_distribution<float> U(0.0f, 1.0f);
+  int filled = 0;
   for (int trial = 0; trial < 2000; ++trial) {
     std::vector<vec2> cuts;
     for (int k = 0; k < 4; ++k) {
@@ -77,12 +94,20 @@ TEST(VisibleSet, ResultDoesNotDependOnTheOrder) {
     for (const vec2& c : cuts) shared::subtractHidden(x, c.x, c.y);
     std::reverse(cuts.begin(), cuts.end());
     for (const vec2& c : cuts) shared::subtractHidden(y, c.x, c.y);
-    ASSERT_EQ(x.count, y.count);
-    for (int i = 0; i < x.count; ++i) {
-      ASSERT_EQ(x.lo[i], y.lo[i]);
-      ASSERT_EQ(x.hi[i], y.hi[i]);
-    }
+    // A set that filled ended where its order of cuts left it (types.glsl), and is exact
+    // before that: both agree over [0, the earlier end].
+    const float end = std::min(x.end, y.end);
+    auto piecesBefore = [end](const shared::VisibleSet& v) {
+      std::vector<vec2> out;
+      for (int i = 0; i < v.count; ++i)
+        if (v.lo[i] < end) out.emplace_back(v.lo[i], std::min(v.hi[i], end));
+      return out;
+    };
+    filled += x.overflowed || y.overflowed;
+    ASSERT_EQ(piecesBefore(x), piecesBefore(y)) << "trial " << trial;
   }
+  // Sets that filled: compared only before their ends.
+  EXPECT_GT(filled, 100);
 }
 
 // A random configuration: a fragment O (its normal faces the light), a light A->B, and an
@@ -282,6 +307,92 @@ TEST(HiddenInterval, DegenerateAndFarOccludersHideNothing) {
   const vec2 hs = shared::hiddenByOccluder(lp, sphereOccluder(vec3(0, 2, 0), 0.2f));
   EXPECT_NEAR(hs.x, 0.4f, 1e-3f);  // the line's crossings at x = -0.2 and 0.2
   EXPECT_NEAR(hs.y, 0.6f, 1e-3f);
+}
+
+// A comb of bars between the fragments and the light: every bar hides its own interval, so the
+// visible set has more pieces than it holds (LINEA_MAX_VISIBLE) and the light is taken in
+// windows (linearLightShadowedIn). Bars are pairs of triangles (every other one a box if asked),
+// against quadrature over ray-sampled visibility, for `fragments` random fragments. Returns the
+// worst diffuse and specular errors (relative to the unshadowed values) and the fragments that said
+// their set overflowed.
+struct CombResult {
+  double worstDiffuse = 0.0, worstSpecular = 0.0;
+  int overflowed = 0, fragments = 0;
+  double brightest = -1.0;  // the most of (analytic - exact) / unshadowed diffuse
+};
+
+CombResult shadeUnderAComb(int bars, bool boxes, int fragments, std::uint32_t seed) {
+  std::mt19937 rng(seed);
+  std::uniform_real_distribution<double> U(0.0, 1.0);
+  const dvec3 A(-1.0, 2.0, 0.0), B(1.0, 2.0, 0.0);
+  LightBuffers buffers;
+  reference::Occluders ref;
+  // Bars at half height across the light's plane, x in (-0.5, 0.5): from below each hides
+  // a separate part of the tube.
+  const double halfWidth = 0.25 / bars;
+  for (int k = 0; k < bars; ++k) {
+    const double x = -0.5 + (k + 0.5) / bars;
+    if (boxes && k % 2 == 0) {
+      const shared::GpuOccluder box =
+          boxOccluder(vec3(float(x), 1.0f, 0.0f), vec3(float(halfWidth), 0, 0), vec3(0, 0.02f, 0),
+                      vec3(0, 0, 0.6f));
+      buffers.occluders.push_back(box);
+      addBoxTriangles(box, ref);
+    } else {
+      const vec3 v[4] = {
+          vec3(float(x - halfWidth), 1.0f, -0.6f), vec3(float(x + halfWidth), 1.0f, -0.6f),
+          vec3(float(x + halfWidth), 1.0f, 0.6f), vec3(float(x - halfWidth), 1.0f, 0.6f)};
+      buffers.occluders.push_back(triangleOccluder(v[0], v[1], v[2]));
+      buffers.occluders.push_back(triangleOccluder(v[0], v[2], v[3]));
+      ref.triangles.push_back({dvec3(v[0]), dvec3(v[1]), dvec3(v[2])});
+      ref.triangles.push_back({dvec3(v[0]), dvec3(v[2]), dvec3(v[3])});
+    }
+  }
+  const int first = appendLinearLightCells(buffers, vec3(A), vec3(B), 16);
+  const GpuLinearLight light = gpuLinearLight(vec3(A), vec3(B), vec3(1), first, 16);
+  const shared::ShadowBufferBinding bind(
+      {&light, buffers.occluders.data(), buffers.cells.data(), buffers.entries.data()});
+  const ChebFit fit = fitSpecularLobe(32.0f, {});
+  CombResult r;
+  for (int f = 0; f < fragments; ++f) {
+    const dvec3 P(0.3 * (U(rng) - 0.5), 0.0, 0.4 * (U(rng) - 0.5));
+    const dvec3 N = glm::normalize(dvec3(0, 1, 0) + 0.3 * randomUnit(rng));
+    const dvec3 R = glm::normalize(dvec3(0, 1, 0) + 0.5 * randomUnit(rng));
+    const glm::vec4 got = shared::linearLightShadowed(vec3(P), vec3(N), vec3(R), light, fit, true);
+    float t0, t1;
+    if (!shared::tangentPlaneCut(vec3(P), vec3(N), vec3(A), vec3(B), t0, t1)) continue;
+    const dvec3 O = reference::shadowOrigin(P, N, A, B);
+    const auto visible = reference::sampledVisibleIntervals(O, A, B, t0, t1, ref, 4096);
+    const reference::Integrals exact = reference::linearLight(P, N, R, 32.0, A, B, visible, 1e-9);
+    const reference::Integrals open = reference::linearLight(P, N, R, 32.0, A, B);
+    ++r.fragments;
+    r.overflowed += std::fmod(got.w, 2.0f) > 0.5f;
+    r.worstDiffuse = std::max(r.worstDiffuse, std::abs(got.x - exact.diffuse) / open.diffuse);
+    r.worstSpecular =
+        std::max(r.worstSpecular, std::abs(got.y - exact.specular) / std::max(open.specular, 1e-3));
+    r.brightest = std::max(r.brightest, (got.x - exact.diffuse) / open.diffuse);
+  }
+  return r;
+}
+
+TEST(LinearLightShadowed, ExactBeyondTheVisibleSetsCapacity) {
+  for (int bars : {12, 40}) {
+    const CombResult r = shadeUnderAComb(bars, true, 40, 23u + unsigned(bars));
+    std::printf("%d bars: worst diffuse %.2e, specular %.2e of the unshadowed values\n", bars,
+                r.worstDiffuse, r.worstSpecular);
+    EXPECT_GT(r.fragments, 30);  // of 40: the others' tangent planes cut the light away
+    EXPECT_EQ(r.overflowed, 0) << bars << " bars";
+    EXPECT_LT(r.worstDiffuse, 1.0 / 256) << bars << " bars";
+    EXPECT_LT(r.worstSpecular, 1.0 / 256) << bars << " bars";
+  }
+}
+
+// Past LINEA_MAX_SHADOW_WALKS windows a fragment keeps what its last set holds: it says so and
+// is never brighter than exact.
+TEST(LinearLightShadowed, PastTheWalkBoundItSaysSoAndIsNeverBrighter) {
+  const CombResult r = shadeUnderAComb(400, false, 8, 29u);
+  EXPECT_GT(r.overflowed, r.fragments / 2);
+  EXPECT_LE(r.brightest, 1.0 + 1.0 / 256);
 }
 
 // Shadowed integrals over the analytic visible set against the reference's quadrature over
