@@ -77,7 +77,7 @@ layout(location = 1) out vec4 outSpecular;
 #endif
 layout(location = 2) out vec4 outBeauty;
 #if LINEA_STATS_OUTPUT
-layout(location = 3) out vec4 outStats;  // x: occluders tested, y: 1 if a visible set overflowed,
+layout(location = 3) out vec4 outStats;  // x: occluders tested, y: 1 past a light's walk bound,
                                          // z: 1 if a cell walk was cut at LINEA_MAX_CELL_WALK,
                                          // w: visible fraction of the first light's diffuse
                                          //    (linea view's debug view, with visibleFraction;

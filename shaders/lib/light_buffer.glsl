@@ -279,7 +279,12 @@ const int LINEA_MAX_SHADOW_WALKS = 32;
 // they list every occluder the tile's light triangles can meet, so the result is the same.
 // Exact beyond the visible set's capacity: a set that fills ends early (VisibleSet, types.glsl)
 // and holds the exact visible pieces of [t0, end]; they are integrated, and the cells are walked
-// again for [end, t1]. Only a fragment with more than LINEA_MAX_VISIBLE pieces walks twice.
+// again for [end, t1] (a fragment walks again when its set fills at some cut, which a light
+// seen in 3 pieces or fewer can do, by the order of the cuts). Where a window ends, the light
+// just before it is hidden, so the windows' pieces are the exact pieces whatever the order. The
+// light plane and the frame are made again for each walk (holding the light plane across the
+// loop measured no fewer registers on RDNA2: docs/bench/shader-stats.md); only fragments that
+// walk again pay for that.
 vec4 linearLightShadowedIn(vec3 P, vec3 N, vec3 R, GpuLinearLight light, ChebFit fit,
                            bool shadows, int tileCells) {
   vec3 A = vec3(light.a);

@@ -733,8 +733,9 @@ void benchRooms(BenchRun& run) {
      << "Each room with shadows and without (`--no-shadows`), in the same run, "
      << run.options.width << "x" << run.options.height << ", median of " << run.options.frames
      << " frames: the lighting pass's time with shadows over its time without, the occluders "
-     << "tested per covered pixel and linear light, the pixels whose visible set overflowed or "
-     << "whose walk was cut at the bound, and the CPU rebuild of every light buffer with the "
+     << "tested per covered pixel and linear light, the pixels that needed more walks of their "
+     << "cells than the bound (32 per light) or whose walk of a cell was cut at its bound, and the "
+        "CPU rebuild of every light buffer with the "
      << "lights moved a little (as an animation would), each with the sectors linea render "
      << "chooses for it (defaultSectors, in the occluders column). With screen tiles' lists "
      << "(linea's default on a software rasteriser at up to 72 sectors, `--tile-size`) the "

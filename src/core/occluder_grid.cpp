@@ -104,42 +104,55 @@ GridShadow gridShadow(const OccluderGrid& g, const std::vector<GpuOccluder>& occ
                       const vec3& P, const vec3& N, const vec3& A, const vec3& B,
                       std::vector<int>& stamp, int pass) {
   GridShadow r;
-  r.visible = shared::visibleSetOf(0.0f, 0.0f);
   if (!(glm::length(B - A) > 0.0f)) return r;
   const vec3 Q = shared::liftOffLightLine(P, N, A, B);
   float t0, t1;
   if (!shared::tangentPlaneCut(Q, N, A, B, t0, t1)) return r;
-  r.visible = shared::visibleSetOf(t0, t1);
   const vec3 offset = shared::shadowOffset(Q, N, A, B);
   const vec3 O = Q + offset;
   shared::LightPlane lp;
-  if (!shared::lightPlaneFromShadow(Q, offset, A, B, t0, t1, lp)) return r;
-  // Scan-convert the light triangle: every voxel of its bounding box that it overlaps.
-  const vec3 a = glm::mix(A, B, t0), b = glm::mix(A, B, t1);
-  glm::ivec3 i0, i1;
-  voxelRange(g, glm::min(glm::min(O, a), b), glm::max(glm::max(O, a), b), i0, i1);
-  for (int z = i0.z; z <= i1.z && r.visible.count > 0; ++z)
-    for (int y = i0.y; y <= i1.y && r.visible.count > 0; ++y)
-      for (int x = i0.x; x <= i1.x && r.visible.count > 0; ++x) {
-        const vec3 vlo = g.lo + vec3(x, y, z) * g.voxelSize;
-        if (!triangleOverlapsBox(O, a, b, vlo - 1e-4f * g.voxelSize, vlo + 1.0001f * g.voxelSize))
-          continue;
-        ++r.voxels;
-        const std::size_t v =
-            std::size_t(x) + std::size_t(g.resolution) *
-                                 (std::size_t(y) + std::size_t(g.resolution) * std::size_t(z));
-        for (std::uint32_t k = g.first[v]; k < g.first[v + 1]; ++k) {
-          const std::uint32_t i = g.items[k];
-          if (stamp[i] == pass) continue;
-          stamp[i] = pass;
-          ++r.tested;
-          const glm::vec2 h = shared::hiddenByOccluder(lp, occluders[i]);
-          if (h.x < h.y) {
-            shared::subtractHidden(r.visible, h.x, h.y);
-            if (r.visible.count == 0) break;
+  if (!shared::lightPlaneFromShadow(Q, offset, A, B, t0, t1, lp)) {
+    r.pieces.emplace_back(t0, t1);
+    return r;
+  }
+  // In windows, as linearLightShadowedIn: a set that fills ends early, exact up to there, and
+  // the rest of the light is walked again.
+  float from = t0;
+  for (int walk = 0; walk < shared::LINEA_MAX_SHADOW_WALKS; ++walk) {
+    shared::VisibleSet vs = shared::visibleSetOf(from, t1);
+    lp.t0 = from;
+    const int mark = pass * shared::LINEA_MAX_SHADOW_WALKS + walk;
+    // Scan-convert the light triangle: every voxel of its bounding box that it overlaps.
+    const vec3 a = glm::mix(A, B, from), b = glm::mix(A, B, t1);
+    glm::ivec3 i0, i1;
+    voxelRange(g, glm::min(glm::min(O, a), b), glm::max(glm::max(O, a), b), i0, i1);
+    for (int z = i0.z; z <= i1.z && vs.count > 0; ++z)
+      for (int y = i0.y; y <= i1.y && vs.count > 0; ++y)
+        for (int x = i0.x; x <= i1.x && vs.count > 0; ++x) {
+          const vec3 vlo = g.lo + vec3(x, y, z) * g.voxelSize;
+          if (!triangleOverlapsBox(O, a, b, vlo - 1e-4f * g.voxelSize, vlo + 1.0001f * g.voxelSize))
+            continue;
+          ++r.voxels;
+          const std::size_t v =
+              std::size_t(x) + std::size_t(g.resolution) *
+                                   (std::size_t(y) + std::size_t(g.resolution) * std::size_t(z));
+          for (std::uint32_t k = g.first[v]; k < g.first[v + 1]; ++k) {
+            const std::uint32_t i = g.items[k];
+            if (stamp[i] == mark) continue;
+            stamp[i] = mark;
+            ++r.tested;
+            const glm::vec2 h = shared::hiddenByOccluder(lp, occluders[i]);
+            if (h.x < h.y) {
+              shared::subtractHidden(vs, h.x, h.y);
+              if (vs.count == 0) break;
+            }
           }
         }
-      }
+    for (int k = 0; k < vs.count; ++k) r.pieces.emplace_back(vs.lo[k], vs.hi[k]);
+    if (!vs.overflowed) break;
+    r.overflowed = walk + 1 == shared::LINEA_MAX_SHADOW_WALKS;
+    from = vs.end;
+  }
   return r;
 }
 

@@ -32,14 +32,16 @@ bool triangleOverlapsBox(const glm::vec3& a, const glm::vec3& b, const glm::vec3
                          const glm::vec3& lo, const glm::vec3& hi);
 
 struct GridShadow {
-  shared::VisibleSet visible;  // of [t0, t1], as linearLightShadowed computes it
-  int tested = 0;              // distinct occluders tested
-  int voxels = 0;              // voxels the light triangle touched
+  std::vector<glm::vec2> pieces;  // the visible pieces of [t0, t1], as linearLightShadowed
+                                  // finds them (in windows when a visible set fills)
+  bool overflowed = false;        // past LINEA_MAX_SHADOW_WALKS walks: the rest was dropped
+  int tested = 0;                 // distinct occluders tested, in each walk
+  int voxels = 0;                 // voxels the light triangles touched
 };
 
 // The visible part of the light A-B from fragment (P, N) found through the grid. `stamp` holds
-// one int per occluder (zeroed at first) and `pass` must differ for every call: a mailbox, so
-// that an occluder listed in many voxels is tested once.
+// one int per occluder (zeroed at first) and `pass` must grow with every call: a mailbox, so
+// that an occluder listed in many voxels is tested once in a walk.
 GridShadow gridShadow(const OccluderGrid& grid, const std::vector<shared::GpuOccluder>& occluders,
                       const glm::vec3& P, const glm::vec3& N, const glm::vec3& A,
                       const glm::vec3& B, std::vector<int>& stamp, int pass);

@@ -89,7 +89,7 @@ struct Frame {
   std::vector<glm::vec4> kd, ks;       // read back for --reference only
   std::vector<float> occludersTested;  // per pixel, summed over lights (0 for --reference)
   double meanOccludersTested = 0.0;    // over covered pixels
-  std::size_t overflowedPixels = 0;    // pixels where a visible set overflowed (types.glsl)
+  std::size_t overflowedPixels = 0;    // pixels that needed more than LINEA_MAX_SHADOW_WALKS walks
   std::size_t truncatedPixels = 0;     // pixels where a cell walk hit LINEA_MAX_CELL_WALK
   std::vector<std::uint8_t> rgba8;
   float exposure = 1.0f;

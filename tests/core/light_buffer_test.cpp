@@ -12,6 +12,7 @@
 #include "core/shared_math.h"
 #include "random_directions.h"
 #include "random_scene.h"
+#include "unbounded_visible.h"
 
 namespace linea {
 namespace {
@@ -30,7 +31,7 @@ TEST(LightBuffer, CellsListEveryOccluderThatHidesAndShadingIsIdenticalToBruteFor
   std::uniform_real_distribution<float> U(0.0f, 1.0f);
   const ChebFit fit = fitSpecularLobe(16.0f, {});
   const int sectorCounts[] = {1, 3, 24, 720};
-  long fragments = 0, hiding = 0, overflowed = 0;
+  long fragments = 0, hiding = 0, manyPieces = 0;
   long tested[4] = {0, 0, 0, 0};
   for (int scene = 0; scene < 6; ++scene) {
     const RandomScene s = randomScene(rng);
@@ -54,22 +55,24 @@ TEST(LightBuffer, CellsListEveryOccluderThatHidesAndShadingIsIdenticalToBruteFor
       shared::LightPlane lp;
       if (!test::fragmentLightPlane(P, N, s.a, s.b, t0, t1, O, lp)) continue;
       ++fragments;
-      shared::VisibleSet vs = shared::visibleSetOf(t0, t1);
+      // With no bound on the pieces: the walks that take a light in windows when its visible
+      // set fills give exactly these (VisibleSet.WalkedInWindowsItIsTheUnboundedSubtraction).
       std::set<unsigned> hides;
+      std::vector<vec2> hidden;
       for (std::size_t i = 0; i < s.occluders.size(); ++i) {
         const vec2 h = shared::hiddenByOccluder(lp, s.occluders[i]);
         if (h.x < h.y) {
           hides.insert(unsigned(i));
-          shared::subtractHidden(vs, h.x, h.y);
+          hidden.push_back(h);
         }
       }
+      const std::vector<vec2> pieces = test::subtractUnbounded(t0, t1, hidden);
       hiding += !hides.empty();
-      overflowed += vs.overflowed;
+      manyPieces += pieces.size() >= std::size_t(shared::LINEA_MAX_VISIBLE);
       vec2 brute(0.0f);
-      for (int i = 0; i < vs.count; ++i)
-        brute += shared::linearLightSegment(P, N, R, s.a, s.b, vs.lo[i], vs.hi[i],
-                                            vs.lo[i] == t0 && t0 > 0.0f,
-                                            vs.hi[i] == t1 && t1 < 1.0f, fit);
+      for (const vec2& p : pieces)
+        brute += shared::linearLightSegment(P, N, R, s.a, s.b, p.x, p.y, p.x == t0 && t0 > 0.0f,
+                                            p.y == t1 && t1 < 1.0f, fit);
 
       for (std::size_t k = 0; k < lights.size(); ++k) {
         const GpuLinearLight& light = lights[k];
@@ -98,19 +101,20 @@ TEST(LightBuffer, CellsListEveryOccluderThatHidesAndShadingIsIdenticalToBruteFor
               << "occluder " << i << " missed with S = " << sectorCounts[k] << ", fragment " << f;
         const glm::vec4 got = shared::linearLightShadowed(P, N, R, light, fit, true);
         tested[k] += long(got.z);
-        if (!vs.overflowed) {
-          ASSERT_EQ(got.x, brute.x) << "S = " << sectorCounts[k];
-          ASSERT_EQ(got.y, brute.y) << "S = " << sectorCounts[k];
-        }
+        ASSERT_EQ(got.w, 0.0f) << "within the walks' bound, not truncated";
+        ASSERT_EQ(got.x, brute.x) << "S = " << sectorCounts[k] << ", fragment " << f;
+        ASSERT_EQ(got.y, brute.y) << "S = " << sectorCounts[k] << ", fragment " << f;
       }
     }
   }
   std::printf(
-      "%ld fragments, %ld shadowed, %ld overflowed; occluders tested per fragment "
+      "%ld fragments, %ld shadowed, %ld with more pieces than a set holds; occluders tested per "
+      "fragment "
       "(of 150): S=1 %.1f, S=3 %.1f, S=24 %.1f, S=720 %.1f\n",
-      fragments, hiding, overflowed, double(tested[0]) / fragments, double(tested[1]) / fragments,
+      fragments, hiding, manyPieces, double(tested[0]) / fragments, double(tested[1]) / fragments,
       double(tested[2]) / fragments, double(tested[3]) / fragments);
   EXPECT_GT(hiding, fragments / 4);
+  EXPECT_GT(manyPieces, 50) << "the walks again after a set fills must be exercised";
   EXPECT_LT(tested[3], tested[0]) << "more sectors must test fewer occluders";
 }
 

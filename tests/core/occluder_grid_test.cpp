@@ -8,6 +8,7 @@
 #include <random>
 
 #include "random_scene.h"
+#include "unbounded_visible.h"
 
 namespace linea {
 namespace {
@@ -52,12 +53,13 @@ TEST(OccluderGrid, ListsEveryOccluderOncePerVoxelOfItsBounds) {
   for (int k : seen) EXPECT_GE(k, 1);
 }
 
-// Through the grid, a fragment's visible set is the one testing every occluder gives: the same
-// intervals (the same occluders hide, subtracted in another order), for resolutions 1 to 50.
+// Through the grid, a fragment's visible pieces are those testing every occluder gives: the same
+// intervals (the same occluders hide, subtracted in another order, in windows where a set
+// fills), for resolutions 1 to 50.
 TEST(OccluderGrid, VisibleSetsMatchBruteForce) {
   std::mt19937 rng(99);
   std::uniform_real_distribution<float> U(0.0f, 1.0f);
-  long fragments = 0, shadowed = 0, testedFine = 0, testedCoarse = 0;
+  long fragments = 0, shadowed = 0, manyPieces = 0, testedFine = 0, testedCoarse = 0;
   for (int scene = 0; scene < 4; ++scene) {
     const test::RandomScene s = test::randomScene(rng);
     std::vector<int> stamp(s.occluders.size(), 0);
@@ -75,21 +77,23 @@ TEST(OccluderGrid, VisibleSetsMatchBruteForce) {
         const vec3 Q = shared::liftOffLightLine(P, N, s.a, s.b);
         float t0, t1;
         if (!shared::tangentPlaneCut(Q, N, s.a, s.b, t0, t1)) {
-          EXPECT_EQ(gs.visible.count, 0);
+          EXPECT_TRUE(gs.pieces.empty());
           continue;
         }
         const vec3 offset = shared::shadowOffset(Q, N, s.a, s.b);
         shared::LightPlane lp;
         if (!shared::lightPlaneFromShadow(Q, offset, s.a, s.b, t0, t1, lp)) continue;
-        shared::VisibleSet vs = shared::visibleSetOf(t0, t1);
+        std::vector<glm::vec2> hidden;
         for (const auto& o : s.occluders) {
           const glm::vec2 h = shared::hiddenByOccluder(lp, o);
-          if (h.x < h.y) shared::subtractHidden(vs, h.x, h.y);
+          if (h.x < h.y) hidden.push_back(h);
         }
-        if (vs.overflowed || gs.visible.overflowed) continue;
+        const std::vector<glm::vec2> pieces = test::subtractUnbounded(t0, t1, hidden);
         ++fragments;
-        shadowed += shared::visibleLength(vs) < t1 - t0;
-        ASSERT_NEAR(shared::visibleLength(gs.visible), shared::visibleLength(vs), 1e-6f)
+        shadowed += pieces != std::vector<glm::vec2>{{t0, t1}};
+        manyPieces += pieces.size() >= std::size_t(shared::LINEA_MAX_VISIBLE);
+        ASSERT_FALSE(gs.overflowed);
+        ASSERT_EQ(gs.pieces, pieces)
             << "scene " << scene << ", resolution " << res << ", fragment " << f;
         (res == 50 ? testedFine : testedCoarse) += res == 1 || res == 50 ? gs.tested : 0;
       }
@@ -97,6 +101,7 @@ TEST(OccluderGrid, VisibleSetsMatchBruteForce) {
   }
   EXPECT_GT(fragments, 3000);
   EXPECT_GT(shadowed, 500);
+  EXPECT_GT(manyPieces, 20) << "walks again after a set fills must be exercised";
   // A fine grid tests fewer occluders than one voxel holding all.
   EXPECT_LT(testedFine, testedCoarse);
 }

@@ -146,7 +146,7 @@ TEST(TileLists, ListEveryOccluderThatHidesAndShadeAsTheFragmentsOwnCells) {
                                                          int(buffers.cells.size() + cell));
           tested += long(got.z);
           testedOwn += long(own.z);
-          // An overflowed set keeps what the order of its cuts leaves (types.glsl).
+          // Past the walks' bound a set keeps what the order of its cuts leaves (types.glsl).
           if (std::fmod(own.w, 2.0f) > 0.5f || std::fmod(got.w, 2.0f) > 0.5f) {
             ++overflowed;
             continue;

@@ -13,6 +13,7 @@
 #include "core/reference_visibility.h"
 #include "core/shared_math.h"
 #include "random_directions.h"
+#include "unbounded_visible.h"
 
 namespace linea {
 namespace {
@@ -80,34 +81,50 @@ TEST(VisibleSet, AFullSetEndsAtItsLastPieceAndStaysExactBeforeIt) {
   EXPECT_NEAR(shared::visibleLength(vs), lastLo - float(M - 2) * 0.002f - 0.01f, 1e-6f);
 }
 
-TEST(VisibleSet, ResultDoesNotDependOnTheOrder) {
+// A light taken in windows as linearLightShadowed takes it (each walk subtracts every cut, in
+// an order of its own, clamped to the window, and the next starts where a set that filled
+// ended) gives exactly the pieces of an unbounded subtraction, whatever the orders.
+TEST(VisibleSet, WalkedInWindowsItIsTheUnboundedSubtraction) {
   std::mt19937 rng(7);
   std::uniform_real_distribution<float> U(0.0f, 1.0f);
-  int filled = 0;
-  for (int trial = 0; trial < 2000; ++trial) {
+  int filled = 0, mostWalks = 0;
+  for (int trial = 0; trial < 3000; ++trial) {
     std::vector<vec2> cuts;
-    for (int k = 0; k < 4; ++k) {
-      const float a = U(rng), w = 0.2f * U(rng);
+    const int n = 1 + trial % 16;
+    for (int k = 0; k < n; ++k) {
+      const float a = -0.1f + 1.2f * U(rng), w = (trial % 3 == 0 ? 0.3f : 0.05f) * U(rng);
       cuts.emplace_back(a, a + w);
     }
-    shared::VisibleSet x = shared::visibleSetOf(0.0f, 1.0f), y = x;
-    for (const vec2& c : cuts) shared::subtractHidden(x, c.x, c.y);
-    std::reverse(cuts.begin(), cuts.end());
-    for (const vec2& c : cuts) shared::subtractHidden(y, c.x, c.y);
-    // A set that filled ended where its order of cuts left it (types.glsl), and is exact
-    // before that: both agree over [0, the earlier end].
-    const float end = std::min(x.end, y.end);
-    auto piecesBefore = [end](const shared::VisibleSet& v) {
-      std::vector<vec2> out;
-      for (int i = 0; i < v.count; ++i)
-        if (v.lo[i] < end) out.emplace_back(v.lo[i], std::min(v.hi[i], end));
-      return out;
-    };
-    filled += x.overflowed || y.overflowed;
-    ASSERT_EQ(piecesBefore(x), piecesBefore(y)) << "trial " << trial;
+    // Some cuts touch others' ends exactly, and some leave slivers.
+    if (n > 2) cuts[1] = vec2(cuts[0].y, cuts[0].y + 0.01f);
+    if (n > 3) cuts[2] = vec2(cuts[0].x - 0.01f, cuts[0].x - 1e-6f);
+    const std::vector<vec2> expected = test::subtractUnbounded(0.0f, 1.0f, cuts);
+    std::vector<vec2> walked;
+    float from = 0.0f;
+    int walks = 0;
+    for (;;) {
+      ++walks;
+      ASSERT_LE(walks, 64) << "trial " << trial;
+      std::shuffle(cuts.begin(), cuts.end(), rng);
+      shared::VisibleSet vs = shared::visibleSetOf(from, 1.0f);
+      for (const vec2& c : cuts)
+        shared::subtractHidden(vs, std::max(c.x, from), std::min(c.y, 1.0f));
+      for (const vec2& p : test::piecesOf(vs)) {
+        ASSERT_GE(p.x, from);
+        ASSERT_LE(p.y, vs.end);
+        walked.push_back(p);
+      }
+      if (!vs.overflowed) break;
+      ASSERT_GT(vs.end, from) << "a walk must make progress";
+      from = vs.end;
+    }
+    filled += walks > 1;
+    mostWalks = std::max(mostWalks, walks);
+    ASSERT_EQ(walked, expected) << "trial " << trial << ", " << n << " cuts, " << walks << " walks";
   }
-  // Sets that filled: compared only before their ends.
-  EXPECT_GT(filled, 100);
+  std::printf("%d of 3000 trials filled a set; at most %d walks\n", filled, mostWalks);
+  EXPECT_GT(filled, 500);
+  EXPECT_GE(mostWalks, 4);
 }
 
 // A random configuration: a fragment O (its normal faces the light), a light A->B, and an
@@ -392,7 +409,8 @@ TEST(LinearLightShadowed, ExactBeyondTheVisibleSetsCapacity) {
 TEST(LinearLightShadowed, PastTheWalkBoundItSaysSoAndIsNeverBrighter) {
   const CombResult r = shadeUnderAComb(400, false, 8, 29u);
   EXPECT_GT(r.overflowed, r.fragments / 2);
-  EXPECT_LE(r.brightest, 1.0 + 1.0 / 256);
+  EXPECT_LE(r.brightest, 1.0 / 256);
+  EXPECT_GT(r.worstDiffuse, 1.0 / 256) << "what the bound drops must show";
 }
 
 // Shadowed integrals over the analytic visible set against the reference's quadrature over

@@ -176,7 +176,7 @@ TEST(Occluders, BoxesShadowAsTheirTriangles) {
       for (std::size_t l = 0; l < 2; ++l) {
         const vec4 rt = Shading{tris, lt}.linear(l, P, N, fit);
         const vec4 rb = Shading{boxes, lb}.linear(l, P, N, fit);
-        if (rt.w > 0.0f || rb.w > 0.0f) continue;  // an overflowed set depends on the order
+        if (rt.w > 0.0f || rb.w > 0.0f) continue;  // past the walks' bound: the order's
         ++compared;
         const vec4 open = shared::linearLightShadowed(P, N, N, lt[l], fit, false);
         shadowed += rt.x < 0.999f * open.x;
@@ -237,7 +237,7 @@ TEST(Occluders, BackFacesOfSolidsChangeNoShadow) {
       for (std::size_t l = 0; l < 2; ++l) {
         const vec4 rf = Shading{full, lf}.linear(l, P, N, fit);
         const vec4 rc = Shading{culled, lc}.linear(l, P, N, fit);
-        if (rf.w > 0.0f || rc.w > 0.0f) continue;  // an overflowed set depends on the order
+        if (rf.w > 0.0f || rc.w > 0.0f) continue;  // past the walks' bound: the order's
         ++compared;
         const vec4 unshadowed = shared::linearLightShadowed(P, N, N, lf[l], fit, false);
         shadowed += rf.x < 0.999f * unshadowed.x;
