@@ -78,7 +78,7 @@ layout(location = 1) out vec4 outSpecular;
 layout(location = 2) out vec4 outBeauty;
 #if LINEA_STATS_OUTPUT
 layout(location = 3) out vec4 outStats;  // x: occluders tested, y: 1 past a light's walk bound,
-                                         // z: 1 if a cell walk was cut at LINEA_MAX_CELL_WALK,
+                                         // z: 1 if a walk was cut at LINEA_MAX_LIGHT_ENTRIES,
                                          // w: visible fraction of the first light's diffuse
                                          //    (linea view's debug view, with visibleFraction;
                                          //    1 where it is unlit or not asked for)

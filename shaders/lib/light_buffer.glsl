@@ -29,11 +29,12 @@ int lightSectorOf(GpuLinearLight light, vec3 X, OUT(int) region, OUT(float) axis
 
 const float LINEA_HUGE = 1e30f;
 
-// The most entries a fragment walks in one cell: the lighting pass's loops are bounded, so no
-// scene can make a frame run unboundedly long (a GPU watchdog would kill it). Occluders past the
-// bound are not tested; the light may leak through them. The renderer counts such pixels and
-// says so (truncated_pixels in --json).
-const int LINEA_MAX_CELL_WALK = 65536;
+// The most cell entries a fragment visits for one light, over all its cells and walks (and for
+// one point light's shadow ray): the lighting pass's work per pixel is bounded, so no scene can
+// make a frame run unboundedly long (a GPU watchdog would kill it). Occluders past the bound are
+// not tested; the light may leak through them. The renderer counts such pixels and says so
+// (truncated_pixels in --json).
+const int LINEA_MAX_LIGHT_ENTRIES = 16384;
 
 // X's position along the light's axis: 0 at A, 1 at B.
 float axialPosition(GpuLinearLight light, vec3 X) {
@@ -103,7 +104,9 @@ float groupTriangleReach(float tOLo, float tOHi, float lo, float hi, float ta, f
   return 1.0f;
 }
 
-// Subtracts what the occluders listed in one cell hide; returns how many were tested. The cell
+// Subtracts what the occluders listed in one cell hide, adds the occluders tested to tested and
+// takes the entries passed from budget (one counter of each for all of a fragment's cells, so
+// that no register holds a count per cell; the walk stops where the budget ends). The cell
 // holds what lies within [ta, tb] on the axis (a slab of a sector, or all of a tile's list:
 // -LINEA_HUGE, LINEA_HUGE). The list is sorted by distance to the axis, and no point of the
 // light triangle within [ta, tb] is farther from the axis than lightTriangleReach over it times
@@ -115,25 +118,42 @@ float groupTriangleReach(float tOLo, float tOHi, float lo, float hi, float ta, f
 // (hiddenByPiece, boxFace), so that the walk has one quad test and one subtraction for every kind
 // of occluder (each inlined copy costs registers and instructions); the cracks that rounding
 // opens between a box's faces are dropped as a mesh's are (LINEA_MIN_VISIBLE_PIECE).
-int subtractCell(int cell, float ta, float tb, LightPlane lp, float tO, float reach,
-                 INOUT(VisibleSet) vs, INOUT(float) spanHi, INOUT(bool) truncated) {
+void subtractCell(int cell, float ta, float tb, LightPlane lp, float tO, float reach,
+                  INOUT(VisibleSet) vs, INOUT(float) spanHi, INOUT(int) budget,
+                  INOUT(int) tested, INOUT(bool) truncated) {
   GpuCell c = cellAt(cell);
-  uint count = min(c.count, uint(LINEA_MAX_CELL_WALK));
+  uint count = min(c.count, uint(max(budget, 0)));
+  bool cut = c.count > count;
+  // Entries by their index in the buffer, up to last; the budget is charged for those passed
+  // (what it holds plus first, less the index reached).
+  uint i = c.first;
+  uint last = c.first + count;
+  budget += int(c.first);
   float slabReach =
       reach * (lightTriangleReach(tO, vs.lo[0], spanHi, ta, tb) + LINEA_CONE_SLACK);
-  int tested = 0;
-  uint k = 0u;
-  uint pieces = 0u;  // entry k's pieces still to test, as bits (0: entry k not begun)
-  while (k < count) {
-    GpuCellEntry e = cellEntryAt(int(c.first + k));
+  uint pieces = 0u;  // entry i's pieces still to test, as bits (0: entry i not begun)
+  bool beyondReach = false;
+  while (i < last) {
     if (pieces == 0u) {
-      if (e.axisDistance > slabReach) break;
-      if (outsideLightTriangle(e, tO, vs.lo[0], spanHi, reach)) {
-        ++k;
-        continue;
+      // The next entry worth a test, found by the cone test in a loop of its own: SIMD lanes
+      // run a loop's body while any lane needs it, so a lane that skips an entry would
+      // otherwise wait through another lane's test of it.
+      bool found = false;
+      for (; i < last; ++i) {
+        GpuCellEntry e = cellEntryAt(int(i));
+        if (e.axisDistance > slabReach) {
+          beyondReach = true;
+          break;
+        }
+        if (!outsideLightTriangle(e, tO, vs.lo[0], spanHi, reach)) {
+          found = true;
+          break;
+        }
       }
+      if (!found) break;
       ++tested;
     }
+    GpuCellEntry e = cellEntryAt(int(i));
     GpuOccluder o = occluderAt(int(e.occluder & LINEA_ENTRY_INDEX));
 #if LINEA_BOX_CELLS
     if (pieces == 0u) pieces = entryPieces(e, o);
@@ -143,7 +163,7 @@ int subtractCell(int cell, float ta, float tb, LightPlane lp, float tO, float re
 #else
     vec2 h = hiddenByTriangleOrSphere(lp, o);  // the scene has no boxes: pieces stays 0
 #endif
-    if (pieces == 0u) ++k;
+    if (pieces == 0u) ++i;
     if (h.x < h.y) {
       subtractHidden(vs, h.x, h.y);
       if (vs.count == 0) break;
@@ -151,8 +171,8 @@ int subtractCell(int cell, float ta, float tb, LightPlane lp, float tO, float re
     }
   }
   // Cut by the bound, not ended by the reach or an empty set.
-  if (k == count && c.count > count) truncated = true;
-  return tested;
+  if (!beyondReach && i == last && cut) truncated = true;
+  budget -= int(i);
 }
 
 // The sector's slabs that list anything, as bits (the mask cells after the slab cells,
@@ -170,38 +190,45 @@ uint slabsThrough(int kLast) { return 0xFFFFFFFFu >> uint(31 - kLast); }
 // True when a segment from O (axial position tO) to X (on the axis at tX) crosses an occluder
 // listed in the cell; counts the tests. The segment is a light triangle with A' = B' = X.
 bool cellBlocksSegment(int cell, int slab, vec3 O, vec3 X, float tO, float tX, float reach,
-                       INOUT(int) tested) {
+                       INOUT(int) budget, INOUT(int) tested) {
   GpuCell c = cellAt(cell);
   float slabReach =
       reach * (lightTriangleReach(tO, tX, tX, slabEdge(slab), slabEdge(slab + 1)) +
                LINEA_CONE_SLACK);
   // Bounded as subtractCell is: what lies beyond the bound is not tested (the ray passes).
-  for (uint k = 0u; k < min(c.count, uint(LINEA_MAX_CELL_WALK)); ++k) {
+  uint count = min(c.count, uint(max(budget, 0)));
+  uint k = 0u;
+  bool blocked = false;
+  for (; k < count; ++k) {
     GpuCellEntry e = cellEntryAt(int(c.first + k));
     if (e.axisDistance > slabReach) break;
     if (outsideLightTriangle(e, tO, tX, tX, reach)) continue;
     ++tested;
-    if (segmentHitsOccluder(O, X, occluderAt(int(e.occluder & LINEA_ENTRY_INDEX)))) return true;
+    if (segmentHitsOccluder(O, X, occluderAt(int(e.occluder & LINEA_ENTRY_INDEX)))) {
+      blocked = true;
+      break;
+    }
   }
-  return false;
+  budget -= int(k);
+  return blocked;
 }
 
 // Subtracts from vs what the occluders listed in the fragment's cells hide (the light's own cells
-// around O, or its tile's two lists: linearLightShadowedIn); returns how many were tested.
-int subtractCells(GpuLinearLight light, int sector, float tO, float reach, LightPlane lp,
-                  int tileCells, INOUT(VisibleSet) vs, INOUT(bool) truncated) {
-  if (vs.count == 0) return 0;
-  int tested = 0;
+// around O, or its tile's two lists: linearLightShadowedIn); counts as subtractCell.
+void subtractCells(GpuLinearLight light, int sector, float tO, float reach, LightPlane lp,
+                   int tileCells, INOUT(VisibleSet) vs, INOUT(int) budget, INOUT(int) tested,
+                   INOUT(bool) truncated) {
+  if (vs.count == 0) return;
   // The set is one interval, [lp.t0, lp.t1].
   float spanHi = lp.t1;
 #if (LINEA_LINEAR_WALK & 2) != 0
   if (tileCells >= 0) {
     for (int kind = 0; kind < 2; ++kind) {
-      tested += subtractCell(tileCells + kind, -LINEA_HUGE, LINEA_HUGE, lp, tO, reach, vs, spanHi,
-                             truncated);
+      subtractCell(tileCells + kind, -LINEA_HUGE, LINEA_HUGE, lp, tO, reach, vs, spanHi, budget,
+                   tested, truncated);
       if (vs.count == 0) break;
     }
-    return tested;
+    return;
   }
 #endif
   int base = light.cells.x + LINEA_SLABS * sector;
@@ -227,8 +254,8 @@ int subtractCells(GpuLinearLight light, int sector, float tO, float reach, Light
     int k = findLSB(slabs);
     slabs &= slabs - 1u;
     float before = spanHi;
-    tested += subtractCell(cells + k, slabEdge(k), slabEdge(k + 1), lp, tO, reach, vs, spanHi,
-                           truncated);
+    subtractCell(cells + k, slabEdge(k), slabEdge(k + 1), lp, tO, reach, vs, spanHi, budget,
+                 tested, truncated);
     if (vs.count == 0) break;
     if (spanHi < before) {
       span &= slabsThrough(slabOf(max(tO, spanHi)));
@@ -239,31 +266,31 @@ int subtractCells(GpuLinearLight light, int sector, float tO, float reach, Light
   // The slabs the light triangle spans, from O's towards the light's far end; the span shrinks
   // with the visible set.
   for (int k = slabOf(min(tO, lp.t0)); k <= slabOf(max(tO, spanHi)); ++k) {
-    tested += subtractCell(base + k, slabEdge(k), slabEdge(k + 1), lp, tO, reach, vs, spanHi,
-                           truncated);
+    subtractCell(base + k, slabEdge(k), slabEdge(k + 1), lp, tO, reach, vs, spanHi, budget,
+                 tested, truncated);
     if (vs.count == 0) break;
   }
 #endif
-  return tested;
 }
 
 // Subtracts from vs, the visible set of [t0, t1], what the occluders hide from Q (the lifted
-// fragment, normal N) through its cells; returns how many were tested. What depends on the window
+// fragment, normal N) through its cells; counts as subtractCell. What depends on the window
 // (the light plane's range) is found here, per walk, so that nothing of it is held while the
 // visible pieces are integrated.
-int subtractShadows(vec3 Q, vec3 N, GpuLinearLight light, float t0, float t1, int tileCells,
-                    INOUT(VisibleSet) vs, INOUT(bool) truncated) {
+void subtractShadows(vec3 Q, vec3 N, GpuLinearLight light, float t0, float t1, int tileCells,
+                     INOUT(VisibleSet) vs, INOUT(int) budget, INOUT(int) tested,
+                     INOUT(bool) truncated) {
   vec3 A = vec3(light.a);
   vec3 B = vec3(light.b);
   vec3 offset = shadowOffset(Q, N, A, B);
   LightPlane lp;
-  if (!lightPlaneFromShadow(Q, offset, A, B, t0, t1, lp)) return 0;
+  if (!lightPlaneFromShadow(Q, offset, A, B, t0, t1, lp)) return;
   int region;
   float axisDistance;
   int sector = lightSectorOf(light, Q + offset, region, axisDistance);
   float reach = axisDistance * (1.0f + LINEA_REACH_MARGIN);
   float tO = axialPosition(light, Q + offset);
-  return subtractCells(light, sector, tO, reach, lp, tileCells, vs, truncated);
+  subtractCells(light, sector, tO, reach, lp, tileCells, vs, budget, tested, truncated);
 }
 
 // The most walks of a fragment's cells for one light (linearLightShadowedIn). A fragment that
@@ -272,8 +299,8 @@ const int LINEA_MAX_SHADOW_WALKS = 32;
 
 // One linear light with shadows: x = diffuse, y = specular integral (linear_light.glsl, over
 // the visible sub-intervals), z = occluders tested, w = 1 when the visible pieces did not fit in
-// LINEA_MAX_SHADOW_WALKS walks, + 2 when a cell held more than LINEA_MAX_CELL_WALK entries and the
-// walk stopped there.
+// LINEA_MAX_SHADOW_WALKS walks, + 2 when the walks met more than LINEA_MAX_LIGHT_ENTRIES entries
+// and stopped there.
 // tileCells >= 0 names the two cells of the fragment's screen tile for this light (boxes, then
 // the others: tile_lists.h), walked instead of the light's own (LINEA_LINEAR_WALK, types.glsl);
 // they list every occluder the tile's light triangles can meet, so the result is the same.
@@ -298,10 +325,11 @@ vec4 linearLightShadowedIn(vec3 P, vec3 N, vec3 R, GpuLinearLight light, ChebFit
   int tested = 0;
   bool overflowed = false;
   bool truncated = false;
+  int budget = LINEA_MAX_LIGHT_ENTRIES;  // entries left to visit, over all walks
   float from = t0;
   for (int walks = 1; walks <= LINEA_MAX_SHADOW_WALKS; ++walks) {
     VisibleSet vs = visibleSetOf(from, t1);
-    if (shadows) tested += subtractShadows(Q, N, light, from, t1, tileCells, vs, truncated);
+    if (shadows) subtractShadows(Q, N, light, from, t1, tileCells, vs, budget, tested, truncated);
     LinearLightFrame frame = linearLightFrameOf(P, N, R, A, B, emissionOf(light), fit);
     for (int i = 0; i < vs.count; ++i)
       sum += linearLightSegment(frame, vs.lo[i], vs.hi[i], vs.lo[i] == t0 && t0 > 0.0f,
@@ -333,6 +361,7 @@ bool pointLightVisible(vec3 O, GpuPointLight light, INOUT(int) tested) {
   int base = source.cells.x + LINEA_SLABS * sector;
   float tO = axialPosition(source, O);
   float tX = axialPosition(source, X);
+  int budget = LINEA_MAX_LIGHT_ENTRIES;
 #if LINEA_BOX_CELLS
   uint span = slabsFrom(slabOf(min(tO, tX))) & slabsThrough(slabOf(max(tO, tX)));
   uvec2 masks = sectorSlabMasks(source, sector);
@@ -344,12 +373,12 @@ bool pointLightVisible(vec3 O, GpuPointLight light, INOUT(int) tested) {
     while (slabs != 0u) {
       int k = findLSB(slabs);
       slabs &= slabs - 1u;
-      if (cellBlocksSegment(cells + k, k, O, X, tO, tX, reach, tested)) return false;
+      if (cellBlocksSegment(cells + k, k, O, X, tO, tX, reach, budget, tested)) return false;
     }
   }
 #else
   for (int k = slabOf(min(tO, tX)); k <= slabOf(max(tO, tX)); ++k)
-    if (cellBlocksSegment(base + k, k, O, X, tO, tX, reach, tested)) return false;
+    if (cellBlocksSegment(base + k, k, O, X, tO, tX, reach, budget, tested)) return false;
 #endif
   return true;
 }

@@ -840,7 +840,7 @@ void benchRooms(BenchRun& run) {
                                      std::to_string(shadowed.truncatedPixels) + " truncated",
                                  shadowed.overflowedPixels == 0 && shadowed.truncatedPixels == 0,
                                  "a fragment walks its cells at most 32 times, 3 visible pieces "
-                                 "each; a cell at most 65536 entries (light_buffer.glsl)"});
+                                 "each, and at most 16384 entries per light (light_buffer.glsl)"});
   }
   md << "\n";
   run.results.json["rooms"] = out;

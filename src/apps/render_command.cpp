@@ -150,10 +150,10 @@ int renderCommand(const std::vector<std::string>& args) {
 
     if (f.truncatedPixels > 0)
       std::fprintf(stderr,
-                   "linea: note: %s: %zu pixel(s) met a light buffer cell of more than %d "
-                   "occluders; the walk stopped there, so light may pass what was not tested "
+                   "linea: note: %s: %zu pixel(s) met more than %d light buffer entries for one "
+                   "light; the walk stopped there, so light may pass what was not tested "
                    "(try more --sectors)\n",
-                   o.scene.c_str(), f.truncatedPixels, shared::LINEA_MAX_CELL_WALK);
+                   o.scene.c_str(), f.truncatedPixels, shared::LINEA_MAX_LIGHT_ENTRIES);
     OutputBatch batch;
     Image8 ldr;
     ldr.width = f.width;

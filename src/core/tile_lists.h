@@ -5,9 +5,9 @@
 // sorted by distance to the axis) instead of its own sector's cells: the same per-fragment tests
 // on a superset of what its own walk would test, so the same image (but past the bound on a
 // fragment's walks, LINEA_MAX_SHADOW_WALKS, where what is kept depends on the order of the cuts;
-// and the walk's bound, LINEA_MAX_CELL_WALK, applies to a tile's list as to one cell); every
-// fragment of a tile walks the same lists (what a SIMD rasteriser and a GPU's waves want), and a
-// tile that nothing can shadow walks none. Traversal: linearLightShadowedIn
+// and the walk's bound, LINEA_MAX_LIGHT_ENTRIES, counts a tile's lists as a fragment's cells);
+// every fragment of a tile walks the same lists (what a SIMD rasteriser and a GPU's waves want),
+// and a tile that nothing can shadow walks none. Traversal: linearLightShadowedIn
 // (shaders/lib/light_buffer.glsl).
 #pragma once
 

@@ -90,7 +90,7 @@ struct Frame {
   std::vector<float> occludersTested;  // per pixel, summed over lights (0 for --reference)
   double meanOccludersTested = 0.0;    // over covered pixels
   std::size_t overflowedPixels = 0;    // pixels that needed more than LINEA_MAX_SHADOW_WALKS walks
-  std::size_t truncatedPixels = 0;     // pixels where a cell walk hit LINEA_MAX_CELL_WALK
+  std::size_t truncatedPixels = 0;     // pixels whose walk hit LINEA_MAX_LIGHT_ENTRIES
   std::vector<std::uint8_t> rgba8;
   float exposure = 1.0f;
   FrameTimes times;

@@ -263,31 +263,36 @@ TEST(LightBuffer, ParallelBuildEqualsSequential) {
 namespace linea {
 namespace {
 
-// A cell longer than LINEA_MAX_CELL_WALK: the walk stops at the bound (the loop is bounded
-// whatever the scene), says so in w (bit 2), and the result stays finite; a fragment whose
-// cells are short is unaffected.
-TEST(LightBuffer, WalkOfAnOverlongCellIsBoundedAndFlagged) {
+// More entries than LINEA_MAX_LIGHT_ENTRIES in one cell, or spread over cells each shorter than
+// it: the walk stops at the bound (the work per pixel and light is bounded whatever the scene),
+// says so in w (bit 2), and the result stays finite; a fragment whose cells are short is
+// unaffected.
+void checkBoundedWalk(float xFrom, float xWidth) {
   LightBuffers buffers;
-  const int n = shared::LINEA_MAX_CELL_WALK + 5000;
-  // Tiny triangles on the far side of the tube from the fragment (they hide nothing), all in
-  // one cell: S = 1, every one beside the tube's middle.
+  const int n = shared::LINEA_MAX_LIGHT_ENTRIES + 5000;
+  // Tiny triangles on the far side of the tube from the fragment (they hide nothing), all
+  // beside the tube: S = 1, in the slabs of t in [xFrom, xFrom + xWidth].
   for (int i = 0; i < n; ++i) {
-    const float x = 0.3f + 0.15f * float(i) / float(n), z = -0.5f;  // one slab: t in [0.25, 0.5]
+    const float x = xFrom + xWidth * float(i) / float(n), z = -0.5f;
     buffers.occluders.push_back(
         triangleOccluder({x, 0.5f, z}, {x + 1e-4f, 0.5f, z}, {x, 0.5f + 1e-4f, z}));
   }
   const vec3 A(0.0f, 1.0f, 0.0f), B(1.0f, 1.0f, 0.0f);
   const GpuLinearLight light =
       gpuLinearLight(A, B, vec3(1), appendLinearLightCells(buffers, A, B, 1), 1);
+  unsigned longest = 0;
+  for (const GpuCell& c : buffers.cells) longest = std::max(longest, c.count);
+  std::printf("%d entries from t = %.2f to %.2f, the longest cell %u\n", n, xFrom, xFrom + xWidth,
+              longest);
   const shared::ShadowBufferBinding bind(
       {&light, buffers.occluders.data(), buffers.cells.data(), buffers.entries.data()});
   const ChebFit fit = fitSpecularLobe(8.0f, {});
-  // Below the tube and beside the occluders: its cell holds them all.
+  // Below the tube and beside the occluders: its cells hold them all.
   const glm::vec4 far =
       shared::linearLightShadowed({0.5f, 0.0f, 1.0f}, {0, 1, 0}, {0, 1, 0}, light, fit, true);
   EXPECT_TRUE(std::isfinite(far.x) && std::isfinite(far.y));
   EXPECT_GT(far.w, 1.5f) << "the cut walk must be flagged";
-  EXPECT_LE(far.z, float(shared::LINEA_SLABS * shared::LINEA_MAX_CELL_WALK));
+  EXPECT_LE(far.z, float(shared::LINEA_MAX_LIGHT_ENTRIES));
   // Nothing was hiding: the value is the unshadowed one.
   const glm::vec4 open =
       shared::linearLightShadowed({0.5f, 0.0f, 1.0f}, {0, 1, 0}, {0, 1, 0}, light, fit, false);
@@ -296,6 +301,14 @@ TEST(LightBuffer, WalkOfAnOverlongCellIsBoundedAndFlagged) {
   const glm::vec4 near =
       shared::linearLightShadowed({0.5f, 0.9f, -0.05f}, {0, 1, 0}, {0, 1, 0}, light, fit, true);
   EXPECT_LT(near.w, 1.5f);
+}
+
+TEST(LightBuffer, WalkOfAnOverlongCellIsBoundedAndFlagged) {
+  checkBoundedWalk(0.3f, 0.15f);  // one slab: t in [0.25, 0.5]
+}
+
+TEST(LightBuffer, WalkOfManyCellsIsBoundedAsOne) {
+  checkBoundedWalk(0.05f, 0.9f);  // four slabs, each shorter than the bound
 }
 
 // The sector count where none is named: the paper's 72 for rooms of a few thousand occluders,

@@ -334,7 +334,7 @@ TEST(HiddenInterval, DegenerateAndFarOccludersHideNothing) {
 // their set overflowed.
 struct CombResult {
   double worstDiffuse = 0.0, worstSpecular = 0.0;
-  int overflowed = 0, fragments = 0;
+  int overflowed = 0, truncated = 0, fragments = 0;
   double brightest = -1.0;  // the most of (analytic - exact) / unshadowed diffuse
 };
 
@@ -384,6 +384,7 @@ CombResult shadeUnderAComb(int bars, bool boxes, int fragments, std::uint32_t se
     const reference::Integrals open = reference::linearLight(P, N, R, 32.0, A, B);
     ++r.fragments;
     r.overflowed += std::fmod(got.w, 2.0f) > 0.5f;
+    r.truncated += got.w > 1.5f;
     r.worstDiffuse = std::max(r.worstDiffuse, std::abs(got.x - exact.diffuse) / open.diffuse);
     r.worstSpecular =
         std::max(r.worstSpecular, std::abs(got.y - exact.specular) / std::max(open.specular, 1e-3));
@@ -399,6 +400,7 @@ TEST(LinearLightShadowed, ExactBeyondTheVisibleSetsCapacity) {
                 r.worstDiffuse, r.worstSpecular);
     EXPECT_GT(r.fragments, 30);  // of 40: the others' tangent planes cut the light away
     EXPECT_EQ(r.overflowed, 0) << bars << " bars";
+    EXPECT_EQ(r.truncated, 0) << bars << " bars";
     EXPECT_LT(r.worstDiffuse, 1.0 / 256) << bars << " bars";
     EXPECT_LT(r.worstSpecular, 1.0 / 256) << bars << " bars";
   }
@@ -407,7 +409,9 @@ TEST(LinearLightShadowed, ExactBeyondTheVisibleSetsCapacity) {
 // Past LINEA_MAX_SHADOW_WALKS windows a fragment keeps what its last set holds: it says so and
 // is never brighter than exact.
 TEST(LinearLightShadowed, PastTheWalkBoundItSaysSoAndIsNeverBrighter) {
-  const CombResult r = shadeUnderAComb(400, false, 8, 29u);
+  // 150 bars: more pieces than 32 walks of 3 take, fewer entries than LINEA_MAX_LIGHT_ENTRIES.
+  const CombResult r = shadeUnderAComb(150, false, 8, 29u);
+  EXPECT_EQ(r.truncated, 0);
   EXPECT_GT(r.overflowed, r.fragments / 2);
   EXPECT_LE(r.brightest, 1.0 / 256);
   EXPECT_GT(r.worstDiffuse, 1.0 / 256) << "what the bound drops must show";
