@@ -170,7 +170,8 @@ void main() {
     // A shadow ray only where the light is above the horizon.
     if (shadows && terms.x > 0.0) {
       vec3 X = light.position.xyz;
-      if (!pointLightVisible(shadowOrigin(P, N, X, X), light, tested)) terms = vec2(0.0);
+      if (!pointLightVisible(shadowOrigin(P, N, X, X), light, tested, truncated))
+        terms = vec2(0.0);
     }
     if (first) firstVisible += terms.x;
     diffuse += terms.x * light.intensity.rgb;

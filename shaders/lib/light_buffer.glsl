@@ -132,7 +132,6 @@ void subtractCell(int cell, float ta, float tb, LightPlane lp, float tO, float r
   float slabReach =
       reach * (lightTriangleReach(tO, vs.lo[0], spanHi, ta, tb) + LINEA_CONE_SLACK);
   uint pieces = 0u;  // entry i's pieces still to test, as bits (0: entry i not begun)
-  bool beyondReach = false;
   while (i < last) {
     if (pieces == 0u) {
       // The next entry worth a test, found by the cone test in a loop of its own: SIMD lanes
@@ -141,10 +140,7 @@ void subtractCell(int cell, float ta, float tb, LightPlane lp, float tO, float r
       bool found = false;
       for (; i < last; ++i) {
         GpuCellEntry e = cellEntryAt(int(i));
-        if (e.axisDistance > slabReach) {
-          beyondReach = true;
-          break;
-        }
+        if (e.axisDistance > slabReach) break;
         if (!outsideLightTriangle(e, tO, vs.lo[0], spanHi, reach)) {
           found = true;
           break;
@@ -170,8 +166,10 @@ void subtractCell(int cell, float ta, float tb, LightPlane lp, float tO, float r
       spanHi = vs.hi[vs.count - 1];
     }
   }
-  // Cut by the bound, not ended by the reach or an empty set.
-  if (!beyondReach && i == last && cut) truncated = true;
+  // Cut by the bound (the reach and an empty set end the walk before last), where the first
+  // entry cut off was within reach.
+  if (cut && i == last && vs.count != 0 && cellEntryAt(int(last)).axisDistance <= slabReach)
+    truncated = true;
   budget -= int(i);
 }
 
@@ -190,7 +188,7 @@ uint slabsThrough(int kLast) { return 0xFFFFFFFFu >> uint(31 - kLast); }
 // True when a segment from O (axial position tO) to X (on the axis at tX) crosses an occluder
 // listed in the cell; counts the tests. The segment is a light triangle with A' = B' = X.
 bool cellBlocksSegment(int cell, int slab, vec3 O, vec3 X, float tO, float tX, float reach,
-                       INOUT(int) budget, INOUT(int) tested) {
+                       INOUT(int) budget, INOUT(int) tested, INOUT(bool) truncated) {
   GpuCell c = cellAt(cell);
   float slabReach =
       reach * (lightTriangleReach(tO, tX, tX, slabEdge(slab), slabEdge(slab + 1)) +
@@ -209,6 +207,9 @@ bool cellBlocksSegment(int cell, int slab, vec3 O, vec3 X, float tO, float tX, f
       break;
     }
   }
+  if (!blocked && k == count && c.count > count &&
+      cellEntryAt(int(c.first + count)).axisDistance <= slabReach)
+    truncated = true;
   budget -= int(k);
   return blocked;
 }
@@ -328,6 +329,12 @@ vec4 linearLightShadowedIn(vec3 P, vec3 N, vec3 R, GpuLinearLight light, ChebFit
   int budget = LINEA_MAX_LIGHT_ENTRIES;  // entries left to visit, over all walks
   float from = t0;
   for (int walks = 1; walks <= LINEA_MAX_SHADOW_WALKS; ++walks) {
+    // A walk with the budget spent would test nothing and find the rest lit: the rest is
+    // dropped instead (darker), and flagged.
+    if (shadows && budget <= 0) {
+      truncated = true;
+      break;
+    }
     VisibleSet vs = visibleSetOf(from, t1);
     if (shadows) subtractShadows(Q, N, light, from, t1, tileCells, vs, budget, tested, truncated);
     LinearLightFrame frame = linearLightFrameOf(P, N, R, A, B, emissionOf(light), fit);
@@ -351,7 +358,7 @@ vec4 linearLightShadowed(vec3 P, vec3 N, vec3 R, GpuLinearLight light, ChebFit f
 // shadow.x names the linear light record whose cells it walks: for points:N the linear light it
 // stands for, whose cells list everything its light triangles can meet; for a scene point
 // light a virtual segment through it (appendPointLightCells).
-bool pointLightVisible(vec3 O, GpuPointLight light, INOUT(int) tested) {
+bool pointLightVisible(vec3 O, GpuPointLight light, INOUT(int) tested, INOUT(bool) truncated) {
   vec3 X = vec3(light.position);
   GpuLinearLight source = linearLightAt(light.shadow.x);
   int region;
@@ -373,12 +380,14 @@ bool pointLightVisible(vec3 O, GpuPointLight light, INOUT(int) tested) {
     while (slabs != 0u) {
       int k = findLSB(slabs);
       slabs &= slabs - 1u;
-      if (cellBlocksSegment(cells + k, k, O, X, tO, tX, reach, budget, tested)) return false;
+      if (cellBlocksSegment(cells + k, k, O, X, tO, tX, reach, budget, tested, truncated))
+        return false;
     }
   }
 #else
   for (int k = slabOf(min(tO, tX)); k <= slabOf(max(tO, tX)); ++k)
-    if (cellBlocksSegment(base + k, k, O, X, tO, tX, reach, budget, tested)) return false;
+    if (cellBlocksSegment(base + k, k, O, X, tO, tX, reach, budget, tested, truncated))
+        return false;
 #endif
   return true;
 }

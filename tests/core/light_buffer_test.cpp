@@ -180,9 +180,11 @@ TEST(LightBuffer, PointLightShadowRaysMatchBruteForce) {
     bool brute = false;
     for (const GpuOccluder& o : s.occluders) brute |= shared::segmentHitsOccluder(O, X, o);
     int tested = 0;
-    ASSERT_EQ(shared::pointLightVisible(O, fromLinear, tested), !brute);
+    bool truncated = false;
+    ASSERT_EQ(shared::pointLightVisible(O, fromLinear, tested, truncated), !brute);
     tested = 0;
-    ASSERT_EQ(shared::pointLightVisible(O, standalone, tested), !brute);
+    ASSERT_EQ(shared::pointLightVisible(O, standalone, tested, truncated), !brute);
+    ASSERT_FALSE(truncated);
     if (!brute) {
       testedOwn += tested;
       ++unblockedRays;
@@ -284,6 +286,10 @@ void checkBoundedWalk(float xFrom, float xWidth) {
   for (const GpuCell& c : buffers.cells) longest = std::max(longest, c.count);
   std::printf("%d entries from t = %.2f to %.2f, the longest cell %u\n", n, xFrom, xFrom + xWidth,
               longest);
+  if (xWidth > 0.25f)
+    EXPECT_LT(longest, unsigned(shared::LINEA_MAX_LIGHT_ENTRIES)) << "cells under the bound";
+  else
+    EXPECT_GT(longest, unsigned(shared::LINEA_MAX_LIGHT_ENTRIES)) << "one cell over it";
   const shared::ShadowBufferBinding bind(
       {&light, buffers.occluders.data(), buffers.cells.data(), buffers.entries.data()});
   const ChebFit fit = fitSpecularLobe(8.0f, {});
@@ -308,7 +314,7 @@ TEST(LightBuffer, WalkOfAnOverlongCellIsBoundedAndFlagged) {
 }
 
 TEST(LightBuffer, WalkOfManyCellsIsBoundedAsOne) {
-  checkBoundedWalk(0.05f, 0.9f);  // four slabs, each shorter than the bound
+  checkBoundedWalk(0.3f, 0.4f);  // the two slabs beside the fragment, each under the bound
 }
 
 // The sector count where none is named: the paper's 72 for rooms of a few thousand occluders,

@@ -417,6 +417,16 @@ TEST(LinearLightShadowed, PastTheWalkBoundItSaysSoAndIsNeverBrighter) {
   EXPECT_GT(r.worstDiffuse, 1.0 / 256) << "what the bound drops must show";
 }
 
+// 400 bars: the walks again spend LINEA_MAX_LIGHT_ENTRIES before they end (or reach their own
+// bound); the rest of the light is then dropped (a walk with nothing left to test would find it
+// lit): flagged, never brighter.
+TEST(LinearLightShadowed, PastTheEntryBoundItSaysSoAndIsNeverBrighter) {
+  const CombResult r = shadeUnderAComb(400, false, 8, 31u);
+  EXPECT_GT(r.truncated, 0);
+  EXPECT_GE(r.truncated + r.overflowed, r.fragments) << "each cut short by one bound or the other";
+  EXPECT_LE(r.brightest, 1.0 / 256);
+}
+
 // Shadowed integrals over the analytic visible set against the reference's quadrature over
 // ray-sampled visible intervals, with several occluders per configuration.
 TEST(LinearLightShadowed, AgreesWithQuadratureOverRaySampledVisibility) {

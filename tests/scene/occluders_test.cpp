@@ -41,7 +41,10 @@ struct Shading {
     const shared::ShadowBufferBinding bind(
         {lights.data(), buffers.occluders.data(), buffers.cells.data(), buffers.entries.data()});
     int tested = 0;
-    return shared::pointLightVisible(O, light, tested);
+    bool truncated = false;
+    const bool visible = shared::pointLightVisible(O, light, tested, truncated);
+    EXPECT_FALSE(truncated);
+    return visible;
   }
 };
 
