@@ -112,12 +112,12 @@ float groupTriangleReach(float tOLo, float tOHi, float lo, float hi, float ta, f
 // light triangle within [ta, tb] is farther from the axis than lightTriangleReach over it times
 // its apex's: the first entry beyond that ends the walk. Entries the cone test rules out are
 // skipped; the triangle shrinks to the visible set's span [vs.lo[0], spanHi] as occluders hide
-// its ends (spanHi is vs.hi[vs.count - 1], kept apart: a dynamically indexed read costs a
-// SIMD rasteriser a loop over its lanes). tO is the apex's axial position, reach its distance
-// to the axis (with margin). A box takes three steps of the walk, one per face turned towards O
-// (hiddenByPiece, boxFace), so that the walk has one quad test and one subtraction for every kind
-// of occluder (each inlined copy costs registers and instructions); the cracks that rounding
-// opens between a box's faces are dropped as a mesh's are (LINEA_MIN_VISIBLE_PIECE).
+// its ends (spanHi is visibleSetEnd(vs), kept apart). tO is the apex's axial position, reach
+// its distance to the axis (with margin). A box takes three steps of the walk, one per face
+// turned towards O (hiddenByPiece, boxFace), so that the walk has one quad test and one
+// subtraction for every kind of occluder (each inlined copy costs registers and instructions);
+// the cracks that rounding opens between a box's faces are dropped as a mesh's are
+// (LINEA_MIN_VISIBLE_PIECE).
 void subtractCell(int cell, float ta, float tb, LightPlane lp, float tO, float reach,
                   INOUT(VisibleSet) vs, INOUT(float) spanHi, INOUT(int) budget,
                   INOUT(int) tested, INOUT(bool) truncated) {
@@ -163,7 +163,7 @@ void subtractCell(int cell, float ta, float tb, LightPlane lp, float tO, float r
     if (h.x < h.y) {
       subtractHidden(vs, h.x, h.y);
       if (vs.count == 0) break;
-      spanHi = vs.hi[vs.count - 1];
+      spanHi = visibleSetEnd(vs);
     }
   }
   // Cut by the bound (the reach and an empty set end the walk before last), where the first

@@ -51,44 +51,50 @@ VisibleSet visibleSetOf(float t0, float t1) {
 // Removes (h0, h1) from the set. A single interval can split at most one visible interval in
 // two, so the count grows by at most one: the set holds at most LINEA_MAX_VISIBLE - 1 pieces
 // between cuts, and one that reaches LINEA_MAX_VISIBLE gives up its last piece and ends where
-// that began (see VisibleSet in types.glsl; with constant indices, outside the loop).
+// that began (see VisibleSet in types.glsl).
+// Straight-line, every index constant: each piece's (at most two) remainders are placed by
+// selects at the running count. A loop writing at the count indexed the set per lane, which a
+// SIMD rasteriser runs as a loop over its lanes (on llvmpipe this made the subtraction the
+// largest part of the shadow walk: measured in the commit that brought this in).
 void subtractHidden(INOUT(VisibleSet) vs, float h0, float h1) {
   if (!(h1 > h0)) return;
-  // In place: a split writes one slot past the interval being read, so each interval is read
-  // one step ahead of the writes (no copy of the whole set, which held 16 more registers).
-  const int n = vs.count;
-  vs.count = 0;
-  float nextLo = vs.lo[0];
-  float nextHi = vs.hi[0];
-  for (int i = 0; i < n; ++i) {
-    float lo = nextLo;
-    float hi = nextHi;
-    if (i + 1 < n) {
-      nextLo = vs.lo[i + 1];
-      nextHi = vs.hi[i + 1];
+  VisibleSet kept = vs;
+  int count = 0;
+  for (int i = 0; i < LINEA_MAX_VISIBLE - 1; ++i) {
+    float lo = vs.lo[i];
+    float hi = vs.hi[i];
+    bool valid = i < vs.count;
+    bool apart = hi <= h0 || lo >= h1;
+    // What is left of the piece: all of it (apart), or its part before h0 and its part after
+    // h1, each where it is at least LINEA_MIN_VISIBLE_PIECE long.
+    bool before = valid && (apart || h0 - lo >= LINEA_MIN_VISIBLE_PIECE);
+    bool after = valid && !apart && hi - h1 >= LINEA_MIN_VISIBLE_PIECE;
+    bool first = before || after;
+    bool second = before && after;
+    float firstLo = before ? lo : h1;
+    float firstHi = before && !apart ? h0 : hi;
+    for (int k = 0; k < LINEA_MAX_VISIBLE; ++k) {
+      bool atFirst = first && count == k;
+      bool atSecond = second && count + 1 == k;
+      kept.lo[k] = atFirst ? firstLo : (atSecond ? h1 : kept.lo[k]);
+      kept.hi[k] = atFirst ? firstHi : (atSecond ? hi : kept.hi[k]);
     }
-    if (hi <= h0 || lo >= h1) {
-      vs.lo[vs.count] = lo;
-      vs.hi[vs.count] = hi;
-      ++vs.count;
-      continue;
-    }
-    if (h0 - lo >= LINEA_MIN_VISIBLE_PIECE) {
-      vs.lo[vs.count] = lo;
-      vs.hi[vs.count] = h0;
-      ++vs.count;
-    }
-    if (hi - h1 >= LINEA_MIN_VISIBLE_PIECE) {
-      vs.lo[vs.count] = h1;
-      vs.hi[vs.count] = hi;
-      ++vs.count;
-    }
+    count += (first ? 1 : 0) + (second ? 1 : 0);
   }
-  if (vs.count == LINEA_MAX_VISIBLE) {
-    vs.overflowed = true;
-    vs.end = vs.lo[LINEA_MAX_VISIBLE - 1];
-    vs.count = LINEA_MAX_VISIBLE - 1;
+  kept.count = count;
+  if (count == LINEA_MAX_VISIBLE) {
+    kept.overflowed = true;
+    kept.end = kept.lo[LINEA_MAX_VISIBLE - 1];
+    kept.count = LINEA_MAX_VISIBLE - 1;
   }
+  vs = kept;
+}
+
+// The upper end of the set's last piece (the set not empty), with constant indices.
+float visibleSetEnd(VisibleSet vs) {
+  float end = vs.hi[0];
+  for (int k = 1; k < LINEA_MAX_VISIBLE; ++k) end = vs.count > k ? vs.hi[k] : end;
+  return end;
 }
 
 float visibleLength(VisibleSet vs) {
