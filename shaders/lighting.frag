@@ -32,11 +32,37 @@ layout(std430, binding = LINEA_SSBO_CELL_ENTRIES) readonly buffer CellEntries {
   GpuCellEntry cellEntries[];
 };
 
-// The buffers as light_buffer.glsl reads them.
+#ifndef LINEA_TEXEL_BUFFERS
+#define LINEA_TEXEL_BUFFERS 0
+#endif
+// The buffers as light_buffer.glsl reads them: occluders, cells and entries through buffer
+// textures viewing the same storage (the renderer's texelBuffers: one gather per fetch where
+// llvmpipe loads a storage buffer lane by lane), else from the storage buffers.
 GpuLinearLight linearLightAt(int i) { return linearLights[i]; }
+#if LINEA_TEXEL_BUFFERS
+layout(binding = LINEA_TEXTURE_UNIT_OCCLUDERS) uniform usamplerBuffer occluderTexels;
+layout(binding = LINEA_TEXTURE_UNIT_CELLS) uniform usamplerBuffer cellTexels;
+layout(binding = LINEA_TEXTURE_UNIT_ENTRIES) uniform usamplerBuffer entryTexels;
+GpuOccluder occluderAt(int i) {
+  GpuOccluder o;
+  o.p0 = uintBitsToFloat(texelFetch(occluderTexels, 3 * i));
+  o.p1 = uintBitsToFloat(texelFetch(occluderTexels, 3 * i + 1));
+  o.p2 = uintBitsToFloat(texelFetch(occluderTexels, 3 * i + 2));
+  return o;
+}
+GpuCell cellAt(int i) {
+  uvec2 v = texelFetch(cellTexels, i).xy;
+  return GpuCell(v.x, v.y);
+}
+GpuCellEntry cellEntryAt(int i) {
+  uvec4 v = texelFetch(entryTexels, i);
+  return GpuCellEntry(v.x, uintBitsToFloat(v.y), uintBitsToFloat(v.z), uintBitsToFloat(v.w));
+}
+#else
 GpuOccluder occluderAt(int i) { return occluders[i]; }
 GpuCell cellAt(int i) { return cells[i]; }
 GpuCellEntry cellEntryAt(int i) { return cellEntries[i]; }
+#endif
 #include "lib/light_buffer.glsl"
 
 uniform vec3 eyeWorld;

@@ -121,6 +121,11 @@ struct VisibleSet {
   float hi[LINEA_MAX_VISIBLE];
 };
 const int LINEA_TEXTURE_UNIT_CHEB = 5;
+// The occluders (3 RGBA32UI texels each), cells (RG32UI) and entries (RGBA32UI) as buffer
+// textures, where the lighting pass reads them so (lighting.frag, LINEA_TEXEL_BUFFERS).
+const int LINEA_TEXTURE_UNIT_OCCLUDERS = 6;
+const int LINEA_TEXTURE_UNIT_CELLS = 7;
+const int LINEA_TEXTURE_UNIT_ENTRIES = 8;
 
 // Per shininess slot, the Chebyshev table (a 1D R32F texture) holds: shininess, thetaC,
 // coefficient count, then LINEA_CHEB_MAX_COEFFS coefficients.

@@ -72,6 +72,7 @@
   X(PFNGLTEXTUREPARAMETERIPROC, TextureParameteri)                     \
   X(PFNGLGENERATETEXTUREMIPMAPPROC, GenerateTextureMipmap)             \
   X(PFNGLBINDTEXTUREUNITPROC, BindTextureUnit)                         \
+  X(PFNGLTEXTUREBUFFERPROC, TextureBuffer)                             \
   X(PFNGLCREATEFRAMEBUFFERSPROC, CreateFramebuffers)                   \
   X(PFNGLDELETEFRAMEBUFFERSPROC, DeleteFramebuffers)                   \
   X(PFNGLNAMEDFRAMEBUFFERTEXTUREPROC, NamedFramebufferTexture)         \

@@ -101,6 +101,11 @@ std::vector<LinearLight> withEmission(std::vector<LinearLight> lights,
 static_assert(int(Emission::isotropic) == shared::LINEA_EMISSION_ISOTROPIC &&
               int(Emission::cylinder) == shared::LINEA_EMISSION_CYLINDER);
 
+// The buffer textures' size (GL_MAX_TEXTURE_BUFFER_SIZE) that the lighting pass needs to read
+// the shadow data through them: 2^27 texels (2 GiB of entries), what llvmpipe and the desktop
+// GPUs' drivers give, where GL's minimum is 65536 (less than the hotel room's light buffers).
+constexpr GLint kTexelBufferElements = GLint(1) << 27;
+
 }  // namespace
 
 Texture makeChebTexture(const std::vector<float>& table) {
@@ -185,6 +190,12 @@ struct Renderer::Impl {
   bool shadowsActive = false;
   LightBufferInfo bufferInfo;
   bool softwareGl = false;  // GL_RENDERER is a software rasteriser (defaultTileSize)
+  // The lighting pass reads the occluders, cells and entries through buffer textures where this
+  // GL's hold what a room needs (kTexelBufferElements), else from the storage buffers: llvmpipe
+  // loads a storage buffer element per SIMD lane in a loop of branches, a texel fetch as one
+  // gather (measured in the commit that brought this in). maxTexels is the GL's limit.
+  bool texelBuffers = false;
+  GLint maxTexels = 0;
   std::vector<GpuLinearLight> linearRecords;  // as uploaded: the scene's, then point lights'
   TileLists tiles;                            // the last lighting pass's (tilesActive)
   double warmUpMs = 0.0;
@@ -214,6 +225,9 @@ struct Renderer::Impl {
   Program gbufferProgram, tonemapProgram;
   Buffer vertexBuffer, indexBuffer;
   StorageBuffer linearLightBuffer, pointLightBuffer, occluderBuffer, cellBuffer, entryBuffer;
+  // Views of the last three (texelBuffers), attached again before each pass: a storage buffer
+  // that grows is a new buffer.
+  Texture occluderTexels, cellTexels, entryTexels;
   // The linear lights' tubes (scene/lamps.h): emission only, moved with the lights.
   struct LampDraw {
     std::size_t firstIndex = 0;
@@ -242,6 +256,13 @@ struct Renderer::Impl {
     validate(settings);
     const GLubyte* glRenderer = gl::GetString(GL_RENDERER);
     softwareGl = glRenderer && isSoftwareRenderer(reinterpret_cast<const char*>(glRenderer));
+    gl::GetIntegerv(GL_MAX_TEXTURE_BUFFER_SIZE, &maxTexels);
+    texelBuffers = settings.texelBuffers && maxTexels >= kTexelBufferElements;
+    if (texelBuffers) {
+      occluderTexels = Texture(GL_TEXTURE_BUFFER);
+      cellTexels = Texture(GL_TEXTURE_BUFFER);
+      entryTexels = Texture(GL_TEXTURE_BUFFER);
+    }
     sceneLinear = withEmission(scene.linearLights, settings.emission);
     lights = lightsForMethod(sceneLinear, scene.pointLights, settings.pointsPerLight);
     bounds = scene.bounds();
@@ -311,7 +332,7 @@ struct Renderer::Impl {
     const bool tiled = tilesActive();
     const int key = (shadowsActive ? 1 : 0) | (fraction ? 2 : 0) | (outputs.aovs ? 4 : 0) |
                     (outputs.stats ? 8 : 0) | (boxes ? 16 : 0) | (spheres ? 32 : 0) |
-                    (tiled ? 64 : 0);
+                    (tiled ? 64 : 0) | (texelBuffers ? 128 : 0);
     auto it = lightingVariants.find(key);
     if (it != lightingVariants.end()) return it->second;
     LightingVariant v;
@@ -323,7 +344,8 @@ struct Renderer::Impl {
                       {"LINEA_STATS_OUTPUT", outputs.stats ? "1" : "0"},
                       {"LINEA_BOX_CELLS", boxes ? "1" : "0"},
                       {"LINEA_SPHERES", spheres ? "1" : "0"},
-                      {"LINEA_LINEAR_WALK", tiled ? "2" : "1"}});
+                      {"LINEA_LINEAR_WALK", tiled ? "2" : "1"},
+                      {"LINEA_TEXEL_BUFFERS", texelBuffers ? "1" : "0"}});
     const GLuint prog = v.program.get();
     v.eyeWorld = gl::GetUniformLocation(prog, "eyeWorld");
     v.linearLightCount = gl::GetUniformLocation(prog, "linearLightCount");
@@ -873,6 +895,18 @@ struct Renderer::Impl {
     gl::BindBufferBase(GL_SHADER_STORAGE_BUFFER, shared::LINEA_SSBO_CELLS, cellBuffer.get());
     gl::BindBufferBase(GL_SHADER_STORAGE_BUFFER, shared::LINEA_SSBO_CELL_ENTRIES,
                        entryBuffer.get());
+    if (texelBuffers) {
+      const bool tiled = tilesActive();
+      attachTexels(occluderTexels, GL_RGBA32UI, occluderBuffer,
+                   shadowData.occluders.size() * (sizeof(GpuOccluder) / 16),
+                   shared::LINEA_TEXTURE_UNIT_OCCLUDERS);
+      attachTexels(cellTexels, GL_RG32UI, cellBuffer,
+                   shadowData.cells.size() + (tiled ? tiles.cells.size() : 0),
+                   shared::LINEA_TEXTURE_UNIT_CELLS);
+      attachTexels(entryTexels, GL_RGBA32UI, entryBuffer,
+                   shadowData.entries.size() + (tiled ? tiles.entries.size() : 0),
+                   shared::LINEA_TEXTURE_UNIT_ENTRIES);
+    }
     const glm::vec3 eye(camera().worldFromView[3]);
     gl::ProgramUniform3fv(prog, v.eyeWorld, 1, glm::value_ptr(eye));
     gl::ProgramUniform1i(prog, v.linearLightCount, int(lights.linear.size()));
@@ -891,6 +925,18 @@ struct Renderer::Impl {
       }
     }
     gl::Disable(GL_SCISSOR_TEST);
+  }
+
+  // Views `buffer` as texels of `format` at `unit`, of which the pass reads the first `used`.
+  // Past the GL's limit they cannot all be read: an error, not a partial image.
+  void attachTexels(const Texture& view, GLenum format, const StorageBuffer& buffer,
+                    std::size_t used, int unit) const {
+    if (used > std::size_t(maxTexels))
+      throw GpuError("the shadow data (" + std::to_string(used) +
+                     " texels) exceed this GL's buffer texture limit of " +
+                     std::to_string(maxTexels) + " texels");
+    gl::TextureBuffer(view.get(), format, buffer.get());
+    gl::BindTextureUnit(GLuint(unit), view.get());
   }
 
   void tonemapPass(GLuint beautyTexture, float exposure) {

@@ -36,6 +36,9 @@ struct RenderSettings {
                                      // (Frame::diffuse, specular; linea view's debug views need
                                      // them and draw()'s statistics too); off, it writes less and
                                      // the targets are not allocated
+  bool texelBuffers = true;          // the lighting pass reads the shadow data through buffer
+                                     // textures where the GL's hold it (false: from the storage
+                                     // buffers; the same image)
   std::optional<float> exposure;     // linear multiplier; automatic when empty
   std::optional<Emission> emission;  // --emission: every linear light's model (empty: each its
                                      // own, as the scene says)

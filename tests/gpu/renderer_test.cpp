@@ -153,16 +153,22 @@ TEST(Renderer, EachMixOfOccluderKindsMatchesTheReference) {
   }
 }
 
+// A small image at a fixed exposure: 70 x 45 is no multiple of a screen tile.
+RenderSettings smallExposed() {
+  RenderSettings rs;
+  rs.width = 70;
+  rs.height = 45;
+  rs.exposure = 1.0f;
+  return rs;
+}
+
 // The lighting pass with screen tiles' occluder lists (core/tile_lists.h) gives the image that
 // each pixel walking its light's own cells gives, for any tile size, the image's edge tiles
 // (70 x 45 is no multiple of a tile) included.
 TEST(Renderer, TileListsShadeAsEachPixelsOwnCells) {
   auto ctx = createTestContext();
   const Scene s = floorWithOccluders(true, true);
-  RenderSettings rs;
-  rs.width = 70;
-  rs.height = 45;
-  rs.exposure = 1.0f;
+  RenderSettings rs = smallExposed();
   rs.tileSize = 0;
   Renderer own(s, rs);
   const Frame walked = own.render();
@@ -181,6 +187,31 @@ TEST(Renderer, TileListsShadeAsEachPixelsOwnCells) {
       worst = std::max(worst, glm::length(f.beauty[i] - walked.beauty[i]));
     EXPECT_EQ(worst, 0.0f) << "tile size " << tile << " (peak " << peak << ")";
     EXPECT_EQ(f.overflowedPixels, walked.overflowedPixels) << tile;
+  }
+}
+
+// The shadow data read through buffer textures (the default where the GL allows) and from the
+// storage buffers give the same pixels, with tile lists and without.
+TEST(Renderer, TexelBuffersShadeAsStorageBuffers) {
+  auto ctx = createTestContext();
+  const Scene s = floorWithOccluders(true, true);
+  RenderSettings rs = smallExposed();
+  for (int tile : {0, 4}) {
+    rs.tileSize = tile;
+    rs.texelBuffers = false;
+    const Frame stored = Renderer(s, rs).render();
+    rs.texelBuffers = true;
+    const Frame texels = Renderer(s, rs).render();
+    ASSERT_EQ(texels.beauty.size(), stored.beauty.size());
+    float peak = 0.0f, worst = 0.0f;
+    for (std::size_t i = 0; i < texels.beauty.size(); ++i) {
+      peak = std::max(peak, stored.beauty[i].r);
+      worst = std::max(worst, glm::length(texels.beauty[i] - stored.beauty[i]));
+    }
+    ASSERT_GT(peak, 0.0f) << tile;
+    ASSERT_GT(stored.meanOccludersTested, 0.0) << tile;
+    EXPECT_EQ(worst, 0.0f) << "tile size " << tile;
+    EXPECT_EQ(texels.meanOccludersTested, stored.meanOccludersTested) << tile;
   }
 }
 
