@@ -129,9 +129,40 @@ TileCone tileCone(const GpuLinearLight& light, glm::vec3 lo, glm::vec3 hi, bool 
   return c;
 }
 
-// The extent of the occluder along unit n, from the point o.
-void extentAlong(const GpuOccluder& oc, const glm::dvec3& o, const glm::dvec3& n, double& lo,
-                 double& hi) {
+// The occluders as the tile tests take them: each box's half-edge vectors (the third one made
+// from the other two, as the fragments make it, in float) and their directions, once per build
+// rather than at every test of every tile (the lists' largest cost: perf, in the commit message).
+struct Occluders {
+  struct Box {
+    glm::dvec3 edge[3];
+    glm::dvec3 axis[3];  // edge[i] normalised
+  };
+  const std::vector<GpuOccluder>& all;
+  std::vector<std::int32_t> boxSlot;  // per occluder: its index in boxes, -1 for other kinds
+  std::vector<Box> boxes;
+
+  explicit Occluders(const std::vector<GpuOccluder>& occluders)
+      : all(occluders), boxSlot(occluders.size(), -1) {
+    for (std::size_t i = 0; i < occluders.size(); ++i) {
+      const GpuOccluder& o = occluders[i];
+      if (int(o.p0.w) != shared::LINEA_OCCLUDER_BOX) continue;
+      boxSlot[i] = std::int32_t(boxes.size());
+      Box b;
+      b.edge[0] = glm::dvec3(o.p1);
+      b.edge[1] = glm::dvec3(o.p2);
+      b.edge[2] = glm::dvec3(shared::boxThirdEdge(o));
+      for (int k = 0; k < 3; ++k) b.axis[k] = glm::normalize(b.edge[k]);
+      boxes.push_back(b);
+    }
+  }
+  const GpuOccluder& operator[](std::uint32_t i) const { return all[i]; }
+  const Box& box(std::uint32_t i) const { return boxes[std::size_t(boxSlot[i])]; }
+};
+
+// The extent of occluder i along unit n, from the point o.
+void extentAlong(const Occluders& occluders, std::uint32_t i, const glm::dvec3& o,
+                 const glm::dvec3& n, double& lo, double& hi) {
+  const GpuOccluder& oc = occluders[i];
   const int kind = int(oc.p0.w);
   const double c = glm::dot(glm::dvec3(oc.p0) - o, n);
   if (kind == shared::LINEA_OCCLUDER_SPHERE) {
@@ -140,9 +171,9 @@ void extentAlong(const GpuOccluder& oc, const glm::dvec3& o, const glm::dvec3& n
     return;
   }
   if (kind == shared::LINEA_OCCLUDER_BOX) {
-    const double r = std::abs(glm::dot(glm::dvec3(oc.p1), n)) +
-                     std::abs(glm::dot(glm::dvec3(oc.p2), n)) +
-                     std::abs(glm::dot(glm::dvec3(shared::boxThirdEdge(oc)), n));
+    const Occluders::Box& b = occluders.box(i);
+    const double r = std::abs(glm::dot(b.edge[0], n)) + std::abs(glm::dot(b.edge[1], n)) +
+                     std::abs(glm::dot(b.edge[2], n));
     lo = c - r;
     hi = c + r;
     return;
@@ -159,11 +190,11 @@ bool withinCone(const GpuCellEntry& e, const TileCone& c) {
                     LINEA_CONE_SLACK);
 }
 
-bool outsideWedge(const GpuOccluder& oc, const TileCone& c) {
+bool outsideWedge(const Occluders& occluders, std::uint32_t i, const TileCone& c) {
   double lo, hi;
-  extentAlong(oc, c.a, c.nLo, lo, hi);
+  extentAlong(occluders, i, c.a, c.nLo, lo, hi);
   if (hi < -c.slack) return true;
-  extentAlong(oc, c.a, c.nHi, lo, hi);
+  extentAlong(occluders, i, c.a, c.nHi, lo, hi);
   return hi < -c.slack;
 }
 
@@ -171,14 +202,13 @@ bool outsideWedge(const GpuOccluder& oc, const TileCone& c) {
 // piece i is the face across e_i turned towards O, none where O lies between the pair's planes
 // (boxFace), which holds for the whole tile when its box lies within them, with a margin for the
 // fragment's float arithmetic.
-unsigned boxPieces(const GpuOccluder& o, const TileCone& c) {
-  const glm::dvec3 centre = 0.5 * (c.lo + c.hi) - glm::dvec3(o.p0);
+unsigned boxPieces(const Occluders& occluders, std::uint32_t index, const TileCone& c) {
+  const glm::dvec3 centre = 0.5 * (c.lo + c.hi) - glm::dvec3(occluders[index].p0);
   const glm::dvec3 half = 0.5 * (c.hi - c.lo);
-  const glm::dvec3 edges[3] = {glm::dvec3(o.p1), glm::dvec3(o.p2),
-                               glm::dvec3(shared::boxThirdEdge(o))};
+  const Occluders::Box& box = occluders.box(index);
   unsigned pieces = 0;
   for (unsigned i = 0; i < 3; ++i) {
-    const glm::dvec3& f = edges[i];
+    const glm::dvec3& f = box.edge[i];
     const double ff = glm::dot(f, f);
     const double side = glm::dot(centre, f), spread = glm::dot(half, glm::abs(f));
     const double margin =
@@ -190,22 +220,20 @@ unsigned boxPieces(const GpuOccluder& o, const TileCone& c) {
 
 // Names in each box entry the pieces worth testing (entryPieces, light_buffer.glsl); none (the
 // tile's box reaches inside the box) leaves 0, which means every piece.
-void markPieces(const LightBuffers& buffers, const TileCone& c, std::vector<GpuCellEntry>& list) {
+void markPieces(const Occluders& occluders, const TileCone& c, std::vector<GpuCellEntry>& list) {
   for (GpuCellEntry& e : list) {
-    const GpuOccluder& o = buffers.occluders[e.occluder];
-    if (int(o.p0.w) == shared::LINEA_OCCLUDER_BOX)
-      e.occluder |= boxPieces(o, c) << shared::LINEA_ENTRY_PIECES_SHIFT;
+    if (int(occluders[e.occluder].p0.w) == shared::LINEA_OCCLUDER_BOX)
+      e.occluder |= boxPieces(occluders, e.occluder, c) << shared::LINEA_ENTRY_PIECES_SHIFT;
   }
 }
 
-// The extent along n of the tile's hull (every light triangle of the tile lies in it).
+// The extent along n of the tile's hull (every light triangle of the tile lies in it): its box's,
+// in closed form (centre and half-size), and A's and B's.
 glm::dvec2 hullExtent(const TileCone& c, const glm::dvec3& n) {
-  glm::dvec2 e(std::numeric_limits<double>::max(), -std::numeric_limits<double>::max());
-  for (const glm::dvec3& p : c.hull) {
-    const double x = glm::dot(p, n);
-    e = {std::min(e.x, x), std::max(e.y, x)};
-  }
-  return e;
+  const double centre = glm::dot(0.5 * (c.lo + c.hi), n);
+  const double half = glm::dot(0.5 * (c.hi - c.lo), glm::abs(n));
+  const double a = glm::dot(c.hull[8], n), b = glm::dot(c.hull[9], n);
+  return {std::min(centre - half, std::min(a, b)), std::max(centre + half, std::max(a, b))};
 }
 
 // Whether the extents [lo, hi] and `hull` along n (of length nLength) are apart by more than
@@ -218,7 +246,8 @@ bool apart(double lo, double hi, glm::dvec2 hull, const TileCone& c, double nLen
 // Separating-axis tests between the occluder and the tile's hull on the occluder's own face
 // normals (a triangle's, a box's three) and on the sloping sides of the light triangle at the
 // tile's centre (roofA, roofB).
-bool separatedFromHull(const GpuOccluder& o, const TileCone& c) {
+bool separatedFromHull(const Occluders& occluders, std::uint32_t index, const TileCone& c) {
+  const GpuOccluder& o = occluders[index];
   const int kind = int(o.p0.w);
   const glm::dvec3 p0(o.p0);
   if (kind == shared::LINEA_OCCLUDER_TRIANGLE) {
@@ -228,33 +257,29 @@ bool separatedFromHull(const GpuOccluder& o, const TileCone& c) {
   } else if (kind == shared::LINEA_OCCLUDER_BOX) {
     // Along each edge's direction, the box's full extent: its edges need not be exactly
     // orthogonal (boxOf accepts a tolerance), so every edge's projection counts.
-    const glm::dvec3 edges[3] = {glm::dvec3(o.p1), glm::dvec3(o.p2),
-                                 glm::dvec3(shared::boxThirdEdge(o))};
-    for (const glm::dvec3& f : edges) {
-      const glm::dvec3 n = glm::normalize(f);
+    for (const glm::dvec3& n : occluders.box(index).axis) {
       double lo, hi;
-      extentAlong(o, glm::dvec3(0.0), n, lo, hi);
+      extentAlong(occluders, index, glm::dvec3(0.0), n, lo, hi);
       if (apart(lo, hi, hullExtent(c, n), c, 1.0)) return true;
     }
   }
   if (!c.roof) return false;
   double lo, hi;
-  extentAlong(o, glm::dvec3(0.0), c.roofA, lo, hi);
+  extentAlong(occluders, index, glm::dvec3(0.0), c.roofA, lo, hi);
   if (apart(lo, hi, c.roofAHull, c, 1.0)) return true;
-  extentAlong(o, glm::dvec3(0.0), c.roofB, lo, hi);
+  extentAlong(occluders, index, glm::dvec3(0.0), c.roofB, lo, hi);
   return apart(lo, hi, c.roofBHull, c, 1.0);
 }
 
 // The entries of a larger tile's list (sorted, each occluder once) that the tile can reach.
-void filterList(const LightBuffers& buffers, const TileCone& c,
+void filterList(const Occluders& occluders, const TileCone& c,
                 const std::vector<GpuCellEntry>& from, std::vector<GpuCellEntry>& list) {
   list.clear();
   for (const GpuCellEntry& e : from) {
     if (e.axisDistance > c.reach * (1.0f + LINEA_CONE_SLACK)) break;
     if (!withinCone(e, c)) continue;
-    const GpuOccluder& o = buffers.occluders[e.occluder];
-    if (c.wedge && outsideWedge(o, c)) continue;
-    if (separatedFromHull(o, c)) continue;
+    if (c.wedge && outsideWedge(occluders, e.occluder, c)) continue;
+    if (separatedFromHull(occluders, e.occluder, c)) continue;
     list.push_back(e);
   }
 }
@@ -262,9 +287,9 @@ void filterList(const LightBuffers& buffers, const TileCone& c,
 // Gathers one kind's entries (kind 0: the box cells, 1: the others) of the cells the tile's
 // light triangles can reach into `list`, each occluder once (the least distance and the widest
 // extent of its entries), sorted by distance to the axis.
-void gatherKind(const LightBuffers& buffers, const GpuLinearLight& light, const TileCone& c,
-                int kind, std::vector<int>& slotOf, std::vector<GpuCellEntry>& list,
-                std::vector<unsigned>& ruledOut) {
+void gatherKind(const LightBuffers& buffers, const Occluders& occluders,
+                const GpuLinearLight& light, const TileCone& c, int kind, std::vector<int>& slotOf,
+                std::vector<GpuCellEntry>& list, std::vector<unsigned>& ruledOut) {
   list.clear();
   ruledOut.clear();
   const int S = light.cells.y;
@@ -289,7 +314,7 @@ void gatherKind(const LightBuffers& buffers, const GpuLinearLight& light, const 
         if (!withinCone(e, c)) continue;
         int& slot = slotOf[e.occluder];
         if (slot == -2) continue;  // outside the wedge
-        if (slot == -1 && c.wedge && outsideWedge(buffers.occluders[e.occluder], c)) {
+        if (slot == -1 && c.wedge && outsideWedge(occluders, e.occluder, c)) {
           slot = -2;
           ruledOut.push_back(e.occluder);
           continue;
@@ -393,6 +418,7 @@ void buildTileLists(const LightBuffers& buffers, const std::vector<GpuLinearLigh
   std::vector<Rows>& rows = scratch;  // the workers must see this thread's copy
   for (Rows& r : rows) r.entries.clear();
   std::atomic<int> next{0};
+  const Occluders occluders(buffers.occluders);
   auto work = [&] {
     std::vector<int> slotOf(buffers.occluders.size(), -1);
     std::vector<GpuCellEntry> group, list;
@@ -421,15 +447,15 @@ void buildTileLists(const LightBuffers& buffers, const std::vector<GpuLinearLigh
               cones.push_back(G > 1 && !b.empty() ? tileCone(light, b.lo, b.hi, false) : gc);
             }
           for (int kind = 0; kind < 2; ++kind) {
-            gatherKind(buffers, light, gc, kind, slotOf, list, ruledOut);
+            gatherKind(buffers, occluders, light, gc, kind, slotOf, list, ruledOut);
             // The group's separating planes first: each of its tiles then filters less.
-            filterList(buffers, gc, list, group);
+            filterList(occluders, gc, list, group);
             const TileCone* cone = cones.data();
             for (int ty = ty0; ty < ty1; ++ty)
               for (int tx = tx0; tx < tx1; ++tx, ++cone) {
                 if (boundsOf(tx, ty).empty()) continue;
-                filterList(buffers, *cone, group, list);
-                if (kind == 0) markPieces(buffers, *cone, list);
+                filterList(occluders, *cone, group, list);
+                if (kind == 0) markPieces(occluders, *cone, list);
                 // first is local to the row until the rows are joined.
                 out.cells[out.cellOf(tx, ty, l) + std::size_t(kind)] = {unsigned(r.entries.size()),
                                                                         unsigned(list.size())};
