@@ -141,13 +141,19 @@ void subtractCell(int cell, float ta, float tb, LightPlane lp, float tO, float r
       for (; i < last; ++i) {
         GpuCellEntry e = cellEntryAt(int(i));
         if (e.axisDistance > slabReach) break;
-        if (!outsideLightTriangle(e, tO, vs.lo[0], spanHi, reach)) {
-          found = true;
-          break;
-        }
+        if (outsideLightTriangle(e, tO, vs.lo[0], spanHi, reach)) continue;
+        ++tested;
+#if LINEA_BOX_CELLS && (LINEA_LINEAR_WALK & 2) != 0
+        // A box takes up to three steps of the walk (its faces): where the light plane passes
+        // it by, none is taken. Only in the walk of tile lists with boxes, a software
+        // rasteriser's (tile_lists.h), where it measured a gain (commit message); elsewhere
+        // it cost more than it saved, or instructions a GPU program has no room for.
+        if (!meetsLightPlane(lp, occluderAt(int(e.occluder & LINEA_ENTRY_INDEX)))) continue;
+#endif
+        found = true;
+        break;
       }
       if (!found) break;
-      ++tested;
     }
     GpuCellEntry e = cellEntryAt(int(i));
     GpuOccluder o = occluderAt(int(e.occluder & LINEA_ENTRY_INDEX));

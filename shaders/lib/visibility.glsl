@@ -337,6 +337,29 @@ vec2 hiddenByPiece(LightPlane lp, GpuOccluder o, int piece) {
   return hiddenByQuadFromO(lp, r0, r1, r2, r3);
 }
 
+// Whether the occluder can cut the light plane at all: a cheap test before the exact one
+// (hiddenByPiece), which finds nothing for an occluder wholly on one side of the plane. A
+// triangle's corners are classed as hiddenByQuadFromO classes them, a sphere as hiddenBySphere
+// does; a box by its centre's height against its extent across the plane, with slack for the
+// rounding of the corners its faces' tests make.
+bool meetsLightPlane(LightPlane lp, GpuOccluder o) {
+  int kind = int(o.p0.w);
+  vec3 r0 = fromO(lp, vec3(o.p0));
+  float z0 = dot(r0, lp.m);
+#if LINEA_SPHERES
+  if (kind == LINEA_OCCLUDER_SPHERE) return abs(z0) < o.p1.x;
+#endif
+  if (kind == LINEA_OCCLUDER_BOX) {
+    float extent = abs(dot(vec3(o.p1), lp.m)) + abs(dot(vec3(o.p2), lp.m)) +
+                   abs(dot(boxThirdEdge(o), lp.m));
+    return abs(z0) <= extent * (1.0f + 1e-4f) + 1e-6f * length(r0);
+  }
+  bool above0 = z0 >= 0.0f;
+  bool above1 = dot(fromO(lp, vec3(o.p1)), lp.m) >= 0.0f;
+  bool above2 = dot(fromO(lp, vec3(o.p2)), lp.m) >= 0.0f;
+  return !(above0 && above1 && above2) && (above0 || above1 || above2);
+}
+
 // The pieces an occluder is tested as (hiddenByPiece).
 int occluderPieces(GpuOccluder o) { return int(o.p0.w) == LINEA_OCCLUDER_BOX ? 3 : 1; }
 

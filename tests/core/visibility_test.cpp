@@ -265,6 +265,58 @@ TEST(HiddenInterval, BoxesAgreeWithSampledRays) {
   checkHiddenIntervalsAgainstRays(Kind::box);
 }
 
+// The walk's cheap test (meetsLightPlane) passes every occluder that the exact test finds
+// hiding something, and rules out many that miss the light plane: random configurations,
+// each also with the occluder moved across the plane to within rounding of touching it.
+TEST(HiddenInterval, OccludersThePlaneMissesHideNothing) {
+  for (Kind kind : {Kind::triangle, Kind::sphere, Kind::box}) {
+    std::mt19937 rng(kind == Kind::sphere ? 23 : kind == Kind::box ? 29 : 31);
+    std::uniform_real_distribution<double> U(-1.0, 1.0);
+    int missed = 0, hiding = 0, cases = 0;
+    for (int c = 0; c < 1500; ++c) {
+      const Shadowing s = randomShadowing(rng, kind);
+      shared::LightPlane lp;
+      ASSERT_TRUE(
+          shared::lightPlaneOf(vec3(s.O), vec3(s.A), vec3(s.B), float(s.t0), float(s.t1), lp));
+      // The occluder's half-extent across the plane, then shifts that leave it just cutting,
+      // just missing, or anywhere near.
+      shared::GpuOccluder o = s.occluder;
+      const float height = glm::dot(vec3(o.p0), lp.m);
+      float extent = 0.0f;
+      if (kind == Kind::sphere) extent = o.p1.x;
+      if (kind == Kind::box)
+        extent = std::abs(glm::dot(vec3(o.p1), lp.m)) + std::abs(glm::dot(vec3(o.p2), lp.m)) +
+                 std::abs(glm::dot(shared::boxThirdEdge(o), lp.m));
+      if (kind == Kind::triangle)
+        extent = std::max({std::abs(glm::dot(vec3(o.p1), lp.m) - height),
+                           std::abs(glm::dot(vec3(o.p2), lp.m) - height)});
+      for (float shift : {0.0f, -height + extent * 1.001f, -height - extent * 1.001f,
+                          -height + extent * 0.9999f, -height + float(U(rng)) * 2.0f * extent}) {
+        shared::GpuOccluder moved = o;
+        const vec3 d = shift * lp.m;
+        moved.p0 += glm::vec4(d, 0.0f);
+        if (kind == Kind::triangle) {
+          moved.p1 += glm::vec4(d, 0.0f);
+          moved.p2 += glm::vec4(d, 0.0f);
+        }
+        ++cases;
+        bool hides = false;
+        for (int piece = 0; piece < shared::occluderPieces(moved); ++piece) {
+          const vec2 h = shared::hiddenByPiece(lp, moved, piece);
+          hides = hides || h.x < h.y;
+        }
+        hiding += hides;
+        if (!shared::meetsLightPlane(lp, moved)) {
+          ++missed;
+          EXPECT_FALSE(hides) << "configuration " << c << ", shift " << shift;
+        }
+      }
+    }
+    EXPECT_GT(missed, cases / 5) << "the test must rule out occluders, kind " << int(kind);
+    EXPECT_GT(hiding, cases / 5) << "the configurations must exercise shadows, kind " << int(kind);
+  }
+}
+
 // Shadow rays against a box (segmentHitsBox) agree with rays against its triangles, and O
 // inside a box is not shadowed by it.
 TEST(ShadowRay, BoxesAgreeWithTheirTriangles) {
