@@ -70,7 +70,7 @@ uniform int linearLightCount;
 uniform int pointLightCount;
 uniform int cylinderFitOffset;  // table slot of the n + 1 fits (0: no cylinder light)
 // The screen tiles' occluder lists (src/core/tile_lists.h), where LINEA_LINEAR_WALK says so:
-// the two cells of tile (tx, ty) and light i at tileCellBase + 2 (lights (tilesX ty + tx) + i).
+// the cell of tile (tx, ty) and light i at tileCellBase + lights (tilesX ty + tx) + i.
 uniform int tileCellBase;
 uniform int tileSize;
 uniform int tilesX;
@@ -163,7 +163,7 @@ void main() {
   float firstUnshadowed = 0.0;
 #if (LINEA_LINEAR_WALK & 2) != 0
   ivec2 tile = px / tileSize;
-  int tileCells = tileCellBase + 2 * linearLightCount * (tilesX * tile.y + tile.x);
+  int tileCells = tileCellBase + linearLightCount * (tilesX * tile.y + tile.x);
 #else
   int tileCells = -1;
 #endif
@@ -171,7 +171,7 @@ void main() {
     GpuLinearLight light = linearLights[i];
     ChebFit lightFit = emissionOf(light) == LINEA_EMISSION_CYLINDER ? fitCylinder : fit;
     vec4 terms = linearLightShadowedIn(P, N, R, light, lightFit, shadows,
-                                       tileCells >= 0 ? tileCells + 2 * i : -1);
+                                       tileCells >= 0 ? tileCells + i : -1);
     if (i == 0) {
       firstVisible = terms.x;
       firstUnshadowed = shadows && visibleFraction

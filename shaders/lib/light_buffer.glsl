@@ -221,7 +221,7 @@ bool cellBlocksSegment(int cell, int slab, vec3 O, vec3 X, float tO, float tX, f
 }
 
 // Subtracts from vs what the occluders listed in the fragment's cells hide (the light's own cells
-// around O, or its tile's two lists: linearLightShadowedIn); counts as subtractCell.
+// around O, or its tile's list: linearLightShadowedIn); counts as subtractCell.
 void subtractCells(GpuLinearLight light, int sector, float tO, float reach, LightPlane lp,
                    int tileCells, INOUT(VisibleSet) vs, INOUT(int) budget, INOUT(int) tested,
                    INOUT(bool) truncated) {
@@ -230,11 +230,8 @@ void subtractCells(GpuLinearLight light, int sector, float tO, float reach, Ligh
   float spanHi = lp.t1;
 #if (LINEA_LINEAR_WALK & 2) != 0
   if (tileCells >= 0) {
-    for (int kind = 0; kind < 2; ++kind) {
-      subtractCell(tileCells + kind, -LINEA_HUGE, LINEA_HUGE, lp, tO, reach, vs, spanHi, budget,
-                   tested, truncated);
-      if (vs.count == 0) break;
-    }
+    subtractCell(tileCells, -LINEA_HUGE, LINEA_HUGE, lp, tO, reach, vs, spanHi, budget, tested,
+                 truncated);
     return;
   }
 #endif
@@ -308,9 +305,9 @@ const int LINEA_MAX_SHADOW_WALKS = 32;
 // the visible sub-intervals), z = occluders tested, w = 1 when the visible pieces did not fit in
 // LINEA_MAX_SHADOW_WALKS walks, + 2 when the walks met more than LINEA_MAX_LIGHT_ENTRIES entries
 // and stopped there.
-// tileCells >= 0 names the two cells of the fragment's screen tile for this light (boxes, then
-// the others: tile_lists.h), walked instead of the light's own (LINEA_LINEAR_WALK, types.glsl);
-// they list every occluder the tile's light triangles can meet, so the result is the same.
+// tileCells >= 0 names the cell of the fragment's screen tile for this light (tile_lists.h),
+// walked instead of the light's own (LINEA_LINEAR_WALK, types.glsl); it lists every occluder
+// that can hide anything of the tile's light triangles, so the result is the same.
 // Exact beyond the visible set's capacity: a set that fills ends early (VisibleSet, types.glsl)
 // and holds the exact visible pieces of [t0, end]; they are integrated, and the cells are walked
 // again for [end, t1] (a fragment walks again when its set fills at some cut, which a light

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <atomic>
 #include <cmath>
+#include <iterator>
 #include <limits>
 #include <thread>
 
@@ -37,6 +38,7 @@ struct TileCone {
   glm::dvec3 a, nLo, nHi;
   double slack = 0.0;  // of the wedge test, in length
   glm::dvec3 lo, hi;   // the box of the apexes (growForShadowOrigins)
+  double pad = 0.0;    // how far that grew the box of the tile's points: |O - P| at most
   // The points whose hull holds every light triangle of the tile: the box's corners, A and B.
   glm::dvec3 hull[10];
   double scale = 0.0;  // of the hull's coordinates, for the margin of the plane tests
@@ -52,6 +54,7 @@ glm::dvec2 hullExtent(const TileCone& c, const glm::dvec3& n);
 // The cone of the tile whose points lie in lo..hi; with sectors, also the sectors to walk.
 TileCone tileCone(const GpuLinearLight& light, glm::vec3 lo, glm::vec3 hi, bool sectors) {
   const glm::vec3 a(light.a), b(light.b);
+  const float rawLo = lo.x;
   growForShadowOrigins(lo, hi, a, b);
   const glm::dvec3 A(a), ab(glm::dvec3(b) - A), e1(light.e1), e2(light.e2);
   const double ab2 = glm::dot(ab, ab);
@@ -60,6 +63,7 @@ TileCone tileCone(const GpuLinearLight& light, glm::vec3 lo, glm::vec3 hi, bool 
   TileCone c;
   c.lo = glm::dvec3(lo);
   c.hi = glm::dvec3(hi);
+  c.pad = double(rawLo) - double(lo.x);
   for (int k = 0; k < 8; ++k)
     c.hull[k] = glm::dvec3(k & 1 ? hi.x : lo.x, k & 2 ? hi.y : lo.y, k & 4 ? hi.z : lo.z);
   c.hull[8] = glm::dvec3(a);
@@ -271,17 +275,94 @@ bool separatedFromHull(const Occluders& occluders, std::uint32_t index, const Ti
   return apart(lo, hi, c.roofBHull, c, 1.0);
 }
 
-// The entries of a larger tile's list (sorted, each occluder once) that the tile can reach.
+// A tile's pixels in the G-buffer (rows from the bottom), with their normals.
+struct TilePixels {
+  const PositionImage* image = nullptr;
+  int x0 = 0, y0 = 0, x1 = 0, y1 = 0;
+};
+
+// Whether every light triangle of the tile lies strictly on the side n.x > d of a plane: the
+// light's ends and every shaded pixel's shadow origin O. O is the pixel's P lifted off the
+// light's line (by at most the clearance, and only within it of the segment) and moved along
+// its normal N by LINEA_SHADOW_BIAS times shadowOffset's scale (visibility.glsl). A pixel on
+// or near the plane must have N turned to that side, and O beyond the plane by ten times the
+// fragment's rounding or more; a pixel farther than O can move from P (the tile's pad) needs
+// nothing more. With the light's ends beyond the plane by more than the pad and the clearance,
+// a lifted pixel is one of the latter. The plane's own surface then hides nothing from the
+// tile's pixels (which lie on it), as the fragment's exact test finds too, at a test per pixel.
+bool tileAbovePlane(const TilePixels& px, const TileCone& c, glm::dvec3 n, double d) {
+  const double nl = glm::length(n);
+  if (!(nl > 0.0)) return false;
+  n /= nl;
+  d /= nl;
+  const double L = glm::length(c.hull[9] - c.hull[8]);
+  const double lightMargin = c.pad + double(LINEA_LINE_CLEARANCE) * L + 1e-3 * L;
+  if (!(glm::dot(n, c.hull[8]) - d > lightMargin && glm::dot(n, c.hull[9]) - d > lightMargin))
+    return false;
+  // The fragment's rounding: a few float steps of the coordinates' scale.
+  const double rounding = 2e-7 * c.scale;
+  const glm::dvec3 mid = 0.5 * (c.hull[8] + c.hull[9]);
+  const PositionImage& im = *px.image;
+  for (int y = px.y0; y < px.y1; ++y)
+    for (int x = px.x0; x < px.x1; ++x) {
+      const std::size_t k = std::size_t(y) * std::size_t(im.width) + std::size_t(x);
+      const glm::vec4& p = im.pixels[k];
+      if (p.w == 0.0f || !std::isfinite(p.x) || !std::isfinite(p.y) || !std::isfinite(p.z))
+        continue;  // not a tile point (buildTileLists)
+      const glm::vec4& nw = im.normals[k];
+      if (nw.w < 0.0f) continue;  // a tube: not shaded
+      const glm::dvec3 P(p), N(nw);
+      const double h = glm::dot(n, P) - d;
+      if (h > c.pad + rounding) continue;
+      const double along = glm::dot(n, N);
+      // shadowOffset's scale, as the fragment makes it for P.
+      const double scale =
+          std::max(std::abs(P.x), std::max(std::abs(P.y), std::abs(P.z))) + glm::length(mid - P);
+      const double lift = double(LINEA_SHADOW_BIAS) * scale * along;
+      if (!(along >= 0.1 && h + lift > 10.0 * rounding)) return false;
+    }
+  return true;
+}
+
+// Whether the tile's pixels lie on the plane of a triangle occluder with all their light
+// triangles above it (tileAbovePlane): a room's floor, walls and ceiling are large triangles
+// that every pixel on them tested (1.1 of the cafeteria's 2.55 occluders tested per pixel and
+// light). Boxes' faces are not tried: that cost the lists more time than it saved the walk.
+bool belowTheTile(const Occluders& occluders, std::uint32_t index, const TilePixels& px,
+                  const TileCone& c) {
+  const GpuOccluder& o = occluders[index];
+  const int kind = int(o.p0.w);
+  if (kind == shared::LINEA_OCCLUDER_TRIANGLE) {
+    const glm::dvec3 p0(o.p0);
+    const glm::dvec3 n = glm::cross(glm::dvec3(o.p1) - p0, glm::dvec3(o.p2) - p0);
+    const double d = glm::dot(n, p0);
+    return tileAbovePlane(px, c, n, d) || tileAbovePlane(px, c, -n, -d);
+  }
+  return false;
+}
+
+// The entries of a larger tile's list (sorted, each occluder once) that the tile can reach;
+// with the tile's pixels (and their normals), less those its pixels lie on (belowTheTile).
 void filterList(const Occluders& occluders, const TileCone& c,
-                const std::vector<GpuCellEntry>& from, std::vector<GpuCellEntry>& list) {
+                const std::vector<GpuCellEntry>& from, std::vector<GpuCellEntry>& list,
+                const TilePixels* pixels = nullptr) {
   list.clear();
   for (const GpuCellEntry& e : from) {
     if (e.axisDistance > c.reach * (1.0f + LINEA_CONE_SLACK)) break;
     if (!withinCone(e, c)) continue;
     if (c.wedge && outsideWedge(occluders, e.occluder, c)) continue;
     if (separatedFromHull(occluders, e.occluder, c)) continue;
+    if (pixels && belowTheTile(occluders, e.occluder, *pixels, c)) continue;
     list.push_back(e);
   }
+}
+
+// The order of a tile's list: by distance to the axis, then by occluder (the pieces' bits
+// aside).
+bool nearerToTheAxis(const GpuCellEntry& x, const GpuCellEntry& y) {
+  const unsigned a = x.occluder & shared::LINEA_ENTRY_INDEX,
+                 b = y.occluder & shared::LINEA_ENTRY_INDEX;
+  return x.axisDistance < y.axisDistance || (x.axisDistance == y.axisDistance && a < b);
 }
 
 // Gathers one kind's entries (kind 0: the box cells, 1: the others) of the cells the tile's
@@ -333,10 +414,7 @@ void gatherKind(const LightBuffers& buffers, const Occluders& occluders,
   }
   for (const GpuCellEntry& e : list) slotOf[e.occluder] = -1;
   for (unsigned o : ruledOut) slotOf[o] = -1;
-  std::sort(list.begin(), list.end(), [](const GpuCellEntry& x, const GpuCellEntry& y) {
-    return x.axisDistance < y.axisDistance ||
-           (x.axisDistance == y.axisDistance && x.occluder < y.occluder);
-  });
+  std::sort(list.begin(), list.end(), nearerToTheAxis);
 }
 
 }  // namespace
@@ -382,7 +460,7 @@ void buildTileLists(const LightBuffers& buffers, const std::vector<GpuLinearLigh
   out.tilesY = (image.height + out.tileSize - 1) / out.tileSize;
   out.lights = std::clamp(linearLights, 0, int(lights.size()));
   const std::size_t tiles = std::size_t(out.tilesX) * std::size_t(out.tilesY);
-  out.cells.assign(2 * tiles * std::size_t(out.lights), GpuCell{0u, 0u});
+  out.cells.assign(tiles * std::size_t(out.lights), GpuCell{0u, 0u});
   if (out.lights == 0 || tiles == 0 || !image.pixels) return;
 
   std::vector<Box> bounds(tiles);
@@ -421,7 +499,7 @@ void buildTileLists(const LightBuffers& buffers, const std::vector<GpuLinearLigh
   const Occluders occluders(buffers.occluders);
   auto work = [&] {
     std::vector<int> slotOf(buffers.occluders.size(), -1);
-    std::vector<GpuCellEntry> group, list;
+    std::vector<GpuCellEntry> groupLists[2], tileLists[2], list;
     std::vector<unsigned> ruledOut;
     std::vector<TileCone> cones;
     for (int gy; (gy = next++) < groupsY;) {
@@ -449,19 +527,27 @@ void buildTileLists(const LightBuffers& buffers, const std::vector<GpuLinearLigh
           for (int kind = 0; kind < 2; ++kind) {
             gatherKind(buffers, occluders, light, gc, kind, slotOf, list, ruledOut);
             // The group's separating planes first: each of its tiles then filters less.
-            filterList(occluders, gc, list, group);
-            const TileCone* cone = cones.data();
-            for (int ty = ty0; ty < ty1; ++ty)
-              for (int tx = tx0; tx < tx1; ++tx, ++cone) {
-                if (boundsOf(tx, ty).empty()) continue;
-                filterList(occluders, *cone, group, list);
-                if (kind == 0) markPieces(occluders, *cone, list);
-                // first is local to the row until the rows are joined.
-                out.cells[out.cellOf(tx, ty, l) + std::size_t(kind)] = {unsigned(r.entries.size()),
-                                                                        unsigned(list.size())};
-                r.entries.insert(r.entries.end(), list.begin(), list.end());
-              }
+            filterList(occluders, gc, list, groupLists[kind]);
           }
+          const TileCone* cone = cones.data();
+          for (int ty = ty0; ty < ty1; ++ty)
+            for (int tx = tx0; tx < tx1; ++tx, ++cone) {
+              if (boundsOf(tx, ty).empty()) continue;
+              const TilePixels pixels{&image, tx * out.tileSize, ty * out.tileSize,
+                                      std::min(image.width, (tx + 1) * out.tileSize),
+                                      std::min(image.height, (ty + 1) * out.tileSize)};
+              for (int kind = 0; kind < 2; ++kind)
+                filterList(occluders, *cone, groupLists[kind], tileLists[kind],
+                           image.normals ? &pixels : nullptr);
+              markPieces(occluders, *cone, tileLists[0]);
+              // One list of both kinds, by distance to the axis: the fragment walks it in one
+              // loop (on a SIMD rasteriser each loop's body runs at least once).
+              // first is local to the row until the rows are joined.
+              out.cells[out.cellOf(tx, ty, l)] = {
+                  unsigned(r.entries.size()), unsigned(tileLists[0].size() + tileLists[1].size())};
+              std::merge(tileLists[0].begin(), tileLists[0].end(), tileLists[1].begin(),
+                         tileLists[1].end(), std::back_inserter(r.entries), nearerToTheAxis);
+            }
         }
       }
     }
@@ -480,9 +566,7 @@ void buildTileLists(const LightBuffers& buffers, const std::vector<GpuLinearLigh
     const auto base = unsigned(out.entries.size());
     for (int ty = gy * G; ty < std::min(out.tilesY, gy * G + G); ++ty)
       for (int tx = 0; tx < out.tilesX; ++tx)
-        for (int l = 0; l < out.lights; ++l)
-          for (int kind = 0; kind < 2; ++kind)
-            out.cells[out.cellOf(tx, ty, l) + std::size_t(kind)].first += base;
+        for (int l = 0; l < out.lights; ++l) out.cells[out.cellOf(tx, ty, l)].first += base;
     const Rows& r = rows[std::size_t(gy)];
     out.entries.insert(out.entries.end(), r.entries.begin(), r.entries.end());
   }

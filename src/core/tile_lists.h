@@ -1,13 +1,14 @@
 // Occluder lists shared by a screen tile (no GL): for each tile of tileSize x tileSize pixels and
 // each linear light, the occluders that any of the tile's light triangles can meet, gathered
 // once from the light's cells with bounds that hold for every fragment of the tile. The
-// lighting pass then walks the tile's two short lists (boxes, then triangles and spheres, each
-// sorted by distance to the axis) instead of its own sector's cells: the same per-fragment tests
+// lighting pass then walks the tile's short list (boxes, triangles and spheres, sorted by
+// distance to the axis) instead of its own sector's cells: the same per-fragment tests
 // on a superset of what its own walk would test, so the same image (but past the bound on a
 // fragment's walks, LINEA_MAX_SHADOW_WALKS, where what is kept depends on the order of the cuts;
 // and the walk's bound, LINEA_MAX_LIGHT_ENTRIES, counts a tile's lists as a fragment's cells);
-// every fragment of a tile walks the same lists (what a SIMD rasteriser and a GPU's waves want),
-// and a tile that nothing can shadow walks none. Traversal: linearLightShadowedIn
+// every fragment of a tile walks the same list (what a SIMD rasteriser and a GPU's waves want),
+// and a tile that nothing can shadow walks none. With the G-buffer's normals, what the tile's
+// pixels lie on is left out too (it shadows none of them). Traversal: linearLightShadowedIn
 // (shaders/lib/light_buffer.glsl).
 #pragma once
 
@@ -21,24 +22,27 @@
 namespace linea {
 
 // What a tile's fragments need of the G-buffer: their positions, rows from the bottom (as GL
-// reads them back), w = 0 where nothing was drawn.
+// reads them back), w = 0 where nothing was drawn; and, where given, their normals as the
+// lighting pass reads them (w < 0: a tube, not shaded), from which a tile's shadow origins are
+// known to lie above its own surface (an occluder that surface belongs to is then left out).
 struct PositionImage {
   const glm::vec4* pixels = nullptr;
   int width = 0, height = 0;
+  const glm::vec4* normals = nullptr;
 };
 
 struct TileLists {
   int tileSize = 16;
   int tilesX = 0, tilesY = 0;
   int lights = 0;
-  // Two cells per tile and light, at 2 (lights (tilesX ty + tx) + light): the boxes, then the
-  // triangles and spheres. Their `first` indexes `entries`.
+  // One cell per tile and light, at lights (tilesX ty + tx) + light. Their `first` indexes
+  // `entries`.
   std::vector<GpuCell> cells;
   std::vector<GpuCellEntry> entries;
 
   std::size_t cellOf(int tx, int ty, int light) const {
-    return 2 * (std::size_t(lights) * (std::size_t(tilesX) * std::size_t(ty) + std::size_t(tx)) +
-                std::size_t(light));
+    return std::size_t(lights) * (std::size_t(tilesX) * std::size_t(ty) + std::size_t(tx)) +
+           std::size_t(light);
   }
 };
 

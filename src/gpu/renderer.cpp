@@ -379,10 +379,15 @@ struct Renderer::Impl {
   double prepareTileLists(bool warmUpPass) {
     const auto t0 = Clock::now();
     const int w = settings.width, h = settings.height;
+    // The normals too: with them a tile leaves out the occluder its pixels lie on (tile_lists.h).
     const std::vector<glm::vec4> positions =
         warmUpPass ? std::vector<glm::vec4>() : readFloatRows(gbufferFb, 0, w, h);
-    buildTileLists(shadowData, linearRecords, int(lights.linear.size()),
-                   {warmUpPass ? nullptr : positions.data(), w, h}, tileSize(), tiles);
+    const std::vector<glm::vec4> normals =
+        warmUpPass ? std::vector<glm::vec4>() : readFloatRows(gbufferFb, 1, w, h);
+    buildTileLists(
+        shadowData, linearRecords, int(lights.linear.size()),
+        {warmUpPass ? nullptr : positions.data(), w, h, warmUpPass ? nullptr : normals.data()},
+        tileSize(), tiles);
     const auto base = unsigned(shadowData.entries.size());
     for (GpuCell& c : tiles.cells) c.first += base;
     fillStorageAfter(cellBuffer, shadowData.cells, tiles.cells);

@@ -96,7 +96,7 @@ TEST(TileLists, ListEveryOccluderThatHidesAndShadeAsTheFragmentsOwnCells) {
         buildTileLists(buffers, lights, int(lights.size()), {image.data(), w, h}, tileSize);
     ASSERT_EQ(tiles.tilesX, (w + tileSize - 1) / tileSize);
     ASSERT_EQ(tiles.tilesY, (h + tileSize - 1) / tileSize);
-    ASSERT_EQ(tiles.cells.size(), 2u * std::size_t(tiles.tilesX * tiles.tilesY) * lights.size());
+    ASSERT_EQ(tiles.cells.size(), std::size_t(tiles.tilesX * tiles.tilesY) * lights.size());
     // The lighting pass's buffers: the light buffer's cells and entries, then the tiles'.
     std::vector<GpuCell> cells = buffers.cells;
     std::vector<GpuCellEntry> entries = buffers.entries;
@@ -132,12 +132,14 @@ TEST(TileLists, ListEveryOccluderThatHidesAndShadeAsTheFragmentsOwnCells) {
           hiding += !hides.empty();
           const std::size_t cell = tiles.cellOf(x / tileSize, y / tileSize, int(k));
           std::set<unsigned> inList;
-          for (int kind = 0; kind < 2; ++kind) {
-            const GpuCell c = tiles.cells[cell + std::size_t(kind)];
-            for (unsigned e = c.first; e < c.first + c.count; ++e)
-              inList.insert(tiles.entries[e].occluder & shared::LINEA_ENTRY_INDEX);
-            listed += c.count;
+          const GpuCell c = tiles.cells[cell];
+          for (unsigned e = c.first; e < c.first + c.count; ++e) {
+            inList.insert(tiles.entries[e].occluder & shared::LINEA_ENTRY_INDEX);
+            if (e > c.first) {
+              ASSERT_LE(tiles.entries[e - 1].axisDistance, tiles.entries[e].axisDistance);
+            }
           }
+          listed += c.count;
           for (unsigned i : hides)
             ASSERT_TRUE(inList.count(i))
                 << "occluder " << i << " missed for light " << k << " at pixel " << x << "," << y;
@@ -167,6 +169,95 @@ TEST(TileLists, ListEveryOccluderThatHidesAndShadeAsTheFragmentsOwnCells) {
   EXPECT_LT(overflowed, fragments / 100);
 }
 
+// With the G-buffer's normals, a tile whose pixels lie on a triangle's plane, facing the light
+// above it, does not list that triangle (a floor's); the shading is still that of each pixel's
+// own cells, bit for bit. Pixels whose normals face away (their shadow origins below the
+// floor) keep it, as do tiles given no normals, and boxes (a table whose top pixels lie on) stay.
+TEST(TileLists, TheSurfaceATilesPixelsLieOnIsLeftOut) {
+  const ChebFit fit = fitSpecularLobe(16.0f, {});
+  LightBuffers buffers;
+  const vec3 f[4] = {{-6, 0, -6}, {6, 0, -6}, {6, 0, 6}, {-6, 0, 6}};
+  buffers.occluders.push_back(triangleOccluder(f[0], f[2], f[1]));
+  buffers.occluders.push_back(triangleOccluder(f[0], f[3], f[2]));
+  // A table top whose top face the right half of the image lies on, and a card above the floor.
+  buffers.occluders.push_back(boxOccluder({2.0f, 0.5f, 0}, {1.5f, 0, 0}, {0, 0.5f, 0}, {0, 0, 2}));
+  buffers.occluders.push_back(triangleOccluder({-1, 1, -0.5f}, {-0.5f, 1, 0.5f}, {-1.5f, 1, 0.5f}));
+  const vec3 a(-2, 2.5f, 0), b(2, 2.6f, 0.5f);
+  const std::vector<GpuLinearLight> lights = {
+      gpuLinearLight(a, b, vec3(1), appendLinearLightCells(buffers, a, b, 72), 72)};
+  const int w = 32, h = 24;
+  std::vector<vec4> positions(std::size_t(w) * h), up(positions.size()), down(positions.size());
+  for (int y = 0; y < h; ++y)
+    for (int x = 0; x < w; ++x) {
+      const float px = -3.5f + 7.0f * float(x) / float(w - 1),
+                  pz = -2.0f + 4.0f * float(y) / float(h - 1);
+      const float py = px >= 0.75f ? 1.0f : 0.0f;  // on the table's top, else on the floor
+      const std::size_t k = std::size_t(y) * w + std::size_t(x);
+      positions[k] = vec4(px, py, pz, 1.0f);
+      up[k] = vec4(0, 1, 0, 0);
+      down[k] = vec4(0, -1, 0, 0);
+    }
+  auto listsSurface = [&](const TileLists& tiles, int tx, int ty) {
+    const GpuCell c = tiles.cells[tiles.cellOf(tx, ty, 0)];
+    bool floor = false, table = false;
+    for (unsigned e = c.first; e < c.first + c.count; ++e) {
+      const unsigned o = tiles.entries[e].occluder & shared::LINEA_ENTRY_INDEX;
+      floor = floor || o <= 1;
+      table = table || o == 2;
+    }
+    return std::make_pair(floor, table);
+  };
+  const TileLists plain = buildTileLists(buffers, lights, 1, {positions.data(), w, h}, 4);
+  const TileLists facingUp =
+      buildTileLists(buffers, lights, 1, {positions.data(), w, h, up.data()}, 4);
+  const TileLists facingDown =
+      buildTileLists(buffers, lights, 1, {positions.data(), w, h, down.data()}, 4);
+  int floorTiles = 0, tableTiles = 0;
+  for (int ty = 0; ty < facingUp.tilesY; ++ty)
+    for (int tx = 0; tx < facingUp.tilesX; ++tx) {
+      const bool onTable = (tx * 4) * 7.0f / float(w - 1) - 3.5f >= 0.75f;
+      const bool onFloor = (tx * 4 + 3) * 7.0f / float(w - 1) - 3.5f < 0.75f;
+      if (onFloor && !onTable) {
+        ++floorTiles;
+        EXPECT_TRUE(listsSurface(plain, tx, ty).first) << tx << "," << ty;
+        EXPECT_FALSE(listsSurface(facingUp, tx, ty).first) << tx << "," << ty;
+        EXPECT_TRUE(listsSurface(facingDown, tx, ty).first) << tx << "," << ty;
+      }
+      if (onTable && !onFloor) {
+        ++tableTiles;
+        EXPECT_TRUE(listsSurface(plain, tx, ty).second) << tx << "," << ty;
+        EXPECT_TRUE(listsSurface(facingDown, tx, ty).second) << tx << "," << ty;
+      }
+    }
+  EXPECT_GT(floorTiles, 10);
+  EXPECT_GT(tableTiles, 10);
+  // The shading from the lists left without the surface is each pixel's own.
+  std::vector<GpuCell> cells = buffers.cells;
+  std::vector<GpuCellEntry> entries = buffers.entries;
+  for (GpuCell c : facingUp.cells) {
+    c.first += unsigned(buffers.entries.size());
+    cells.push_back(c);
+  }
+  entries.insert(entries.end(), facingUp.entries.begin(), facingUp.entries.end());
+  const shared::ShadowBufferBinding bind(
+      {lights.data(), buffers.occluders.data(), cells.data(), entries.data()});
+  int shadowed = 0;
+  for (int y = 0; y < h; ++y)
+    for (int x = 0; x < w; ++x) {
+      const vec3 P(positions[std::size_t(y) * w + std::size_t(x)]);
+      const vec3 N(0, 1, 0), R = glm::normalize(vec3(0.3f, 1, 0.2f));
+      const std::size_t cell = facingUp.cellOf(x / 4, y / 4, 0);
+      const vec4 own = shared::linearLightShadowed(P, N, R, lights[0], fit, true);
+      const vec4 open = shared::linearLightShadowed(P, N, R, lights[0], fit, false);
+      const vec4 got = shared::linearLightShadowedIn(P, N, R, lights[0], fit, true,
+                                                     int(buffers.cells.size() + cell));
+      shadowed += own.x < 0.99f * open.x;
+      ASSERT_EQ(got.x, own.x) << x << "," << y;
+      ASSERT_EQ(got.y, own.y) << x << "," << y;
+    }
+  EXPECT_GT(shadowed, 20) << "the card and the table must shadow the floor";
+}
+
 TEST(TileLists, EmptyTilesListNothingAndTheGridCoversTheImage) {
   std::mt19937 rng(5);
   const test::RandomScene s = test::randomScene(rng);
@@ -178,7 +269,7 @@ TEST(TileLists, EmptyTilesListNothingAndTheGridCoversTheImage) {
   const TileLists tiles = buildTileLists(buffers, lights, 1, {nothing.data(), 10, 7}, 4);
   EXPECT_EQ(tiles.tilesX, 3);
   EXPECT_EQ(tiles.tilesY, 2);
-  ASSERT_EQ(tiles.cells.size(), 2u * 6u);
+  ASSERT_EQ(tiles.cells.size(), 6u);
   for (const GpuCell& c : tiles.cells) EXPECT_EQ(c.count, 0u);
   EXPECT_TRUE(tiles.entries.empty());
   // No linear light: no cells at all.
