@@ -341,7 +341,8 @@ vec2 hiddenByPiece(LightPlane lp, GpuOccluder o, int piece) {
 // (hiddenByPiece), which finds nothing for an occluder wholly on one side of the plane. A
 // triangle's corners are classed as hiddenByQuadFromO classes them, a sphere as hiddenBySphere
 // does; a box by its centre's height against its extent across the plane, with slack for the
-// rounding of the corners its faces' tests make.
+// rounding of the corners its faces' tests make: of the order of a float step of the centre's
+// distance and of the edges' lengths (1-norms here, which bound them), however thin the box.
 bool meetsLightPlane(LightPlane lp, GpuOccluder o) {
   int kind = int(o.p0.w);
   vec3 r0 = fromO(lp, vec3(o.p0));
@@ -350,9 +351,12 @@ bool meetsLightPlane(LightPlane lp, GpuOccluder o) {
   if (kind == LINEA_OCCLUDER_SPHERE) return abs(z0) < o.p1.x;
 #endif
   if (kind == LINEA_OCCLUDER_BOX) {
-    float extent = abs(dot(vec3(o.p1), lp.m)) + abs(dot(vec3(o.p2), lp.m)) +
-                   abs(dot(boxThirdEdge(o), lp.m));
-    return abs(z0) <= extent * (1.0f + 1e-4f) + 1e-6f * length(r0);
+    vec3 e0 = vec3(o.p1);
+    vec3 e1 = vec3(o.p2);
+    vec3 e2 = boxThirdEdge(o);
+    float extent = abs(dot(e0, lp.m)) + abs(dot(e1, lp.m)) + abs(dot(e2, lp.m));
+    vec3 sizes = abs(r0) + abs(e0) + abs(e1) + abs(e2);
+    return abs(z0) <= extent * (1.0f + 1e-4f) + 1e-6f * (sizes.x + sizes.y + sizes.z);
   }
   bool above0 = z0 >= 0.0f;
   bool above1 = dot(fromO(lp, vec3(o.p1)), lp.m) >= 0.0f;

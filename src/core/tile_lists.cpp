@@ -290,7 +290,8 @@ struct TilePixels {
 // nothing more. With the light's ends beyond the plane by more than the pad and the clearance,
 // a lifted pixel is one of the latter. The plane's own surface then hides nothing from the
 // tile's pixels (which lie on it), as the fragment's exact test finds too, at a test per pixel.
-bool tileAbovePlane(const TilePixels& px, const TileCone& c, glm::dvec3 n, double d) {
+bool tileAbovePlane(const TilePixels& px, const TileCone& c, glm::dvec3 n, double d,
+                    double extent) {
   const double nl = glm::length(n);
   if (!(nl > 0.0)) return false;
   n /= nl;
@@ -299,8 +300,9 @@ bool tileAbovePlane(const TilePixels& px, const TileCone& c, glm::dvec3 n, doubl
   const double lightMargin = c.pad + double(LINEA_LINE_CLEARANCE) * L + 1e-3 * L;
   if (!(glm::dot(n, c.hull[8]) - d > lightMargin && glm::dot(n, c.hull[9]) - d > lightMargin))
     return false;
-  // The fragment's rounding: a few float steps of the coordinates' scale.
-  const double rounding = 2e-7 * c.scale;
+  // The fragment's rounding: a few float steps of the coordinates' scale, and of the distances
+  // from the tile to the surface's far corners (`extent`: a floor's two triangles span the room).
+  const double rounding = 2e-7 * std::max(c.scale, extent);
   const glm::dvec3 mid = 0.5 * (c.hull[8] + c.hull[9]);
   const PositionImage& im = *px.image;
   for (int y = px.y0; y < px.y1; ++y)
@@ -333,10 +335,14 @@ bool belowTheTile(const Occluders& occluders, std::uint32_t index, const TilePix
   const GpuOccluder& o = occluders[index];
   const int kind = int(o.p0.w);
   if (kind == shared::LINEA_OCCLUDER_TRIANGLE) {
-    const glm::dvec3 p0(o.p0);
-    const glm::dvec3 n = glm::cross(glm::dvec3(o.p1) - p0, glm::dvec3(o.p2) - p0);
+    const glm::dvec3 p0(o.p0), p1(o.p1), p2(o.p2);
+    const glm::dvec3 n = glm::cross(p1 - p0, p2 - p0);
     const double d = glm::dot(n, p0);
-    return tileAbovePlane(px, c, n, d) || tileAbovePlane(px, c, -n, -d);
+    const glm::dvec3 mid = 0.5 * (c.lo + c.hi);
+    const double extent =
+        glm::length(0.5 * (c.hi - c.lo)) +
+        std::max({glm::length(p0 - mid), glm::length(p1 - mid), glm::length(p2 - mid)});
+    return tileAbovePlane(px, c, n, d, extent) || tileAbovePlane(px, c, -n, -d, extent);
   }
   return false;
 }

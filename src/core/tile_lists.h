@@ -5,7 +5,7 @@
 // distance to the axis) instead of its own sector's cells: the same per-fragment tests
 // on a superset of what its own walk would test, so the same image (but past the bound on a
 // fragment's walks, LINEA_MAX_SHADOW_WALKS, where what is kept depends on the order of the cuts;
-// and the walk's bound, LINEA_MAX_LIGHT_ENTRIES, counts a tile's lists as a fragment's cells);
+// and the walk's bound, LINEA_MAX_LIGHT_ENTRIES, counts a tile's list as a fragment's cells);
 // every fragment of a tile walks the same list (what a SIMD rasteriser and a GPU's waves want),
 // and a tile that nothing can shadow walks none. With the G-buffer's normals, what the tile's
 // pixels lie on is left out too (it shadows none of them). Traversal: linearLightShadowedIn
@@ -48,7 +48,7 @@ struct TileLists {
 
 // The tile edge in pixels where the user names none, for a scene lit with S sectors on a
 // software rasteriser or not: 4 on a software rasteriser at S <= 72, else none (0: each pixel
-// walks its own cells). A tile's lists cost their length for every pixel of it, and the length
+// walks its own cells). A tile's list costs its length for every pixel of it, and the length
 // is what the tile's wedge of angles around the axis reaches; a pixel's own walk reaches its
 // sector. At 320x240 a 4-pixel tile spans a few degrees: less than a sector of 72 (5 degrees),
 // more than one of 360. Measured on llvmpipe (320x240, lighting plus the lists' CPU time,

@@ -257,12 +257,7 @@ struct Renderer::Impl {
     const GLubyte* glRenderer = gl::GetString(GL_RENDERER);
     softwareGl = glRenderer && isSoftwareRenderer(reinterpret_cast<const char*>(glRenderer));
     gl::GetIntegerv(GL_MAX_TEXTURE_BUFFER_SIZE, &maxTexels);
-    texelBuffers = settings.texelBuffers && maxTexels >= kTexelBufferElements;
-    if (texelBuffers) {
-      occluderTexels = Texture(GL_TEXTURE_BUFFER);
-      cellTexels = Texture(GL_TEXTURE_BUFFER);
-      entryTexels = Texture(GL_TEXTURE_BUFFER);
-    }
+    chooseTexelBuffers();
     sceneLinear = withEmission(scene.linearLights, settings.emission);
     lights = lightsForMethod(sceneLinear, scene.pointLights, settings.pointsPerLight);
     bounds = scene.bounds();
@@ -413,6 +408,17 @@ struct Renderer::Impl {
     uploadOccluders();
   }
 
+  // Whether the lighting pass reads the shadow data through buffer textures (texelBuffers), as
+  // the settings and the GL's limit allow; the views are made when first needed.
+  void chooseTexelBuffers() {
+    texelBuffers = settings.texelBuffers && maxTexels >= kTexelBufferElements;
+    if (texelBuffers && !entryTexels) {
+      occluderTexels = Texture(GL_TEXTURE_BUFFER);
+      cellTexels = Texture(GL_TEXTURE_BUFFER);
+      entryTexels = Texture(GL_TEXTURE_BUFFER);
+    }
+  }
+
   void applySettings(const RenderSettings& next) {
     validate(next);
     if (next.reference != settings.reference)
@@ -420,6 +426,7 @@ struct Renderer::Impl {
     const RenderSettings prev = settings;
     settings = next;
     if (next.width != prev.width || next.height != prev.height) createTargets();
+    if (next.texelBuffers != prev.texelBuffers) chooseTexelBuffers();
     const bool emissionChanged = next.emission != prev.emission;
     if (emissionChanged) sceneLinear = withEmission(sceneLinear, settings.emission, &scene);
     if (next.cheb.degree != prev.cheb.degree || next.cheb.eps != prev.cheb.eps || emissionChanged)

@@ -173,10 +173,12 @@ TEST(TileLists, ListEveryOccluderThatHidesAndShadeAsTheFragmentsOwnCells) {
 // above it, does not list that triangle (a floor's); the shading is still that of each pixel's
 // own cells, bit for bit. Pixels whose normals face away (their shadow origins below the
 // floor) keep it, as do tiles given no normals, and boxes (a table whose top pixels lie on) stay.
-TEST(TileLists, TheSurfaceATilesPixelsLieOnIsLeftOut) {
+// A floor of 2 (half-size) by 2 triangles: is it left out of the tiles on it (expected when not
+// too large for the fragment's rounding near O to be certain), and is the shading exact.
+void checkSurfaceLeftOut(float half, bool leftOut) {
   const ChebFit fit = fitSpecularLobe(16.0f, {});
   LightBuffers buffers;
-  const vec3 f[4] = {{-6, 0, -6}, {6, 0, -6}, {6, 0, 6}, {-6, 0, 6}};
+  const vec3 f[4] = {{-half, 0, -half}, {half, 0, -half}, {half, 0, half}, {-half, 0, half}};
   buffers.occluders.push_back(triangleOccluder(f[0], f[2], f[1]));
   buffers.occluders.push_back(triangleOccluder(f[0], f[3], f[2]));
   // A table top whose top face the right half of the image lies on, and a card above the floor.
@@ -220,7 +222,7 @@ TEST(TileLists, TheSurfaceATilesPixelsLieOnIsLeftOut) {
       if (onFloor && !onTable) {
         ++floorTiles;
         EXPECT_TRUE(listsSurface(plain, tx, ty).first) << tx << "," << ty;
-        EXPECT_FALSE(listsSurface(facingUp, tx, ty).first) << tx << "," << ty;
+        EXPECT_EQ(listsSurface(facingUp, tx, ty).first, !leftOut) << tx << "," << ty;
         EXPECT_TRUE(listsSurface(facingDown, tx, ty).first) << tx << "," << ty;
       }
       if (onTable && !onFloor) {
@@ -252,10 +254,18 @@ TEST(TileLists, TheSurfaceATilesPixelsLieOnIsLeftOut) {
       const vec4 got = shared::linearLightShadowedIn(P, N, R, lights[0], fit, true,
                                                      int(buffers.cells.size() + cell));
       shadowed += own.x < 0.99f * open.x;
-      ASSERT_EQ(got.x, own.x) << x << "," << y;
-      ASSERT_EQ(got.y, own.y) << x << "," << y;
+      ASSERT_EQ(got.x, own.x) << x << "," << y << ", floor " << half;
+      ASSERT_EQ(got.y, own.y) << x << "," << y << ", floor " << half;
     }
   EXPECT_GT(shadowed, 20) << "the card and the table must shadow the floor";
+}
+
+TEST(TileLists, TheSurfaceATilesPixelsLieOnIsLeftOut) {
+  checkSurfaceLeftOut(6.0f, true);
+  // A floor of a kilometre: its far corners' rounding near O is beyond what the bias clears
+  // (a review found own-cell walks shadowed by such a floor, through rounding, where the tile
+  // had left it out): kept, and the shading exact.
+  checkSurfaceLeftOut(1000.0f, false);
 }
 
 TEST(TileLists, EmptyTilesListNothingAndTheGridCoversTheImage) {

@@ -317,6 +317,61 @@ TEST(HiddenInterval, OccludersThePlaneMissesHideNothing) {
   }
 }
 
+// Thin boxes almost parallel to the light plane and near O, where the rounding of a face's
+// corners is a float step of the edges' lengths, not of the box's extent across the plane: one
+// that a review found (the slack once scaled with that extent, and the box was ruled out while
+// its faces hid a sliver), and random ones. None is ruled out while a face hides anything.
+TEST(HiddenInterval, ThinBoxesBesideThePlaneAreRuledOutOnlyWhenTheyHideNothing) {
+  auto check = [](const vec3& O, const vec3& A, const vec3& B, const shared::GpuOccluder& box,
+                  int& ruledOut) {
+    shared::LightPlane lp;
+    if (!shared::lightPlaneOf(O, A, B, 0.0f, 1.0f, lp)) return true;
+    bool hides = false;
+    for (int piece = 0; piece < 3; ++piece) {
+      const vec2 h = shared::hiddenByPiece(lp, box, piece);
+      hides = hides || h.x < h.y;
+    }
+    const bool meets = shared::meetsLightPlane(lp, box);
+    ruledOut += !meets;
+    return meets || !hides;
+  };
+  int ruledOut = 0;
+  {
+    const vec3 e0(0.0906668082f, 0.598418355f, 1.02752841f);
+    const vec3 e1(-0.472255647f, -0.352477193f, 0.246948615f);
+    const shared::GpuOccluder box = boxOccluder({3.98693895f, -5.56422758f, -3.44607615f}, e0, e1,
+                                                1.77414739e-4f * glm::cross(e0, e1));
+    EXPECT_TRUE(check({3.99181843f, -5.56300163f, -3.45288324f},
+                      {4.39712334f, -3.83341479f, -0.774714947f},
+                      {6.97206068f, -2.6989615f, -3.71686101f}, box, ruledOut));
+  }
+  std::mt19937 rng(41);
+  std::uniform_real_distribution<float> U(-1.0f, 1.0f);
+  int failures = 0;
+  const int tries = 200000;
+  for (int k = 0; k < tries; ++k) {
+    const vec3 O = 8.0f * vec3(U(rng), U(rng), U(rng));
+    const vec3 A = O + 4.0f * vec3(randomUnit(rng)), B = O + 4.0f * vec3(randomUnit(rng));
+    shared::LightPlane lp;
+    if (!shared::lightPlaneOf(O, A, B, 0.0f, 1.0f, lp)) continue;
+    // Edges within a few thousandths of the plane, a thickness of 1e-5 to 1e-3, the centre
+    // near O and within a few edge-rounding steps of touching the plane.
+    const vec3 e0 = (0.2f + U(rng) * 0.19f) * glm::normalize(lp.u + 0.003f * U(rng) * lp.m);
+    const vec3 e1 = (0.2f + U(rng) * 0.19f) * glm::normalize(lp.e2 + 0.003f * U(rng) * lp.m);
+    const float thickness = std::pow(10.0f, -4.0f + U(rng));
+    const vec3 e2 = thickness * glm::normalize(glm::cross(e0, e1));
+    const float extent =
+        std::abs(glm::dot(e0, lp.m)) + std::abs(glm::dot(e1, lp.m)) + std::abs(glm::dot(e2, lp.m));
+    // Half of them clear of the plane by up to a tenth of their extent (ruled out).
+    const float clear = k % 2 == 0 ? 1e-5f * U(rng) : 0.002f + 0.1f * std::abs(U(rng));
+    const vec3 c =
+        O + 0.5f * U(rng) * (lp.u + lp.e2) + (extent * (1.0f + clear) + 2e-7f * U(rng)) * lp.m;
+    failures += !check(O, A, B, boxOccluder(c, e0, e1, e2), ruledOut);
+  }
+  EXPECT_EQ(failures, 0);
+  EXPECT_GT(ruledOut, tries / 4) << "the test must rule out boxes";
+}
+
 // Shadow rays against a box (segmentHitsBox) agree with rays against its triangles, and O
 // inside a box is not shadowed by it.
 TEST(ShadowRay, BoxesAgreeWithTheirTriangles) {

@@ -212,6 +212,15 @@ TEST(Renderer, TexelBuffersShadeAsStorageBuffers) {
     ASSERT_GT(stored.meanOccludersTested, 0.0) << tile;
     EXPECT_EQ(worst, 0.0f) << "tile size " << tile;
     EXPECT_EQ(texels.meanOccludersTested, stored.meanOccludersTested) << tile;
+    // Changed in place (linea view's way), the setting takes effect: the same pixels again.
+    rs.texelBuffers = false;
+    Renderer changed(s, rs);
+    rs.texelBuffers = true;
+    changed.setSettings(rs);
+    const Frame again = changed.render();
+    ASSERT_EQ(again.beauty.size(), texels.beauty.size());
+    for (std::size_t i = 0; i < again.beauty.size(); ++i)
+      ASSERT_EQ(again.beauty[i], texels.beauty[i]) << "tile size " << tile << ", pixel " << i;
   }
 }
 
