@@ -39,8 +39,8 @@ struct TileCone {
   double slack = 0.0;  // of the wedge test, in length
   glm::dvec3 lo, hi;   // the box of the apexes (growForShadowOrigins)
   double pad = 0.0;    // how far that grew the box of the tile's points: |O - P| at most
-  // The points whose hull holds every light triangle of the tile: the box's corners, A and B.
-  glm::dvec3 hull[10];
+  // Every light triangle of the tile lies in the hull of the box lo..hi and the light's ends.
+  glm::dvec3 lightA, lightB;
   double scale = 0.0;  // of the hull's coordinates, for the margin of the plane tests
   // Unit normals of the light triangle's two sloping sides at the box's centre (in its light
   // plane, across A -> centre and centre -> B); none where the centre is on the axis.
@@ -54,8 +54,7 @@ glm::dvec2 hullExtent(const TileCone& c, const glm::dvec3& n);
 // The cone of the tile whose points lie in lo..hi; with sectors, also the sectors to walk.
 TileCone tileCone(const GpuLinearLight& light, glm::vec3 lo, glm::vec3 hi, bool sectors) {
   const glm::vec3 a(light.a), b(light.b);
-  const float rawLo = lo.x;
-  growForShadowOrigins(lo, hi, a, b);
+  const float pad = growForShadowOrigins(lo, hi, a, b);
   const glm::dvec3 A(a), ab(glm::dvec3(b) - A), e1(light.e1), e2(light.e2);
   const double ab2 = glm::dot(ab, ab);
   const glm::dvec3 centre = 0.5 * (glm::dvec3(lo) + glm::dvec3(hi)) - A;
@@ -63,12 +62,10 @@ TileCone tileCone(const GpuLinearLight& light, glm::vec3 lo, glm::vec3 hi, bool 
   TileCone c;
   c.lo = glm::dvec3(lo);
   c.hi = glm::dvec3(hi);
-  c.pad = double(rawLo) - double(lo.x);
-  for (int k = 0; k < 8; ++k)
-    c.hull[k] = glm::dvec3(k & 1 ? hi.x : lo.x, k & 2 ? hi.y : lo.y, k & 4 ? hi.z : lo.z);
-  c.hull[8] = glm::dvec3(a);
-  c.hull[9] = glm::dvec3(b);
-  for (const glm::dvec3& p : c.hull)
+  c.pad = double(pad);
+  c.lightA = glm::dvec3(a);
+  c.lightB = glm::dvec3(b);
+  for (const glm::dvec3& p : {c.lo, c.hi, c.lightA, c.lightB})
     c.scale = std::max(c.scale, std::max(std::abs(p.x), std::max(std::abs(p.y), std::abs(p.z))));
   {
     const glm::dvec3 B(b), M = 0.5 * (c.lo + c.hi);
@@ -236,7 +233,7 @@ void markPieces(const Occluders& occluders, const TileCone& c, std::vector<GpuCe
 glm::dvec2 hullExtent(const TileCone& c, const glm::dvec3& n) {
   const double centre = glm::dot(0.5 * (c.lo + c.hi), n);
   const double half = glm::dot(0.5 * (c.hi - c.lo), glm::abs(n));
-  const double a = glm::dot(c.hull[8], n), b = glm::dot(c.hull[9], n);
+  const double a = glm::dot(c.lightA, n), b = glm::dot(c.lightB, n);
   return {std::min(centre - half, std::min(a, b)), std::max(centre + half, std::max(a, b))};
 }
 
@@ -296,14 +293,14 @@ bool tileAbovePlane(const TilePixels& px, const TileCone& c, glm::dvec3 n, doubl
   if (!(nl > 0.0)) return false;
   n /= nl;
   d /= nl;
-  const double L = glm::length(c.hull[9] - c.hull[8]);
+  const double L = glm::length(c.lightB - c.lightA);
   const double lightMargin = c.pad + double(LINEA_LINE_CLEARANCE) * L + 1e-3 * L;
-  if (!(glm::dot(n, c.hull[8]) - d > lightMargin && glm::dot(n, c.hull[9]) - d > lightMargin))
+  if (!(glm::dot(n, c.lightA) - d > lightMargin && glm::dot(n, c.lightB) - d > lightMargin))
     return false;
   // The fragment's rounding: a few float steps of the coordinates' scale, and of the distances
   // from the tile to the surface's far corners (`extent`: a floor's two triangles span the room).
   const double rounding = 2e-7 * std::max(c.scale, extent);
-  const glm::dvec3 mid = 0.5 * (c.hull[8] + c.hull[9]);
+  const glm::dvec3 mid = 0.5 * (c.lightA + c.lightB);
   const PositionImage& im = *px.image;
   for (int y = px.y0; y < px.y1; ++y)
     for (int x = px.x0; x < px.x1; ++x) {
@@ -429,7 +426,7 @@ int defaultTileSize(int sectors, bool softwareRasteriser) {
   return softwareRasteriser && sectors <= 72 ? kDefaultTileSize : 0;
 }
 
-void growForShadowOrigins(glm::vec3& lo, glm::vec3& hi, const glm::vec3& a, const glm::vec3& b) {
+float growForShadowOrigins(glm::vec3& lo, glm::vec3& hi, const glm::vec3& a, const glm::vec3& b) {
   // |O - P| <= clearance (the lift to Q) + LINEA_SHADOW_BIAS (max |Q_i| + |mid - Q|) (the
   // offset along the unit normal, taken at Q); at P the second term is that within 2 bias
   // clearance, which the factor 1.01 covers. Both terms are convex in P, so their largest over
@@ -449,6 +446,7 @@ void growForShadowOrigins(glm::vec3& lo, glm::vec3& hi, const glm::vec3& a, cons
       1.01f * (LINEA_LINE_CLEARANCE * L + LINEA_SHADOW_BIAS * scale) + 4e-6f * (extent + L);
   lo -= glm::vec3(pad);
   hi += glm::vec3(pad);
+  return pad;
 }
 
 TileLists buildTileLists(const LightBuffers& buffers, const std::vector<GpuLinearLight>& lights,

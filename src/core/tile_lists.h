@@ -71,6 +71,7 @@ void buildTileLists(const LightBuffers& buffers, const std::vector<GpuLinearLigh
 // The box around what a tile's shadow origins O can be for the light a->b: the tile's points
 // lo..hi grown by the most that the lift off the light's line and the shadow offset move one
 // (liftOffLightLine, shadowOffset), with rounding to spare.
-void growForShadowOrigins(glm::vec3& lo, glm::vec3& hi, const glm::vec3& a, const glm::vec3& b);
+// Returns that most, the pad.
+float growForShadowOrigins(glm::vec3& lo, glm::vec3& hi, const glm::vec3& a, const glm::vec3& b);
 
 }  // namespace linea
