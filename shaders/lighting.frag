@@ -144,11 +144,9 @@ void main() {
   }
   vec3 P = position.xyz;
   vec3 N = normalSlot.xyz;
-  ChebFit fit = fetchChebFit(chebTable, int(normalSlot.w + 0.5));
-  // Cylinder lights integrate cos^(n + 1) (linear_light.glsl).
-  ChebFit fitCylinder =
-      cylinderFitOffset > 0 ? fetchChebFit(chebTable, int(normalSlot.w + 0.5) + cylinderFitOffset)
-                            : fit;
+  // The shininess slot; each light reads its fit where it is used (a fit held through the
+  // light loops, and the cylinder model's beside it, cost registers).
+  int slot = int(normalSlot.w + 0.5);
   vec3 V = safeNormalize(eyeWorld - P);
   vec3 R = safeNormalize(reflectView(N, V));
 
@@ -169,7 +167,9 @@ void main() {
 #endif
   for (int i = 0; i < linearLightCount; ++i) {
     GpuLinearLight light = linearLights[i];
-    ChebFit lightFit = emissionOf(light) == LINEA_EMISSION_CYLINDER ? fitCylinder : fit;
+    // Cylinder lights integrate cos^(n + 1) (linear_light.glsl).
+    ChebFit lightFit = fetchChebFit(
+        chebTable, emissionOf(light) == LINEA_EMISSION_CYLINDER ? slot + cylinderFitOffset : slot);
     vec4 terms = linearLightShadowedIn(P, N, R, light, lightFit, shadows,
                                        tileCells >= 0 ? tileCells + i : -1);
     if (i == 0) {
@@ -184,12 +184,13 @@ void main() {
     overflowed = overflowed || mod(terms.w, 2.0) > 0.5;
     truncated = truncated || terms.w > 1.5;
   }
+  ChebFit pointFit = fetchChebFit(chebTable, slot);
   for (int i = 0; i < pointLightCount; ++i) {
     GpuPointLight light = pointLights[i];
-    vec2 terms = pointLightTerms(P, N, R, light.position.xyz, fit.shininess);
+    vec2 terms = pointLightTerms(P, N, R, light.position.xyz, pointFit.shininess);
     if (light.intensity.w > 0.5) {  // a points:N stand-in of a cylinder light
       GpuLinearLight tube = linearLights[light.shadow.x];
-      terms *= cylinderWeight(P, light.position.xyz, normalize(tube.b.xyz - tube.a.xyz));
+      terms *= cylinderWeight(P, light.position.xyz, tube.u.xyz);
     }
     bool first = visibleFraction && linearLightCount == 0 && light.shadow.x == 0;
     if (first) firstUnshadowed += terms.x;

@@ -4,22 +4,27 @@
 # (DESIGN.md section 7). Needs Debian's glslang-tools, mesa-vulkan-drivers, libvulkan-dev and
 # a C compiler.
 #
-#   tools/shader-stats.sh [--family F]... [--program NAME]...
+#   tools/shader-stats.sh [--family F]... [--program NAME]... [--dump DIR]
 #
 # Prints one line per program and family with the fragment (or compute) stage's VGPRs, SGPRs,
-# scratch bytes, waves per SIMD and instruction count (see the header line). Exit status 0,
-# 1 when a program fails to compile, 3 when a tool is missing (the message says which).
+# scratch bytes, waves per SIMD and instruction count (see the header line). --dump DIR also
+# writes each program's expanded GLSL and, per family, ACO's IR with its register demand before
+# every instruction and the values live out of every block (NAME.FAMILY.aco.txt: where the
+# registers go). Exit status 0, 1 when a program fails to compile, 3 when a tool is missing (the
+# message says which).
 set -euo pipefail
 root="$(cd "$(dirname "$0")/.." && pwd)"
 shaders="$root/shaders"
 
 families=()
 only=()
+dump=
 while [ $# -gt 0 ]; do
   case "$1" in
     --family) families+=("$2"); shift 2 ;;
     --program) only+=("$2"); shift 2 ;;
-    -h|--help) sed -n '2,12p' "$0" | sed 's/^# \{0,1\}//'; exit 0 ;;
+    --dump) dump="$2"; shift 2 ;;
+    -h|--help) sed -n '2,14p' "$0" | sed 's/^# \{0,1\}//'; exit 0 ;;
     *) echo "shader-stats: unknown argument $1" >&2; exit 2 ;;
   esac
 done
@@ -110,6 +115,13 @@ for entry in "${programs[@]}"; do
       cat "$work/stats.err" >&2
       status=1
       continue
+    fi
+    if [ -n "$dump" ]; then
+      mkdir -p "$dump"
+      cp "$work/$name".*.glsl "$dump/" 2>/dev/null || true
+      RADV_FORCE_FAMILY="$family" VK_ICD_FILENAMES="$icd" RADV_DEBUG=shaders,nocache \
+        ACO_DEBUG=liveinfo "$work/pipeline_stats" "${args[@]}" > /dev/null \
+        2> "$dump/$name.$family.aco.txt" || true
     fi
     awk -F'\t' -v name="$name" -v family="$family" '
       $1 == "Fragment Shader" || $1 == "Compute Shader" {

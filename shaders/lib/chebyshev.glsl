@@ -12,6 +12,7 @@
 #define LINEA_CHEB_COEFFICIENT(fit, k) (fit).c[k]
 #define LINEA_CHEB_COUNT(fit) (fit).count
 #define LINEA_CHEB_THETA_C(fit) (fit).thetaC
+#define LINEA_CHEB_SHININESS(fit) (fit).shininess
 #endif
 
 // Clenshaw summation of sum_k c[k] T_k(y), y in [-1, 1].

@@ -13,10 +13,8 @@ const float LINEA_REACH_MARGIN = 1e-4f;
 // -pi + 2 pi (k + 1) / S) measured from e1 towards e2; the region is where X's projection onto
 // the axis falls. Returns the sector; region and the distance to the axis are written out.
 int lightSectorOf(GpuLinearLight light, vec3 X, OUT(int) region, OUT(float) axisDistance) {
-  vec3 A = vec3(light.a);
-  vec3 ab = vec3(light.b) - A;
-  vec3 ax = X - A;
-  float t = dot(ax, ab) / dot(ab, ab);
+  vec3 ax = X - vec3(light.a);
+  float t = dot(ax, vec3(light.ab)) / light.ab.w;
   region = t < 0.0f ? LINEA_REGION_BEFORE : (t > 1.0f ? LINEA_REGION_AFTER : LINEA_REGION_CENTRE);
   float x = dot(ax, vec3(light.e1));
   float y = dot(ax, vec3(light.e2));
@@ -38,8 +36,7 @@ const int LINEA_MAX_LIGHT_ENTRIES = 16384;
 
 // X's position along the light's axis: 0 at A, 1 at B.
 float axialPosition(GpuLinearLight light, vec3 X) {
-  vec3 ab = vec3(light.b) - vec3(light.a);
-  return dot(X - vec3(light.a), ab) / dot(ab, ab);
+  return dot(X - vec3(light.a), vec3(light.ab)) / light.ab.w;
 }
 
 // The lower edge of slab k (0..20; 0 and 20 are -inf and +inf): see types.glsl.
@@ -284,11 +281,10 @@ void subtractCells(GpuLinearLight light, int sector, float tO, float reach, Ligh
 void subtractShadows(vec3 Q, vec3 N, GpuLinearLight light, float t0, float t1, int tileCells,
                      INOUT(VisibleSet) vs, INOUT(int) budget, INOUT(int) tested,
                      INOUT(bool) truncated) {
-  vec3 A = vec3(light.a);
-  vec3 B = vec3(light.b);
-  vec3 offset = shadowOffset(Q, N, A, B);
+  LightAxis ax = axisOf(light);
+  vec3 offset = shadowOffset(Q, N, ax.A, ax.B);
   LightPlane lp;
-  if (!lightPlaneFromShadow(Q, offset, A, B, t0, t1, lp)) return;
+  if (!lightPlaneFromShadow(Q, offset, ax, t0, t1, lp)) return;
   int region;
   float axisDistance;
   int sector = lightSectorOf(light, Q + offset, region, axisDistance);
@@ -318,13 +314,12 @@ const int LINEA_MAX_SHADOW_WALKS = 32;
 // walk again pay for that.
 vec4 linearLightShadowedIn(vec3 P, vec3 N, vec3 R, GpuLinearLight light, ChebFit fit,
                            bool shadows, int tileCells) {
-  vec3 A = vec3(light.a);
-  vec3 B = vec3(light.b);
-  if (!(length(B - A) > 0.0f)) return vec4(0.0f);
-  vec3 Q = liftOffLightLine(P, N, A, B);
+  LightAxis ax = axisOf(light);
+  if (!(ax.L > 0.0f)) return vec4(0.0f);
+  vec3 Q = liftOffLightLine(P, N, ax);
   float t0;
   float t1;
-  if (!tangentPlaneCut(Q, N, A, B, t0, t1)) return vec4(0.0f);
+  if (!tangentPlaneCut(Q, N, ax.A, ax.B, t0, t1)) return vec4(0.0f);
   vec2 sum = vec2(0.0f);
   int tested = 0;
   bool overflowed = false;
@@ -340,13 +335,13 @@ vec4 linearLightShadowedIn(vec3 P, vec3 N, vec3 R, GpuLinearLight light, ChebFit
     }
     VisibleSet vs = visibleSetOf(from, t1);
     if (shadows) subtractShadows(Q, N, light, from, t1, tileCells, vs, budget, tested, truncated);
-    LinearLightFrame frame = linearLightFrameOf(P, N, R, A, B, emissionOf(light), fit);
+    LinearLightFrame frame = linearLightFrameOf(P, N, R, ax, emissionOf(light), fit);
     for (int i = 0; i < vs.count; ++i)
       sum += linearLightSegment(frame, vs.lo[i], vs.hi[i], vs.lo[i] == t0 && t0 > 0.0f,
                                 vs.hi[i] == t1 && t1 < 1.0f, fit);
     if (!vs.overflowed) break;
     overflowed = walks == LINEA_MAX_SHADOW_WALKS;
-    from = vs.end;
+    from = windowEnd(vs, t1);
   }
   return vec4(sum, float(tested), (overflowed ? 1.0f : 0.0f) + (truncated ? 2.0f : 0.0f));
 }

@@ -25,6 +25,53 @@ const float LINEA_SIMPSON_MAX_WIDTH = 0.1f;
 // Simpson's error at 0.5 lobe widths (h^5 / 2880 max |f''''|) is ~1e-5 of the lobe.
 const float LINEA_SIMPSON_NEAR_MAX_WIDTH = 0.5f;
 
+// The light's segment as every fragment uses it: A, B, B - A, its length L and direction u.
+// The same for all fragments, so the renderer derives it once per light on the CPU and keeps it
+// in the light record (GpuLinearLight; axisOf): a GPU then reads it into scalar registers where
+// computing it per fragment held it in vector ones (RDNA has no scalar float ALU; 8 of the
+// lighting pass's VGPRs: docs/bench/shader-stats.md). lightAxisOf is that derivation, for the
+// record and for callers with bare end points.
+struct LightAxis {
+  vec3 A;
+  vec3 B;
+  vec3 ab;    // B - A
+  float L2;   // |B - A|^2
+  vec3 u;     // (B - A) / L
+  float L;    // |B - A|
+  vec3 uErr;  // (B - A) exactly, minus u L: u's direction error times L (perpendicularFromLine)
+  float clearance;  // LINEA_LINE_CLEARANCE L
+};
+
+LightAxis lightAxisOf(vec3 A, vec3 B) {
+  LightAxis ax;
+  ax.A = A;
+  ax.B = B;
+  precise vec3 ab = B - A;
+  ax.ab = ab;
+  ax.L2 = dot(ab, ab);
+  ax.L = length(ab);
+  ax.u = ab / ax.L;
+  // B - A's own rounding error (TwoSum), and the fused residual of u L.
+  vec3 abErr = twoSumError(B, -A, ab);
+  precise vec3 uErr = fusedMultiplyAdd(-ax.u, vec3(ax.L), ab) + abErr;
+  ax.uErr = uErr;
+  ax.clearance = LINEA_LINE_CLEARANCE * ax.L;
+  return ax;
+}
+
+LightAxis axisOf(GpuLinearLight light) {
+  LightAxis ax;
+  ax.A = vec3(light.a);
+  ax.B = vec3(light.b);
+  ax.ab = vec3(light.ab);
+  ax.L2 = light.ab.w;
+  ax.u = vec3(light.u);
+  ax.L = light.u.w;
+  ax.uErr = vec3(light.uErr);
+  ax.clearance = light.uErr.w;
+  return ax;
+}
+
 // The direction in which a point closer than the clearance to the segment moves away from it:
 // straight out from the line (w from the line to the point, d = |w|, u along the line), or,
 // so close that w's direction is rounding noise, deterministically towards the lit side.
@@ -37,36 +84,35 @@ vec3 liftDirection(vec3 N, vec3 u, vec3 w, float d, float clearance) {
 // P moved away from the segment A-B if it lies closer to it than the clearance. Only beside the
 // segment do the integrals diverge; beyond its ends (even on the line's extension) they are
 // finite and P stays where it is.
-vec3 liftOffLightLine(vec3 P, vec3 N, vec3 A, vec3 B) {
-  vec3 ab = B - A;
-  float L = length(ab);
-  vec3 u = ab / L;
-  vec3 ap = P - A;
-  float s = dot(ap, u);
-  vec3 w = ap - s * u;  // from the line to P, perpendicular to it
+vec3 liftOffLightLine(vec3 P, vec3 N, LightAxis ax) {
+  vec3 ap = P - ax.A;
+  float s = dot(ap, ax.u);
+  vec3 w = ap - s * ax.u;  // from the line to P, perpendicular to it
   float d = length(w);
-  float clearance = LINEA_LINE_CLEARANCE * L;
-  if (d >= clearance || s < 0.0f || s > L) return P;
-  return P + (clearance - d) * liftDirection(N, u, w, d, clearance);
+  float clearance = ax.clearance;
+  if (d >= clearance || s < 0.0f || s > ax.L) return P;
+  return P + (clearance - d) * liftDirection(N, ax.u, w, d, clearance);
 }
 
-// The perpendicular from P to the line through A and B: w = (A - P) minus its component along
-// u = (B - A) / L (u and L as the caller computed them from B - A). Close to a long line
-// (d << |A - P|) the plain form loses d to rounding: A - P, B - A and u are each off by ~3e-8 of
-// their size, which tilts and turns the light plane by ~3e-8 |A - P| / d (1e-3 rad at
-// d = 1e-4 L), enough to move a narrow specular lobe (n = 10^4: 0.01 rad) by a tenth of its
-// width. Here the rounding errors of A - P and B - A are kept (TwoSum), the projection is fused,
-// and the errors are added back to first order: w is then as good as the float inputs define it.
-vec3 perpendicularFromLine(vec3 P, vec3 A, vec3 B, vec3 u, float L) {
-  precise vec3 ab = B - A;
-  vec3 abErr = twoSumError(B, -A, ab);
-  precise vec3 ap = A - P;
-  vec3 apErr = twoSumError(A, -P, ap);
-  float s = dot(ap, u);
+vec3 liftOffLightLine(vec3 P, vec3 N, vec3 A, vec3 B) {
+  return liftOffLightLine(P, N, lightAxisOf(A, B));
+}
+
+// The perpendicular from P to the light's line: w = (A - P) minus its component along u. Close
+// to a long line (d << |A - P|) the plain form loses d to rounding: A - P, B - A and u are each
+// off by ~3e-8 of their size, which tilts and turns the light plane by ~3e-8 |A - P| / d
+// (1e-3 rad at d = 1e-4 L), enough to move a narrow specular lobe (n = 10^4: 0.01 rad) by a
+// tenth of its width. Here the rounding error of A - P is kept (TwoSum), the projection is
+// fused, and the errors are added back to first order with u's (LightAxis::uErr, from B - A's
+// TwoSum error and the fused residual of u L): w is then as good as the float inputs define it.
+// s is A's position along the line from P's foot: -s is P's along it from A.
+vec3 perpendicularFromLine(vec3 P, LightAxis ax, OUT(float) s) {
+  vec3 u = ax.u;
+  precise vec3 ap = ax.A - P;
+  vec3 apErr = twoSumError(ax.A, -P, ap);
+  s = dot(ap, u);
   precise vec3 w = fusedMultiplyAdd(vec3(-s), u, ap);
-  // (B - A) exactly, minus u L: u's direction error, times L.
-  precise vec3 uErr = fusedMultiplyAdd(-u, vec3(L), ab) + abErr;
-  w = w + (apErr - (s / L) * uErr);
+  w = w + (apErr - (s / ax.L) * ax.uErr);
   return w - dot(w, u) * u;
 }
 
@@ -109,24 +155,28 @@ struct LinearLightFrame {
 // Re-deriving it from the moved point in float would turn it by ulp(|P|) / clearance (3e-4 rad
 // at |P| = L / 2), a jump across the clearance edge of several percent of a narrow lobe
 // (n = 10^4).
-LinearLightFrame linearLightFrameOf(vec3 P, vec3 N, vec3 R, vec3 A, vec3 B, int emission,
+LinearLightFrame linearLightFrameOf(vec3 P, vec3 N, vec3 R, LightAxis ax, int emission,
                                     ChebFit fit) {
   LinearLightFrame f;
   f.P = P;
   f.N = N;
   f.R = R;
-  f.A = A;
-  f.ab = B - A;
-  f.L = length(f.ab);
-  f.u = f.ab / f.L;
+  f.A = ax.A;
+  f.ab = ax.ab;
+  f.L = ax.L;
+  f.u = ax.u;
   f.emission = emission;
-  f.n = emission == LINEA_EMISSION_CYLINDER ? fit.shininess - 1.0f : fit.shininess;
+  float shininess = LINEA_CHEB_SHININESS(fit);
+  f.n = emission == LINEA_EMISSION_CYLINDER ? shininess - 1.0f : shininess;
 
   // The perpendicular from P to the line, and P's distance d from it.
-  vec3 w = perpendicularFromLine(P, A, B, f.u, f.L);
+  // foot: P's position along the line from A, -dot(A - P, u), which is dot(P - A, u) exactly
+  // (taken from here, not again: a compiler keeps a value it has seen before in a register).
+  float aFromFoot;
+  vec3 w = perpendicularFromLine(P, ax, aFromFoot);
+  float foot = -aFromFoot;
   float d = length(w);
-  float clearance = LINEA_LINE_CLEARANCE * f.L;
-  float foot = dot(P - A, f.u);
+  float clearance = ax.clearance;
   f.lift = vec3(0.0f);
   if (d < clearance && foot >= 0.0f && foot <= f.L) {
     vec3 wLifted = d > 0.01f * clearance ? w * (clearance / d)
@@ -138,6 +188,11 @@ LinearLightFrame linearLightFrameOf(vec3 P, vec3 N, vec3 R, vec3 A, vec3 B, int 
   f.e2 = w / f.d;
   f.nearLine = f.d < 0.99f * clearance;
   return f;
+}
+
+LinearLightFrame linearLightFrameOf(vec3 P, vec3 N, vec3 R, vec3 A, vec3 B, int emission,
+                                    ChebFit fit) {
+  return linearLightFrameOf(P, N, R, lightAxisOf(A, B), emission, fit);
 }
 
 // (Delta - sin Delta) / Delta for Delta in [0, pi], without the cancellation of the plain form

@@ -24,6 +24,9 @@ const int LINEA_EMISSION_CYLINDER = 1;
 struct GpuLinearLight {
   vec4 a;          // xyz: end point A
   vec4 b;          // xyz: end point B
+  vec4 ab;         // xyz: B - A, w: |B - A|^2 (lightAxisOf, derived on the CPU: see LightAxis)
+  vec4 u;          // xyz: (B - A) / L, w: L = |B - A|
+  vec4 uErr;       // xyz: (B - A) exactly, minus u L; w: the clearance LINEA_LINE_CLEARANCE L
   vec4 intensity;  // rgb: intensity per unit length; w: emission model (LINEA_EMISSION_*)
   vec4 e1;         // xyz: unit, perpendicular to B - A: angle 0 of the sectors around the axis
   vec4 e2;         // xyz: unit, (B - A) / L x e1: angle pi/2
@@ -74,9 +77,9 @@ struct GpuOccluder {
 // 0.5, 0.75 | 1, 1.25, 1.5, 2, 3, 5, 9, 17, +inf (slabEdge); cell = first + 20 sector + slab,
 // each a run of entries sorted by axisDistance, listing triangles and spheres. The next 20 S
 // cells (cell + 20 S) list the boxes, which a walk visits first (large, they hide the most and
-// shrink the light triangle soonest). Then come S mask cells, one per sector (first + 40 S + sector): bit k of `first`
-// (of `count`) is set when the sector's slab k lists any triangle or sphere (any box), so that a
-// walk visits only those (most of a room's cells are empty).
+// shrink the light triangle soonest). Then come S mask cells, one per sector (first + 40 S +
+// sector): bit k of `first` (of `count`) is set when the sector's slab k lists any triangle or
+// sphere (any box), so that a walk visits only those (most of a room's cells are empty).
 const int LINEA_REGION_BEFORE = 0;  // t < 0, before A
 const int LINEA_REGION_CENTRE = 1;  // 0 <= t <= 1
 const int LINEA_REGION_AFTER = 2;   // t > 1, after B
@@ -110,13 +113,13 @@ const int LINEA_SSBO_CELL_ENTRIES = 4;
 // The visible part of a window [t0, t1] of a light's parameter range: at most
 // LINEA_MAX_VISIBLE - 1 sorted, disjoint intervals (the last slot takes a split's extra piece).
 // When a subtraction fills the last slot, the set gives up its last piece and ends where that
-// piece began (end < t1, overflowed set): what it holds stays exact over [t0, end], and the rest
-// of the window is for another walk to take (linearLightShadowedIn, light_buffer.glsl).
+// piece began (end < t1, overflowed set; the piece's start stays in the last slot: windowEnd,
+// visibility.glsl): what it holds stays exact over [t0, end], and the rest of the window is for
+// another walk to take (linearLightShadowedIn, light_buffer.glsl).
 const int LINEA_MAX_VISIBLE = 4;
 struct VisibleSet {
   int count;
   bool overflowed;
-  float end;
   float lo[LINEA_MAX_VISIBLE];
   float hi[LINEA_MAX_VISIBLE];
 };

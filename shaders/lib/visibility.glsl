@@ -38,7 +38,6 @@ VisibleSet visibleSetOf(float t0, float t1) {
   VisibleSet vs;
   vs.count = t1 > t0 ? 1 : 0;
   vs.overflowed = false;
-  vs.end = t1;
   for (int i = 0; i < LINEA_MAX_VISIBLE; ++i) {
     vs.lo[i] = 0.0f;
     vs.hi[i] = 0.0f;
@@ -84,10 +83,17 @@ void subtractHidden(INOUT(VisibleSet) vs, float h0, float h1) {
   kept.count = count;
   if (count == LINEA_MAX_VISIBLE) {
     kept.overflowed = true;
-    kept.end = kept.lo[LINEA_MAX_VISIBLE - 1];
     kept.count = LINEA_MAX_VISIBLE - 1;
   }
   vs = kept;
+}
+
+// Where the set's window ends: t1, the window's own end, until a subtraction fills the set,
+// then where the piece it gave up began, which stays in the last slot (only a subtraction that
+// fills the set writes that slot). Read, not held: a GPU keeps every field of the set in
+// registers through the walk.
+float windowEnd(VisibleSet vs, float t1) {
+  return vs.overflowed ? vs.lo[LINEA_MAX_VISIBLE - 1] : t1;
 }
 
 // The upper end of the set's last piece (the set not empty), with constant indices.
@@ -124,22 +130,26 @@ struct LightPlane {
 
 // The light plane from O = P + offset (offset = shadowOffset). False when O lies on the light's
 // line (no light plane).
-bool lightPlaneFromShadow(vec3 P, vec3 offset, vec3 A, vec3 B, float t0, float t1,
+bool lightPlaneFromShadow(vec3 P, vec3 offset, LightAxis ax, float t0, float t1,
                           OUT(LightPlane) lp) {
-  vec3 ab = B - A;
   lp.origin = P;
   lp.offset = offset;
-  lp.L = length(ab);
+  lp.L = ax.L;
   lp.t0 = t0;
   lp.t1 = t1;
-  lp.u = ab / lp.L;
-  vec3 ao = (A - P) - offset;
+  lp.u = ax.u;
+  vec3 ao = (ax.A - P) - offset;
   lp.s0 = dot(ao, lp.u);
   vec3 w = ao - lp.s0 * lp.u;
   lp.d = length(w);
   lp.e2 = lp.d > 0.0f ? w / lp.d : anyPerpendicular(lp.u);
   lp.m = cross(lp.u, lp.e2);
   return lp.d > 0.0f && lp.L > 0.0f;
+}
+
+bool lightPlaneFromShadow(vec3 P, vec3 offset, vec3 A, vec3 B, float t0, float t1,
+                          OUT(LightPlane) lp) {
+  return lightPlaneFromShadow(P, offset, lightAxisOf(A, B), t0, t1, lp);
 }
 
 // The light plane from a given O.

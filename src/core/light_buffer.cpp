@@ -310,8 +310,16 @@ GpuLinearLight gpuLinearLight(const glm::vec3& a, const glm::vec3& b, const glm:
                               int firstCell, int sectors) {
   glm::vec3 e1, e2;
   lightAxisFrame(a, b, e1, e2);
-  return {glm::vec4(a, 1.0f),  glm::vec4(b, 1.0f),  glm::vec4(intensity, 0.0f),
-          glm::vec4(e1, 0.0f), glm::vec4(e2, 0.0f), glm::ivec4(firstCell, sectors, 0, 0)};
+  const shared::LightAxis axis = shared::lightAxisOf(a, b);
+  return {glm::vec4(a, 1.0f),
+          glm::vec4(b, 1.0f),
+          glm::vec4(axis.ab, axis.L2),
+          glm::vec4(axis.u, axis.L),
+          glm::vec4(axis.uErr, axis.clearance),
+          glm::vec4(intensity, 0.0f),
+          glm::vec4(e1, 0.0f),
+          glm::vec4(e2, 0.0f),
+          glm::ivec4(firstCell, sectors, 0, 0)};
 }
 
 int appendLinearLightCells(LightBuffers& buffers, const glm::vec3& a, const glm::vec3& b,

@@ -151,7 +151,7 @@ GridShadow gridShadow(const OccluderGrid& g, const std::vector<GpuOccluder>& occ
     for (int k = 0; k < vs.count; ++k) r.pieces.emplace_back(vs.lo[k], vs.hi[k]);
     if (!vs.overflowed) break;
     r.overflowed = walk + 1 == shared::LINEA_MAX_SHADOW_WALKS;
-    from = vs.end;
+    from = shared::windowEnd(vs, t1);
   }
   return r;
 }

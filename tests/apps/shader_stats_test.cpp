@@ -22,6 +22,7 @@ TEST(ShaderStats, LightingPassOnRdna2) {
   const std::string cmd =
       "bash " + shellQuote(std::string(LINEA_SOURCE_DIR) + "/tools/shader-stats.sh") +
       " --family navi21 --program lighting-shadowed --program lighting-shadowed-boxes "
+      "--program lighting-shadowed-tiles "
       "--program gbuffer >" +
       shellQuote(out.string()) + " 2>" + shellQuote(err.string());
   const int raw = std::system(cmd.c_str());
@@ -55,18 +56,24 @@ TEST(ShaderStats, LightingPassOnRdna2) {
   }
   ASSERT_EQ(byProgram.count("lighting-shadowed"), 1u) << readText(out);
   ASSERT_EQ(byProgram.count("lighting-shadowed-boxes"), 1u) << readText(out);
+  ASSERT_EQ(byProgram.count("lighting-shadowed-tiles"), 1u) << readText(out);
   ASSERT_EQ(byProgram.count("gbuffer"), 1u) << readText(out);
   const Stats& lighting = byProgram["lighting-shadowed"];
-  // Issue 15: at most 3500 instructions (5047 before the lean shader). Its register goal, 80
-  // VGPRs, is not reached yet (120 before): 96 is today's, held so that it does not grow back.
+  // Issue 15: at most 80 VGPRs and 3500 instructions (120 and 5047 before the lean shader), so
+  // that 12 waves share a SIMD.
   EXPECT_LE(lighting.instructions, 3500);
-  EXPECT_LE(lighting.vgprs, 96);
-  EXPECT_GE(lighting.waves, 10);
+  EXPECT_LE(lighting.vgprs, 80);
+  EXPECT_GE(lighting.waves, 12);
   // A scene with boxes (issue 12: one occluder each, walked in cells of their own) gets the
-  // program that walks them: within the same instruction budget; 120 VGPRs when it landed.
+  // program that walks them: within the same instruction budget; 120 VGPRs when it landed, 104
+  // since the light's axis comes from its record. The screen tiles' walk (linea render's
+  // default on a software rasteriser): 112 when it landed, 96 since.
   const Stats& boxes = byProgram["lighting-shadowed-boxes"];
   EXPECT_LE(boxes.instructions, 3500);
-  EXPECT_LE(boxes.vgprs, 120);
+  EXPECT_LE(boxes.vgprs, 104);
+  const Stats& tiles = byProgram["lighting-shadowed-tiles"];
+  EXPECT_LE(tiles.instructions, 3500);
+  EXPECT_LE(tiles.vgprs, 96);
 }
 
 }  // namespace

@@ -54,7 +54,7 @@ TEST(VisibleSet, AFullSetEndsAtItsLastPieceAndStaysExactBeforeIt) {
   }
   ASSERT_EQ(vs.count, M - 1);
   EXPECT_FALSE(vs.overflowed);
-  EXPECT_EQ(vs.end, 1.0f);
+  EXPECT_EQ(shared::windowEnd(vs, 1.0f), 1.0f);
   const float lastLo = float(M - 2) / float(M) + 0.001f;
   EXPECT_FLOAT_EQ(vs.lo[M - 2], lastLo);
   // A split of the last interval gives up its right part: the set ends at 0.91.
@@ -63,17 +63,17 @@ TEST(VisibleSet, AFullSetEndsAtItsLastPieceAndStaysExactBeforeIt) {
   ASSERT_EQ(vs.count, M - 1);
   EXPECT_FLOAT_EQ(vs.lo[M - 2], lastLo);
   EXPECT_FLOAT_EQ(vs.hi[M - 2], 0.9f);
-  EXPECT_FLOAT_EQ(vs.end, 0.91f);
+  EXPECT_FLOAT_EQ(shared::windowEnd(vs, 1.0f), 0.91f);
   // A split of the first gives up the last interval: the set ends where that began.
   shared::subtractHidden(vs, 0.01f, 0.02f);
   ASSERT_EQ(vs.count, M - 1);
   EXPECT_FLOAT_EQ(vs.hi[0], 0.01f);
   EXPECT_FLOAT_EQ(vs.lo[1], 0.02f);
-  EXPECT_FLOAT_EQ(vs.end, lastLo);
+  EXPECT_FLOAT_EQ(shared::windowEnd(vs, 1.0f), lastLo);
   EXPECT_FLOAT_EQ(vs.hi[M - 2], lastLo - 0.002f);
   // A cut beyond the end changes nothing.
   shared::subtractHidden(vs, 0.95f, 0.97f);
-  EXPECT_FLOAT_EQ(vs.end, lastLo);
+  EXPECT_FLOAT_EQ(shared::windowEnd(vs, 1.0f), lastLo);
   ASSERT_EQ(vs.count, M - 1);
   EXPECT_FLOAT_EQ(vs.hi[M - 2], lastLo - 0.002f);
   // Over [0, end] the set is what an unbounded subtraction leaves: end less M - 2 cuts of 0.002
@@ -111,12 +111,12 @@ TEST(VisibleSet, WalkedInWindowsItIsTheUnboundedSubtraction) {
         shared::subtractHidden(vs, std::max(c.x, from), std::min(c.y, 1.0f));
       for (const vec2& p : test::piecesOf(vs)) {
         ASSERT_GE(p.x, from);
-        ASSERT_LE(p.y, vs.end);
+        ASSERT_LE(p.y, shared::windowEnd(vs, 1.0f));
         walked.push_back(p);
       }
       if (!vs.overflowed) break;
-      ASSERT_GT(vs.end, from) << "a walk must make progress";
-      from = vs.end;
+      ASSERT_GT(shared::windowEnd(vs, 1.0f), from) << "a walk must make progress";
+      from = shared::windowEnd(vs, 1.0f);
     }
     filled += walks > 1;
     mostWalks = std::max(mostWalks, walks);
