@@ -28,9 +28,28 @@ bool haveXvfb() {
   GTEST_SKIP() << "xvfb-run, Xvfb or xauth is missing (Debian's xvfb and xauth; tools/setup.sh " \
                   "installs them)"
 
+// linea with `args` in a virtual display, `env` (shell words) before it. linea's exit status
+// and stderr are taken inside the display's session: xvfb-run's own are not linea's (it once
+// exited 5, "problem while cleaning up temporary directory", after a linea that had done what
+// it should). Where the session never ran linea, xvfb-run's status and messages are the result.
+RunResult underXvfb(const std::vector<std::string>& args, const fs::path& dir,
+                    const std::string& env = {}) {
+  const fs::path status = dir / "linea.status", err = dir / "linea.err";
+  std::error_code ec;
+  fs::remove(status, ec);
+  RunResult r = runLinea(args, dir, dir,
+                         env + kXvfb + " sh -c '\"$0\" \"$@\" 2>linea.err; echo $? >linea.status'");
+  if (!fs::exists(status)) return r;
+  r.status = std::stoi(readText(status));
+  r.err = readText(err);
+  fs::remove(status, ec);
+  fs::remove(err, ec);
+  return r;
+}
+
 RunResult view(std::vector<std::string> args, const fs::path& dir) {
   args.insert(args.begin(), "view");
-  return runLinea(args, dir, dir, kXvfb);
+  return underXvfb(args, dir);
 }
 
 RunResult render(std::vector<std::string> args, const fs::path& dir) {
@@ -365,8 +384,8 @@ TEST(View, NoOpenGl45IsAClearError) {
   REQUIRE_XVFB();
   TempDir dir;
   const RunResult r =
-      runLinea({"view", kCafeteria, "--size", "64x48", "--frames", "1", "--screenshot", "s.png"},
-               dir.path(), dir.path(), "env MESA_GL_VERSION_OVERRIDE=3.3 " + kXvfb);
+      underXvfb({"view", kCafeteria, "--size", "64x48", "--frames", "1", "--screenshot", "s.png"},
+                dir.path(), "env MESA_GL_VERSION_OVERRIDE=3.3 ");
   if (r.status == 0) GTEST_SKIP() << "the GL driver ignores MESA_GL_VERSION_OVERRIDE (not Mesa)";
   EXPECT_EQ(r.status, 1) << describe(r);
   EXPECT_NE(r.err.find("OpenGL 4.5"), std::string::npos) << describe(r);
@@ -395,11 +414,16 @@ TEST(View, KeyboardAndMouseFlyTheCamera) {
       "xdotool key --window \"$w\" p; sleep 0.5\n"
       "xdotool key --window \"$w\" Escape\n"
       "wait $viewer\n");
-  const std::string cmd =
-      "cd " + shellQuote(dir.path().string()) + " && LINEA=" + shellQuote(LINEA_BINARY) +
-      " SCENE=" + shellQuote(kCafeteria) + " " + kXvfb + " bash person.sh > person.out 2>&1";
-  const int status = std::system(cmd.c_str());
-  ASSERT_EQ(status, 0) << readText(dir.path() / "person.out") << readText(dir.path() / "view.err");
+  const std::string cmd = "cd " + shellQuote(dir.path().string()) +
+                          " && LINEA=" + shellQuote(LINEA_BINARY) +
+                          " SCENE=" + shellQuote(kCafeteria) + " " + kXvfb +
+                          " sh -c 'bash person.sh > person.out 2>&1; echo $? > person.status'";
+  // The person's status from inside the display's session (see underXvfb).
+  const int raw = std::system(cmd.c_str());
+  const fs::path status = dir.path() / "person.status";
+  ASSERT_TRUE(fs::exists(status)) << "xvfb-run exited " << raw << " before the session ran";
+  ASSERT_EQ(std::stoi(readText(status)), 0)
+      << readText(dir.path() / "person.out") << readText(dir.path() / "view.err");
   const json j = json::parse(readText(dir.path() / "view.json"));
   const json& frames = j["frames"];
   ASSERT_GE(frames.size(), 3u);
