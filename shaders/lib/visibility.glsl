@@ -309,8 +309,9 @@ bool boxFace(GpuOccluder o, vec3 rel, int piece, OUT(vec3) r0, OUT(vec3) r1, OUT
   vec3 t = piece == 0 ? e2 : (piece == 1 ? e0 : e1);
   // X - c along f, in units of |f|^2: beyond +-1 the face at +-f is turned towards X.
   float side = dot(rel, f);
-  if (!(abs(side) > dot(f, f))) return false;
-  // The corners relative to X: the face's centre c +- f less X, then +- s +- t.
+  // The corners relative to X: the face's centre c +- f less X, then +- s +- t. Written on
+  // every path: an out parameter left unwritten on one path is carried by a compiler from one
+  // loop iteration to the next (12 VGPRs through the walk on RDNA2).
   vec3 centre = (side > 0.0f ? 1.0f : -1.0f) * f - rel;
   vec3 low = centre - s;
   vec3 high = centre + s;
@@ -318,7 +319,7 @@ bool boxFace(GpuOccluder o, vec3 rel, int piece, OUT(vec3) r0, OUT(vec3) r1, OUT
   r1 = high - t;
   r2 = high + t;
   r3 = low + t;
-  return true;
+  return abs(side) > dot(f, f);
 }
 
 // A triangle or a sphere.

@@ -65,15 +65,16 @@ TEST(ShaderStats, LightingPassOnRdna2) {
   EXPECT_LE(lighting.vgprs, 80);
   EXPECT_GE(lighting.waves, 12);
   // A scene with boxes (issue 12: one occluder each, walked in cells of their own) gets the
-  // program that walks them: within the same instruction budget; 120 VGPRs when it landed, 104
-  // since the light's axis comes from its record. The screen tiles' walk (linea render's
-  // default on a software rasteriser): 112 when it landed, 96 since.
+  // program that walks them: within the same instruction budget; 120 VGPRs when it landed, 88
+  // since the light's axis comes from its record and a box face's corners are not carried from
+  // one step of the walk to the next. The screen tiles' walk (linea render's default on a
+  // software rasteriser): 112 when it landed, 88 since.
   const Stats& boxes = byProgram["lighting-shadowed-boxes"];
   EXPECT_LE(boxes.instructions, 3500);
-  EXPECT_LE(boxes.vgprs, 104);
+  EXPECT_LE(boxes.vgprs, 88);
   const Stats& tiles = byProgram["lighting-shadowed-tiles"];
   EXPECT_LE(tiles.instructions, 3500);
-  EXPECT_LE(tiles.vgprs, 96);
+  EXPECT_LE(tiles.vgprs, 88);
 }
 
 }  // namespace
