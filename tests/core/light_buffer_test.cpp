@@ -202,6 +202,43 @@ TEST(LightBuffer, PointLightShadowRaysMatchBruteForce) {
 namespace linea {
 namespace {
 
+// The light record carries what every fragment derives from A and B (LightAxis, derived once on
+// the CPU so that a GPU holds it in scalar registers). Shading through the record is what
+// shading from the bare end points gives, bit for bit, for both emission models, near the
+// segment (the clearance lift) and far from it.
+TEST(LightBuffer, TheRecordsAxisShadesAsTheEndPointsDo) {
+  std::mt19937 rng(77);
+  std::uniform_real_distribution<float> U(0.0f, 1.0f);
+  const ChebFit fit = fitSpecularLobe(40.0f, {});
+  long compared = 0, lit = 0;
+  for (int l = 0; l < 200; ++l) {
+    const vec3 a = (U(rng) - 0.5f) * 40.0f * randomUnit(rng);
+    const vec3 b = a + (0.01f + 20.0f * U(rng) * U(rng)) * randomUnit(rng);
+    GpuLinearLight light = gpuLinearLight(a, b, vec3(1), 0, 1);
+    const shared::LightAxis bare = shared::lightAxisOf(a, b);
+    ASSERT_EQ(vec3(light.ab), b - a);
+    ASSERT_EQ(light.u.w, bare.L);
+    for (int emission = 0; emission < 2; ++emission) {
+      light.intensity.w = float(emission);
+      for (int f = 0; f < 50; ++f) {
+        // Some points within the clearance of the segment, the others around it.
+        const float reach = f % 5 == 0 ? 1e-4f * bare.L * U(rng) : 5.0f * U(rng);
+        const vec3 P = glm::mix(a, b, -0.5f + 2.0f * U(rng)) + reach * randomUnit(rng);
+        const vec3 N =
+            glm::normalize(glm::normalize(glm::mix(a, b, U(rng)) - P) + 0.8f * randomUnit(rng));
+        const vec3 R = randomUnit(rng);
+        const glm::vec4 viaRecord = shared::linearLightShadowed(P, N, R, light, fit, false);
+        const vec2 viaEnds = shared::linearLightUnshadowedModel(P, N, R, a, b, emission, fit);
+        ASSERT_EQ(viaRecord.x, viaEnds.x) << "light " << l << " point " << f;
+        ASSERT_EQ(viaRecord.y, viaEnds.y) << "light " << l << " point " << f;
+        ++compared;
+        lit += viaEnds.x > 0.0f;
+      }
+    }
+  }
+  EXPECT_GT(lit, compared / 4) << "the points must see the light";
+}
+
 // slabOf and slabEdge agree: every t lies in its slab, and the slabs are ordered along the axis.
 TEST(LightBuffer, SlabsPartitionTheAxis) {
   for (int k = 0; k < shared::LINEA_SLABS; ++k)
