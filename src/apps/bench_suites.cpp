@@ -756,6 +756,9 @@ void benchRooms(BenchRun& run) {
     md << "(hotel room not found at " << run.options.hotelRoom << "; `--hotel-room PATH`)\n\n";
   }
   rooms.push_back({"desk", run.generated("desk"), 3.0, 0.0});
+  // Issue 12's "other rooms of the same kind" (tables and chairs on thin legs, shelves, 10 to 20
+  // tubes under the ceiling): at most 3 as the cafeteria.
+  rooms.push_back({"library", run.generated("library"), 3.0, 0.0});
   md << "| room | lights | occluders | lighting ms, shadows, own cells | shadows, tile lists "
         "(+ CPU) | no shadows | shadows / no shadows | occluders tested per pixel and light | "
         "overflowed pixels | truncated pixels | rebuild ms (CPU) |\n"
@@ -765,7 +768,7 @@ void benchRooms(BenchRun& run) {
     run.progress("rooms: " + room.name);
     gpu::RenderSettings rs = run.settings();
     // As linea render lights it: the sectors it chooses for the scene.
-    rs.sectors = defaultSectors(room.scene.triangleCount() + room.scene.spheres.size());
+    rs.sectors = defaultSectors(occluderCount(room.scene));
     gpu::RenderSettings none = rs;
     none.shadows = false;
     gpu::RenderSettings ownCells = rs;

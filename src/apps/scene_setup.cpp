@@ -8,6 +8,7 @@
 #include "core/tile_lists.h"
 #include "io/image_io.h"
 #include "scene/nff_loader.h"
+#include "scene/occluders.h"
 #include "scene/scene_defaults.h"
 
 namespace linea::app {
@@ -51,8 +52,7 @@ gpu::RenderSettings renderSettingsOf(const RenderOptions& o, const Scene& scene)
   rs.pointsPerLight = o.pointsPerLight;
   rs.shadows = o.shadows;
   rs.drawLights = o.drawLights;
-  rs.sectors =
-      o.sectors > 0 ? o.sectors : defaultSectors(scene.triangleCount() + scene.spheres.size());
+  rs.sectors = o.sectors > 0 ? o.sectors : defaultSectors(occluderCount(scene));
   rs.tileSize = o.tileSize;  // -1: the renderer's default for the sectors and the GL renderer
   rs.emission = o.emission;
   rs.reference = o.reference;

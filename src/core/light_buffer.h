@@ -26,13 +26,13 @@ using shared::GpuPointLight;
 // length from the axis.
 inline constexpr double kSectorAnglePad = 1e-3;
 
-// The sector count S where the user names none, for a scene of n occluders (its triangles and
-// spheres): 72 up to about 9000, then 72 round(sqrt(n / 4096)), at most 720. A fragment's lists
-// shrink as 1 / S while the build and the buffer grow with S. Measured at 320x240 on llvmpipe:
-// the hotel room (99k triangles) lights in 496 ms at S = 72, 302 at 360 (its build 72 -> 146
-// ms); the cafeteria (4560 triangles, 391 occluders) 557 ms at 72 and 639 at 360; Table III's
-// tetrahedron (16k) and sphereflake are faster at 144 than at 72, the Cornell box (17k) lights in
-// 102 ms at 72 and 68 at 144.
+// The sector count S where the user names none, for a scene of n occluders (its triangles, boxes
+// and spheres: occluderCount): 72 up to about 9000, then 72 round(sqrt(n / 4096)), at most 720. A
+// fragment's lists shrink as 1 / S while the build and the buffer grow with S. Measured at 320x240
+// on llvmpipe: the hotel room (99k triangles) lights in 496 ms at S = 72, 302 at 360 (its build 72
+// -> 146 ms); the cafeteria (4560 triangles, 391 occluders) 557 ms at 72 and 639 at 360; Table
+// III's tetrahedron (16k) and sphereflake are faster at 144 than at 72, the Cornell box (17k)
+// lights in 102 ms at 72 and 68 at 144.
 int defaultSectors(std::size_t occluders);
 // Padding of the region boundaries, in units of the light's parameter t.
 inline constexpr double kRegionPad = 1e-4;

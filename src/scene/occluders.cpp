@@ -143,6 +143,19 @@ std::vector<GpuOccluder> gatherOccluders(const Scene& scene, std::vector<SolidBo
   return out;
 }
 
+std::size_t occluderCount(const Scene& scene) {
+  std::size_t n = scene.spheres.size();
+  forEachShadowTriangle(
+      scene,
+      [&](const Mesh& m) {
+        if (!boxOf(m)) return false;
+        ++n;
+        return true;
+      },
+      [&](const glm::vec3&, const glm::vec3&, const glm::vec3&) { ++n; });
+  return n;
+}
+
 reference::Occluders referenceOccluders(const Scene& scene) {
   reference::Occluders out;
   forEachShadowTriangle(

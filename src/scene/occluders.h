@@ -30,6 +30,10 @@ std::optional<GpuOccluder> boxOf(const Mesh& mesh);
 // Whether the mesh is a closed surface wound outwards (as gatherOccluders decides).
 bool isOutwardClosedSolid(const Mesh& mesh);
 
+// How many occluders the GPU's light buffers hold for the scene (gatherOccluders with boxes),
+// without building them: what the sector count is chosen by (defaultSectors).
+std::size_t occluderCount(const Scene& scene);
+
 // The same occluders in double precision for the ray-sampled reference.
 reference::Occluders referenceOccluders(const Scene& scene);
 

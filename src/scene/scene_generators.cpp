@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
 #include <functional>
 #include <map>
 #include <numbers>
@@ -215,6 +216,30 @@ GltfWriter tetrahedronScene(int level) {
 // A 20 m x 14 m hall, 3.2 m high, lit by 12 tubes in three ceiling rows; tables with trays,
 // chairs, a serving counter along the back wall.
 
+// A hall's ceiling and four walls, every face turned in: x in [-X, X], z in [-Z, Z], H high.
+void hallWalls(Builder& b, int material, float X, float Z, float H) {
+  MeshData room;
+  room.addConvexPolygon({{-X, H, -Z}, {X, H, -Z}, {X, H, Z}, {-X, H, Z}});    // ceiling
+  room.addConvexPolygon({{-X, 0, -Z}, {-X, H, -Z}, {-X, H, Z}, {-X, 0, Z}});  // left
+  room.addConvexPolygon({{X, 0, -Z}, {X, 0, Z}, {X, H, Z}, {X, H, -Z}});      // right
+  room.addConvexPolygon({{-X, 0, -Z}, {X, 0, -Z}, {X, H, -Z}, {-X, H, -Z}});  // back
+  room.addConvexPolygon({{-X, 0, Z}, {-X, H, Z}, {X, H, Z}, {X, 0, Z}});      // front
+  b.mesh("walls", material, room);
+}
+
+// A chair on four thin legs, its seat's centre at `seat` (0.45 m up), its back on the side
+// `side` (+1 or -1 along z).
+void chair(Builder& b, int seatMaterial, int legMaterial, const vec3& seat, float side,
+           const std::string& id) {
+  b.box("chair seat " + id, seatMaterial, seat, {0.21f, 0.02f, 0.2f});
+  b.box("chair back " + id, seatMaterial, seat + vec3(0, 0.3f, side * 0.19f),
+        {0.21f, 0.2f, 0.015f});
+  for (int l = 0; l < 4; ++l)
+    b.box("chair leg " + id, legMaterial,
+          seat + vec3(l % 2 ? 0.18f : -0.18f, -0.225f, l / 2 ? 0.17f : -0.17f),
+          {0.015f, 0.225f, 0.015f});
+}
+
 GltfWriter cafeteriaScene() {
   Builder b;
   const int floorM = b.material(phong("floor", {0.55f, 0.5f, 0.45f}, {0.35f, 0.35f, 0.35f}, 40));
@@ -225,14 +250,7 @@ GltfWriter cafeteriaScene() {
   const int trayM = b.material(phong("tray", {0.75f, 0.2f, 0.15f}, {0.5f, 0.5f, 0.5f}, 80));
   const int counterM = b.material(phong("counter", {0.45f, 0.45f, 0.42f}, {0.6f, 0.6f, 0.6f}, 200));
   const float X = 10.0f, Z = 7.0f, H = 3.2f;
-  // The hall, every wall facing in.
-  MeshData room;
-  room.addConvexPolygon({{-X, H, -Z}, {X, H, -Z}, {X, H, Z}, {-X, H, Z}});    // ceiling
-  room.addConvexPolygon({{-X, 0, -Z}, {-X, H, -Z}, {-X, H, Z}, {-X, 0, Z}});  // left
-  room.addConvexPolygon({{X, 0, -Z}, {X, 0, Z}, {X, H, Z}, {X, H, -Z}});      // right
-  room.addConvexPolygon({{-X, 0, -Z}, {X, 0, -Z}, {X, H, -Z}, {-X, H, -Z}});  // back
-  room.addConvexPolygon({{-X, 0, Z}, {-X, H, Z}, {X, H, Z}, {X, 0, Z}});      // front
-  b.mesh("walls", wallM, room);
+  hallWalls(b, wallM, X, Z, H);
   b.floor("floor", floorM, X, Z);
   // Tables of 1.6 x 0.8 m, 0.75 m high, in a 4 x 3 grid, each with four chairs and two trays.
   for (int i = 0; i < 4; ++i)
@@ -250,14 +268,7 @@ GltfWriter cafeteriaScene() {
       for (int k = 0; k < 4; ++k) {
         const float side = k / 2 ? 1.0f : -1.0f;  // which long side of the table
         const vec3 seat = c + vec3(k % 2 ? 0.4f : -0.4f, 0.45f, side * 0.62f);
-        const std::string cid = id + std::to_string(k);
-        b.box("chair seat " + cid, chairM, seat, {0.21f, 0.02f, 0.2f});
-        b.box("chair back " + cid, chairM, seat + vec3(0, 0.3f, side * 0.19f),
-              {0.21f, 0.2f, 0.015f});
-        for (int l = 0; l < 4; ++l)
-          b.box("chair leg " + cid, metalM,
-                seat + vec3(l % 2 ? 0.18f : -0.18f, -0.225f, l / 2 ? 0.17f : -0.17f),
-                {0.015f, 0.225f, 0.015f});
+        chair(b, chairM, metalM, seat, side, id + std::to_string(k));
       }
     }
   // The serving counter along the back wall, with a glass-less sneeze guard shelf above it.
@@ -274,6 +285,112 @@ GltfWriter cafeteriaScene() {
     }
   b.w.addCamera("entrance", {8.5f, 1.65f, 6.2f}, {-2.0f, 0.8f, -3.0f}, {0, 1, 0}, 1.0f, 1.5f);
   b.w.addCamera("counter", {-8.0f, 1.6f, -5.0f}, {3.0f, 0.6f, 2.0f}, {0, 1, 0}, 1.0f, 1.5f);
+  return std::move(b.w);
+}
+
+// ---- The library: a second room of the cafeteria's kind --------------------------------------
+// A 16 m x 10 m reading room, 3 m high, under 16 tubes in four ceiling rows: bookcases along
+// two walls, their shelves full of books (boxes of their own sizes, some leaning), reading
+// tables on thin legs with chairs. Issue 12 asks the cafeteria's cost of shadows of every room
+// of its kind; this is the one we measure beside it (linea bench, rooms).
+
+// A deterministic sequence in [0, 1) (a 32-bit LCG, Numerical Recipes' constants): the same
+// books on every machine.
+class Sequence {
+ public:
+  float next() {
+    state_ = state_ * 1664525u + 1013904223u;
+    return float(state_ >> 8) / 16777216.0f;
+  }
+  float between(float lo, float hi) { return lo + (hi - lo) * next(); }
+
+ private:
+  std::uint32_t state_ = 12u;
+};
+
+GltfWriter libraryScene() {
+  Builder b;
+  const int floorM = b.material(phong("floor", {0.5f, 0.42f, 0.35f}, {0.3f, 0.3f, 0.3f}, 30));
+  const int wallM = b.material(phong("wall", {0.8f, 0.77f, 0.7f}, {0.05f, 0.05f, 0.05f}, 4));
+  const int woodM = b.material(phong("bookcase", {0.45f, 0.3f, 0.18f}, {0.35f, 0.35f, 0.3f}, 50));
+  const int tableM = b.material(phong("table", {0.62f, 0.45f, 0.28f}, {0.4f, 0.4f, 0.4f}, 60));
+  const int metalM = b.material(phong("metal", {0.25f, 0.25f, 0.27f}, {0.7f, 0.7f, 0.7f}, 120));
+  const int chairM = b.material(phong("chair", {0.5f, 0.2f, 0.15f}, {0.3f, 0.3f, 0.3f}, 30));
+  const vec3 bookColours[6] = {{0.55f, 0.1f, 0.1f},  {0.1f, 0.25f, 0.5f}, {0.15f, 0.4f, 0.2f},
+                               {0.65f, 0.55f, 0.2f}, {0.3f, 0.18f, 0.4f}, {0.7f, 0.68f, 0.6f}};
+  int bookM[6];
+  for (int k = 0; k < 6; ++k)
+    bookM[k] = b.material(phong("book " + std::to_string(k), bookColours[k], vec3(0.2f), 25));
+  const float X = 8.0f, Z = 5.0f, H = 3.0f;
+  hallWalls(b, wallM, X, Z, H);
+  b.floor("floor", floorM, X, Z);
+  Sequence random;
+  // A bookcase 1.8 m wide, 0.35 m deep and 2.2 m high with its back at `back`, facing along
+  // `out` (a unit vector in the floor's plane): two sides, a top, five shelves of books.
+  auto bookcase = [&](const vec3& back, const vec3& out, const std::string& id) {
+    const vec3 along(-out.z, 0.0f, out.x);
+    const quat turn = yaw(std::atan2(out.x, out.z));  // the box's z along out
+    const float halfW = 0.9f, depth = 0.35f, height = 2.2f;
+    const vec3 mid = back + 0.5f * depth * out;
+    for (int side = -1; side <= 1; side += 2)
+      b.box("bookcase side " + id, woodM,
+            mid + float(side) * (halfW - 0.015f) * along + vec3(0, 0.5f * height, 0),
+            {0.015f, 0.5f * height, 0.5f * depth}, turn);
+    b.box("bookcase top " + id, woodM, mid + vec3(0, height - 0.015f, 0),
+          {halfW, 0.015f, 0.5f * depth}, turn);
+    for (int shelf = 0; shelf < 5; ++shelf) {
+      const float y = 0.08f + 0.42f * float(shelf);
+      b.box("shelf " + id, woodM, mid + vec3(0, y, 0), {halfW - 0.03f, 0.012f, 0.5f * depth}, turn);
+      // Books from the left side to the right, each its own thickness, height and depth; now
+      // and then a gap, and a book leaning on its neighbour across it.
+      float at = -halfW + 0.03f;
+      while (true) {
+        const float thick = random.between(0.02f, 0.06f), tall = random.between(0.22f, 0.34f),
+                    deep = random.between(0.15f, 0.24f);
+        const bool lean = random.next() < 0.08f;
+        const float tilt = lean ? 0.45f : 0.0f;
+        // Its footprint along the shelf.
+        const float span = tall * std::sin(tilt) + thick * std::cos(tilt);
+        if (at + span > halfW - 0.03f) break;
+        const float x = at + 0.5f * span;
+        const float lift = 0.5f * (tall * std::cos(tilt) + thick * std::sin(tilt));
+        const vec3 c = mid + x * along + (0.5f * depth - 0.5f * deep - 0.01f) * out +
+                       vec3(0, y + 0.012f + lift, 0);
+        b.box("book " + id, bookM[int(random.next() * 6.0f) % 6], c,
+              {0.5f * thick, 0.5f * tall, 0.5f * deep}, glm::angleAxis(-tilt, out) * turn);
+        at += span + (random.next() < 0.1f ? random.between(0.03f, 0.1f) : 0.002f);
+      }
+    }
+  };
+  for (int k = 0; k < 7; ++k)  // along the back wall
+    bookcase({-6.0f + 2.0f * float(k), 0.0f, -Z}, {0, 0, 1}, "b" + std::to_string(k));
+  for (int k = 0; k < 4; ++k)  // along the left wall
+    bookcase({-X, 0.0f, -3.0f + 2.0f * float(k)}, {1, 0, 0}, "l" + std::to_string(k));
+  // Reading tables of 2.0 x 0.9 m on thin legs, three rows of two, six chairs each.
+  for (int i = 0; i < 2; ++i)
+    for (int j = 0; j < 3; ++j) {
+      const vec3 c(-0.5f + 4.0f * float(i), 0.0f, -1.8f + 2.6f * float(j));
+      const std::string id = std::to_string(i) + std::to_string(j);
+      b.box("table top " + id, tableM, c + vec3(0, 0.735f, 0), {1.0f, 0.015f, 0.45f});
+      for (int k = 0; k < 4; ++k)
+        b.box("table leg " + id, metalM,
+              c + vec3(k % 2 ? 0.92f : -0.92f, 0.36f, k / 2 ? 0.38f : -0.38f),
+              {0.018f, 0.36f, 0.018f});
+      for (int k = 0; k < 6; ++k) {
+        const float side = k / 3 ? 1.0f : -1.0f;
+        const vec3 seat = c + vec3(-0.6f + 0.6f * float(k % 3), 0.45f, side * 0.7f);
+        chair(b, chairM, metalM, seat, side, id + std::to_string(k));
+      }
+    }
+  // Sixteen 1.2 m tubes, four rows of four, 0.15 m under the ceiling.
+  for (int row = 0; row < 4; ++row)
+    for (int k = 0; k < 4; ++k) {
+      const float x = -5.4f + 3.6f * float(k), z = -3.6f + 2.4f * float(row);
+      b.w.addLinearLight("tube " + std::to_string(row * 4 + k), {x - 0.6f, H - 0.15f, z},
+                         {x + 0.6f, H - 0.15f, z}, vec3(1.0f, 0.97f, 0.92f), 6.0f);
+    }
+  b.w.addCamera("entrance", {7.0f, 1.65f, 4.2f}, {-3.0f, 0.9f, -3.0f}, {0, 1, 0}, 1.0f, 1.5f);
+  b.w.addCamera("bookcases", {-3.6f, 1.5f, -1.6f}, {-7.0f, 1.0f, -4.6f}, {0, 1, 0}, 1.0f, 1.5f);
   return std::move(b.w);
 }
 
@@ -380,6 +497,7 @@ const std::vector<SceneGenerator>& sceneGenerators() {
       {"table1-patch", "Table I: a bicubic patch"},
       {"cafeteria", "a hall with tables, chairs, trays and a counter under 12 tubes (plate 3)"},
       {"desk", "a desk under a linear desk lamp (plate 4)"},
+      {"library", "a reading room with bookcases, tables and chairs under 16 tubes"},
       {"sphereflake", "Haines' sphereflake over a square, 91 spheres at level 3 (Tables II-III)",
        true, 3, 5},
       {"tetrahedron", "Haines' tetrahedral pyramid, 4^level triangles (4096 at 6)", true, 6, 8},
@@ -406,6 +524,7 @@ std::optional<GltfWriter> generateScene(const std::string& name, int level) {
   if (name == "table1-patch") return tableOneScene(Primitive::kPatch, 0);
   if (name == "cafeteria") return cafeteriaScene();
   if (name == "desk") return deskScene();
+  if (name == "library") return libraryScene();
   if (name == "sphereflake") return sphereflakeScene(level);
   if (name == "tetrahedron") return tetrahedronScene(level);
   if (name == "emission") return emissionScene();

@@ -24,7 +24,7 @@ TEST(SceneCli, ListAndHelp) {
   ASSERT_EQ(list.status, 0);
   for (const char* name :
        {"plate1", "plate2", "table1-square", "table1-cube", "table1-sphere", "table1-disk",
-        "table1-patch", "cafeteria", "desk", "sphereflake", "tetrahedron"})
+        "table1-patch", "cafeteria", "desk", "library", "sphereflake", "tetrahedron"})
     EXPECT_NE(list.out.find(std::string(name) + "\n"), std::string::npos) << name;
   const RunResult help = runLinea({"scene", "--help"}, dir.path());
   EXPECT_EQ(help.status, 0);

@@ -128,6 +128,30 @@ TEST(Occluders, BoxesAreRecognised) {
   EXPECT_EQ(gatherOccluders(scene).size(), 12u + 4u);
 }
 
+// occluderCount counts what gatherOccluders gathers with boxes, without gathering: a box mesh
+// once, a sphere once, every other mesh's triangles but those with no area, and nothing of a
+// mesh that casts no shadow.
+TEST(Occluders, TheirCountIsWhatIsGathered) {
+  Scene scene;
+  scene.materials.push_back(Material{});
+  scene.meshes.push_back(meshOf(shapes::box(vec3(1))));
+  scene.meshes.push_back(meshOf(shapes::box(vec3(0.5f)), vec3(3.0f)));
+  scene.meshes.push_back(meshOf(shapes::sierpinskiTetrahedron(2)));
+  Mesh flat = meshOf(shapes::box(vec3(1.0f)), vec3(-4.0f));
+  for (vec3& p : flat.positions) p.y = -4.0f;  // a box squashed flat: no volume, not a box
+  scene.meshes.push_back(flat);
+  Mesh hidden = meshOf(shapes::sierpinskiTetrahedron(1));
+  hidden.castsShadows = false;
+  scene.meshes.push_back(hidden);
+  scene.spheres.push_back({vec3(0, 5, 0), 1.0f});
+  const std::size_t gathered = gatherOccluders(scene, nullptr, true).size();
+  EXPECT_EQ(occluderCount(scene), gathered);
+  // Two boxes, the tetrahedron's 16 triangles, the squashed box's top and bottom (4 triangles;
+  // its sides have no area), one sphere.
+  EXPECT_EQ(gathered, 2u + 16u + 4u + 1u);
+  EXPECT_LT(occluderCount(scene), scene.triangleCount());
+}
+
 // Shading with boxes as one occluder each equals shading with their triangles, on random scenes
 // of boxes (turned any way) around two linear lights and a point light.
 TEST(Occluders, BoxesShadowAsTheirTriangles) {

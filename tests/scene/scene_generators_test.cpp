@@ -11,7 +11,9 @@
 #include <set>
 #include <string>
 
+#include "core/light_buffer.h"
 #include "scene/gltf_loader.h"
+#include "scene/occluders.h"
 #include "scene/temp_dir_test.h"
 
 namespace linea {
@@ -68,6 +70,19 @@ TEST_F(Generated, EveryScene_LoadsWithACameraAndLights_Deterministically) {
 // unit above a plane. [...] The specular coefficient n is 64 for the primitive and 32 for the
 // plane." (Poulin & Amanatides, Table I.)
 // models/ holds each generator's output as committed; tools/make-models.sh rewrites them.
+// The rows of a room's tubes, each level and near the ceiling but under it; the rows by z.
+std::size_t ceilingRows(const Scene& s) {
+  const Bounds b = s.bounds();
+  std::set<float> rows;
+  for (const LinearLight& l : s.linearLights) {
+    EXPECT_NEAR(l.a.y, l.b.y, 1e-6f);
+    EXPECT_GT(l.a.y, b.hi.y - 0.5f);  // near the ceiling
+    EXPECT_LT(l.a.y, b.hi.y);         // but under it
+    rows.insert(l.a.z);
+  }
+  return rows.size();
+}
+
 TEST(ShippedModels, MatchTheirGenerators) {
   for (const SceneGenerator& g : sceneGenerators()) {
     const fs::path path = fs::path(LINEA_SOURCE_DIR) / "models" / (g.name + ".gltf");
@@ -116,17 +131,29 @@ TEST_F(Generated, PlatesOneAndTwo) {
 TEST_F(Generated, CafeteriaHasTwelveTubesInCeilingRows) {
   const Scene s = load("cafeteria");
   ASSERT_EQ(s.linearLights.size(), 12u);
-  const Bounds b = s.bounds();
-  std::set<float> rows;
-  for (const LinearLight& l : s.linearLights) {
-    EXPECT_NEAR(l.a.y, l.b.y, 1e-6f);
-    EXPECT_GT(l.a.y, b.hi.y - 0.5f);  // near the ceiling
-    EXPECT_LT(l.a.y, b.hi.y);         // but under it
-    rows.insert(l.a.z);
-  }
-  EXPECT_EQ(rows.size(), 3u);
+  EXPECT_EQ(ceilingRows(s), 3u);
   EXPECT_GE(s.cameras.size(), 2u);
   for (const char* m : {"table", "chair", "tray", "counter"}) EXPECT_NO_THROW(materialNamed(s, m));
+}
+
+// Issue 12's second room of the cafeteria's kind: tubes in ceiling rows over bookcases, tables
+// and chairs, nearly all of it boxes, which the sector count is chosen by (one occluder each).
+TEST_F(Generated, LibraryHasSixteenTubesOverBookcases) {
+  const Scene s = load("library");
+  ASSERT_EQ(s.linearLights.size(), 16u);
+  EXPECT_EQ(ceilingRows(s), 4u);
+  const Bounds b = s.bounds();
+  EXPECT_GE(s.cameras.size(), 2u);
+  for (const char* m : {"bookcase", "table", "chair", "book 0", "book 5"})
+    EXPECT_NO_THROW(materialNamed(s, m));
+  // The bookcases stand inside the room, below the tubes.
+  const Bounds cases = boundsOfMaterial(s, "bookcase");
+  EXPECT_GE(cases.lo.x, b.lo.x - 1e-4f);
+  EXPECT_LT(cases.hi.y, s.linearLights[0].a.y);
+  const std::size_t n = occluderCount(s);
+  EXPECT_GT(n, 1500u);  // the books
+  EXPECT_LT(10 * n, s.triangleCount());
+  EXPECT_EQ(defaultSectors(n), 72);
 }
 
 TEST_F(Generated, DeskHasItsObjects) {
