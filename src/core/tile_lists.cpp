@@ -133,31 +133,56 @@ TileCone tileCone(const GpuLinearLight& light, glm::vec3 lo, glm::vec3 hi, bool 
 // The occluders as the tile tests take them: each box's half-edge vectors (the third one made
 // from the other two, as the fragments make it, in float) and their directions, once per build
 // rather than at every test of every tile (the lists' largest cost: perf, in the commit message).
+// So too what the separating-axis tests need of an occluder alone (separatedFromHull): a
+// triangle's plane, a box's extent along each of its axes; every tile of a frame tests them.
 struct Occluders {
   struct Box {
     glm::dvec3 edge[3];
-    glm::dvec3 axis[3];  // edge[i] normalised
+    glm::dvec3 axis[3];    // edge[i] normalised
+    glm::dvec2 extent[3];  // the box's along axis[i] (extentAlong from the origin)
+  };
+  struct Plane {
+    glm::dvec3 n;                  // (p1 - p0) x (p2 - p0)
+    double d = 0.0, length = 0.0;  // n . p0, |n|
   };
   const std::vector<GpuOccluder>& all;
-  std::vector<std::int32_t> boxSlot;  // per occluder: its index in boxes, -1 for other kinds
+  std::vector<std::int32_t> slot;  // per occluder: its index in boxes or planes, -1 for spheres
   std::vector<Box> boxes;
+  std::vector<Plane> planes;
 
   explicit Occluders(const std::vector<GpuOccluder>& occluders)
-      : all(occluders), boxSlot(occluders.size(), -1) {
+      : all(occluders), slot(occluders.size(), -1) {
     for (std::size_t i = 0; i < occluders.size(); ++i) {
       const GpuOccluder& o = occluders[i];
+      const glm::dvec3 p0(o.p0);
+      if (int(o.p0.w) == shared::LINEA_OCCLUDER_TRIANGLE) {
+        slot[i] = std::int32_t(planes.size());
+        Plane t;
+        t.n = glm::cross(glm::dvec3(o.p1) - p0, glm::dvec3(o.p2) - p0);
+        t.d = glm::dot(p0, t.n);
+        t.length = glm::length(t.n);
+        planes.push_back(t);
+      }
       if (int(o.p0.w) != shared::LINEA_OCCLUDER_BOX) continue;
-      boxSlot[i] = std::int32_t(boxes.size());
+      slot[i] = std::int32_t(boxes.size());
       Box b;
       b.edge[0] = glm::dvec3(o.p1);
       b.edge[1] = glm::dvec3(o.p2);
       b.edge[2] = glm::dvec3(shared::boxThirdEdge(o));
       for (int k = 0; k < 3; ++k) b.axis[k] = glm::normalize(b.edge[k]);
+      for (int k = 0; k < 3; ++k) {
+        const double c = glm::dot(p0, b.axis[k]);
+        const double r = std::abs(glm::dot(b.edge[0], b.axis[k])) +
+                         std::abs(glm::dot(b.edge[1], b.axis[k])) +
+                         std::abs(glm::dot(b.edge[2], b.axis[k]));
+        b.extent[k] = {c - r, c + r};
+      }
       boxes.push_back(b);
     }
   }
   const GpuOccluder& operator[](std::uint32_t i) const { return all[i]; }
-  const Box& box(std::uint32_t i) const { return boxes[std::size_t(boxSlot[i])]; }
+  const Box& box(std::uint32_t i) const { return boxes[std::size_t(slot[i])]; }
+  const Plane& plane(std::uint32_t i) const { return planes[std::size_t(slot[i])]; }
 };
 
 // The extent of occluder i along unit n, from the point o.
@@ -248,21 +273,16 @@ bool apart(double lo, double hi, glm::dvec2 hull, const TileCone& c, double nLen
 // normals (a triangle's, a box's three) and on the sloping sides of the light triangle at the
 // tile's centre (roofA, roofB).
 bool separatedFromHull(const Occluders& occluders, std::uint32_t index, const TileCone& c) {
-  const GpuOccluder& o = occluders[index];
-  const int kind = int(o.p0.w);
-  const glm::dvec3 p0(o.p0);
+  const int kind = int(occluders[index].p0.w);
   if (kind == shared::LINEA_OCCLUDER_TRIANGLE) {
-    const glm::dvec3 n = glm::cross(glm::dvec3(o.p1) - p0, glm::dvec3(o.p2) - p0);
-    const double d = glm::dot(p0, n);
-    if (apart(d, d, hullExtent(c, n), c, glm::length(n))) return true;
+    const Occluders::Plane& t = occluders.plane(index);
+    if (apart(t.d, t.d, hullExtent(c, t.n), c, t.length)) return true;
   } else if (kind == shared::LINEA_OCCLUDER_BOX) {
     // Along each edge's direction, the box's full extent: its edges need not be exactly
     // orthogonal (boxOf accepts a tolerance), so every edge's projection counts.
-    for (const glm::dvec3& n : occluders.box(index).axis) {
-      double lo, hi;
-      extentAlong(occluders, index, glm::dvec3(0.0), n, lo, hi);
-      if (apart(lo, hi, hullExtent(c, n), c, 1.0)) return true;
-    }
+    const Occluders::Box& b = occluders.box(index);
+    for (int k = 0; k < 3; ++k)
+      if (apart(b.extent[k].x, b.extent[k].y, hullExtent(c, b.axis[k]), c, 1.0)) return true;
   }
   if (!c.roof) return false;
   double lo, hi;
