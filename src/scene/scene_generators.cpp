@@ -212,9 +212,7 @@ GltfWriter tetrahedronScene(int level) {
   return std::move(b.w);
 }
 
-// ---- The cafeteria (plate 3) ----------------------------------------------------------------
-// A 20 m x 14 m hall, 3.2 m high, lit by 12 tubes in three ceiling rows; tables with trays,
-// chairs, a serving counter along the back wall.
+// ---- What the rooms share (the cafeteria and the library) ------------------------------------
 
 // A hall's ceiling and four walls, every face turned in: x in [-X, X], z in [-Z, Z], H high.
 void hallWalls(Builder& b, int material, float X, float Z, float H) {
@@ -239,6 +237,10 @@ void chair(Builder& b, int seatMaterial, int legMaterial, const vec3& seat, floa
           seat + vec3(l % 2 ? 0.18f : -0.18f, -0.225f, l / 2 ? 0.17f : -0.17f),
           {0.015f, 0.225f, 0.015f});
 }
+
+// ---- The cafeteria (plate 3) ----------------------------------------------------------------
+// A 20 m x 14 m hall, 3.2 m high, lit by 12 tubes in three ceiling rows; tables with trays,
+// chairs, a serving counter along the back wall.
 
 GltfWriter cafeteriaScene() {
   Builder b;

@@ -66,10 +66,6 @@ TEST_F(Generated, EveryScene_LoadsWithACameraAndLights_Deterministically) {
   EXPECT_FALSE(generateScene("no such scene").has_value());
 }
 
-// "A linear light source of length 10 is positioned at 5 units above a primitive located at 1
-// unit above a plane. [...] The specular coefficient n is 64 for the primitive and 32 for the
-// plane." (Poulin & Amanatides, Table I.)
-// models/ holds each generator's output as committed; tools/make-models.sh rewrites them.
 // The rows of a room's tubes, each level and near the ceiling but under it; the rows by z.
 std::size_t ceilingRows(const Scene& s) {
   const Bounds b = s.bounds();
@@ -83,6 +79,10 @@ std::size_t ceilingRows(const Scene& s) {
   return rows.size();
 }
 
+// "A linear light source of length 10 is positioned at 5 units above a primitive located at 1
+// unit above a plane. [...] The specular coefficient n is 64 for the primitive and 32 for the
+// plane." (Poulin & Amanatides, Table I.)
+// models/ holds each generator's output as committed; tools/make-models.sh rewrites them.
 TEST(ShippedModels, MatchTheirGenerators) {
   for (const SceneGenerator& g : sceneGenerators()) {
     const fs::path path = fs::path(LINEA_SOURCE_DIR) / "models" / (g.name + ".gltf");
