@@ -85,9 +85,34 @@ uint entryPieces(GpuCellEntry e, GpuOccluder o) {
 // Relative slack of the cone test against rounding (t and the distances are float).
 const float LINEA_CONE_SLACK = 1e-4f;
 
+// The light triangle's near side (the cone test bounds the distance to the axis from above;
+// this, from below): where the apex O lies beyond an end of [lo, hi] on the axis, past hi say,
+// the triangle's points at axial position t (hi <= t <= tO) are at least (t - hi) / (tO - hi)
+// times O's distance from the axis (the edge from X(hi) to O), and none lies past tO; mirrored
+// before lo. Returns that least weight at the occluder's end nearest O (over 1: the occluder
+// lies wholly past O), 0 where O lies within [lo, hi] (no near side). Written with the
+// denominators of lightTriangleReach, whose reciprocals a compiler then shares.
+float lightTriangleFloor(float tO, float lo, float hi, float ta, float tb) {
+  if (tO > hi) return (hi - ta) / (hi - tO);
+  if (tO < lo) return (tb - lo) / (tO - lo);
+  return 0.0f;
+}
+
+// The entry's [tLo, tHi] (GpuCellEntry, types.glsl).
+vec2 entryAxialExtent(GpuCellEntry e) {
+  return unpackHalf2x16(e.axialExtent);
+}
+
+// The cone test, and the near side's (lightTriangleFloor): the entry's bounds of distance
+// [axisDistance, axisDistanceMax] over its axial extent against the light triangle's, with
+// reach O's distance from the axis (with margin) and slack for rounding on either side.
 bool outsideLightTriangle(GpuCellEntry e, float tO, float lo, float hi, float reach) {
-  return e.axisDistance >
-         reach * (lightTriangleReach(tO, lo, hi, e.tLo, e.tHi) + LINEA_CONE_SLACK);
+  vec2 t = entryAxialExtent(e);
+  float floorWeight = lightTriangleFloor(tO, lo, hi, t.x, t.y);
+  return e.axisDistance > reach * (lightTriangleReach(tO, lo, hi, t.x, t.y) + LINEA_CONE_SLACK) ||
+         floorWeight > 1.0f ||
+         e.axisDistanceMax * (1.0f + 2.0f * LINEA_REACH_MARGIN) <
+             reach * (floorWeight - LINEA_CONE_SLACK);
 }
 
 // lightTriangleReach for a group of fragments (a screen tile: tile_lists.cpp) whose apexes lie

@@ -96,8 +96,10 @@ struct GpuCellEntry {
                        // occluder worth testing (light_buffer.glsl, entryPieces)
   float axisDistance;  // a lower bound of the occluder's distance to the light's axis within
                        // the cell
-  float tLo, tHi;      // the occluder's extent along the axis within the cell (t: 0 at A, 1 at
-                       // B), padded: what the light triangle's cone test needs
+  uint axialExtent;    // the occluder's extent along the axis within the cell (t: 0 at A, 1 at
+                       // B), padded, as two half floats (packHalf2x16: lo, hi) rounded outwards
+                       // (entryAxialExtent, light_buffer.glsl)
+  float axisDistanceMax;  // an upper bound of its distance to the axis within the cell
 };
 
 const uint LINEA_ENTRY_INDEX = 0x1FFFFFFFu;

@@ -3,8 +3,12 @@
 #include <algorithm>
 #include <atomic>
 #include <cmath>
+#include <cstdint>
+#include <cstring>
 #include <numbers>
 #include <thread>
+
+#include <glm/gtc/packing.hpp>
 
 namespace linea {
 
@@ -14,6 +18,18 @@ using glm::dvec2;
 using glm::dvec3;
 
 constexpr double kPi = std::numbers::pi;
+
+// The next half float below and above h (bits), saturating at -inf and +inf.
+std::uint16_t halfBelow(std::uint16_t h) {
+  if (h == 0x0000u) return 0x8001u;  // +0: the negative least subnormal
+  if (h & 0x8000u) return h == 0xFC00u ? h : std::uint16_t(h + 1u);
+  return std::uint16_t(h - 1u);
+}
+std::uint16_t halfAbove(std::uint16_t h) {
+  if (h == 0x8000u) return 0x0001u;  // -0
+  if (h & 0x8000u) return std::uint16_t(h - 1u);
+  return h == 0x7C00u ? h : std::uint16_t(h + 1u);
+}
 
 // An occluder's coordinates in the light's frame: t along the axis (0 at A, 1 at B), and the
 // 2D position (x along e1, y along e2) in the plane perpendicular to it.
@@ -79,6 +95,7 @@ struct AngularExtent {
   bool all = false;
   double lo = 0.0, hi = 0.0;
   double distance = 0.0;
+  double farthest = 0.0;  // the largest distance of its points to the axis
 };
 
 template <int N>
@@ -90,7 +107,7 @@ AngularExtent extentOfPolygon(const PolygonOf<N>& poly) {
   for (int i = 0; i < n; ++i) {
     const dvec2& a = poly.v[i].p;
     const dvec2& b = poly.v[(i + 1) % n].p;
-    scale = std::max(scale, glm::length(a));
+    scale = std::max(scale, glm::length(a));  // at a corner: distance to the axis is convex
     distance = std::min(distance, pointSegmentDistance(a, b));
     const double cross = a.x * b.y - a.y * b.x;
     pos |= cross > 0.0;
@@ -99,6 +116,7 @@ AngularExtent extentOfPolygon(const PolygonOf<N>& poly) {
   // The origin is inside when every edge turns the same way around it; a shape that passes
   // within rounding of the axis counts as meeting it.
   const bool inside = n >= 3 && !(pos && neg);
+  e.farthest = scale;
   if (inside || distance <= 1e-7 * scale) {
     e.all = true;
     return e;
@@ -199,24 +217,25 @@ void slabRange(double tLo, double tHi, int& k0, int& k1) {
 
 struct Listing {
   std::uint32_t cell;
-  float distance;
+  float distance, farthest;
   std::uint32_t occluder;
-  float tLo, tHi;
+  std::uint32_t axialExtent;
 };
 
 // Lists an occluder whose part in `slab` has angular extent e and axial extent [tLo, tHi], in
 // the cells from `cellBase` on (0: triangles and spheres; 20 S: boxes, types.glsl).
 void listInSectors(std::vector<Listing>& out, const AngularExtent& e, int sectors, int slab,
                    std::uint32_t occluder, double tLo, double tHi, int cellBase = 0) {
-  // Lower bounds are stored in float: round them down, and the axial extent outwards.
+  // The bounds are stored in float: the lower rounded down, the upper up, the axial extent
+  // outwards.
   const float distance = std::max(0.0f, float(e.distance * (1.0 - 1e-6)));
+  const float farthest = float(e.farthest * (1.0 + 1e-6));
   // Relative too: a point light's virtual segment is short, so its t values are large, and the
   // fragment's t is rounded in float.
-  const float tA = float(tLo - padOf(tLo));
-  const float tB = float(tHi + padOf(tHi));
+  const std::uint32_t extent = packAxialExtent(tLo - padOf(tLo), tHi + padOf(tHi));
   auto push = [&](int sector) {
     out.push_back({std::uint32_t(cellBase + shared::LINEA_SLABS * sector + slab), distance,
-                   occluder, tA, tB});
+                   farthest, occluder, extent});
   };
   const double lo = e.lo - kSectorAnglePad, hi = e.hi + kSectorAnglePad;
   if (e.all || hi - lo >= 2.0 * kPi) {
@@ -244,7 +263,7 @@ void sortIntoCells(const std::vector<Listing>& listings, int cellCount, std::vec
   entries.resize(listings.size());
   std::vector<std::uint32_t> next(start.begin(), start.end() - 1);
   for (const Listing& l : listings)
-    entries[next[l.cell]++] = {l.occluder, l.distance, l.tLo, l.tHi};
+    entries[next[l.cell]++] = {l.occluder, l.distance, l.axialExtent, l.farthest};
   for (const GpuCell& c : cells)
     std::sort(entries.begin() + c.first, entries.begin() + c.first + c.count,
               [](const GpuCellEntry& x, const GpuCellEntry& y) {
@@ -279,6 +298,21 @@ void buildLightCells(const LightBuffers& buffers, const glm::vec3& a, const glm:
                      int sectors, LightCells& out);
 
 }  // namespace
+
+std::uint32_t packAxialExtent(double lo, double hi) {
+  // The nearest half floats, then stepped outwards until they bound [lo, hi] (unpacking is
+  // exact, on the GPU as here).
+  std::uint16_t a = glm::packHalf1x16(float(lo));
+  while (double(glm::unpackHalf1x16(a)) > lo) a = halfBelow(a);
+  std::uint16_t b = glm::packHalf1x16(float(hi));
+  while (double(glm::unpackHalf1x16(b)) < hi) b = halfAbove(b);
+  return std::uint32_t(a) | std::uint32_t(b) << 16u;
+}
+
+std::uint32_t widerAxialExtent(std::uint32_t x, std::uint32_t y) {
+  const glm::vec2 a = unpackAxialExtent(x), b = unpackAxialExtent(y);
+  return ((a.x <= b.x ? x : y) & 0xFFFFu) | ((a.y >= b.y ? x : y) & 0xFFFF0000u);
+}
 
 GpuOccluder triangleOccluder(const glm::vec3& v0, const glm::vec3& v1, const glm::vec3& v2,
                              int solid) {
@@ -442,6 +476,7 @@ void buildLightCells(const LightBuffers& buffers, const glm::vec3& a, const glm:
         e.hi = phi + half;
         e.distance = rho - r;
       }
+      e.farthest = rho + r;
       int k0, k1;
       slabRange(c.t - r / length, c.t + r / length, k0, k1);
       for (int k = k0; k <= k1; ++k) {

@@ -7,6 +7,9 @@
 #pragma once
 
 #include <cstddef>
+#include <cstdint>
+#include <cstring>
+#include <limits>
 #include <vector>
 
 #include <glm/glm.hpp>
@@ -36,6 +39,28 @@ inline constexpr double kSectorAnglePad = 1e-3;
 int defaultSectors(std::size_t occluders);
 // Padding of the region boundaries, in units of the light's parameter t.
 inline constexpr double kRegionPad = 1e-4;
+
+// An axial extent [lo, hi] as GpuCellEntry holds it (types.glsl): two half floats, lo rounded
+// down and hi up, so that the extent read back (entryAxialExtent) contains [lo, hi].
+std::uint32_t packAxialExtent(double lo, double hi);
+// A half float's value (not a NaN: packAxialExtent makes none): its exponent and mantissa bits
+// moved into a float's place, which is the value divided by 2^112 for normal and subnormal
+// halves alike (so the product is exact); an all-ones exponent is infinity.
+inline float halfToFloat(std::uint32_t h) {
+  const std::uint32_t magnitude = h & 0x7FFFu;
+  const std::uint32_t bits = magnitude << 13u;
+  float f;
+  std::memcpy(&f, &bits, sizeof f);
+  f = magnitude >= 0x7C00u ? std::numeric_limits<float>::infinity() : f * 0x1p112f;
+  return (h & 0x8000u) ? -f : f;
+}
+// The extent read back, as the shaders' entryAxialExtent reads it (exactly), without glm's
+// general conversion: the tile lists read one per entry they visit.
+inline glm::vec2 unpackAxialExtent(std::uint32_t packed) {
+  return {halfToFloat(packed & 0xFFFFu), halfToFloat(packed >> 16u)};
+}
+// The smallest packed extent that holds both.
+std::uint32_t widerAxialExtent(std::uint32_t x, std::uint32_t y);
 
 GpuOccluder triangleOccluder(const glm::vec3& v0, const glm::vec3& v1, const glm::vec3& v2,
                              int solid = -1);

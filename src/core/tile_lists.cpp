@@ -209,11 +209,13 @@ void extentAlong(const Occluders& occluders, std::uint32_t i, const glm::dvec3& 
   hi = std::max(c, std::max(c1, c2));
 }
 
-// The cone test of the tile's light triangles (groupTriangleReach) for an entry.
-bool withinCone(const GpuCellEntry& e, const TileCone& c) {
+// The cone test of the tile's light triangles (groupTriangleReach) for an entry. Inlined: called
+// for every entry the lists visit, out of line it cost the library's lists 5%.
+[[gnu::always_inline]] inline bool withinCone(const GpuCellEntry& e, const TileCone& c) {
+  const glm::vec2 t = unpackAxialExtent(e.axialExtent);
   return e.axisDistance <=
-         c.reach * (shared::groupTriangleReach(c.tOLo, c.tOHi, 0.0f, 1.0f, e.tLo, e.tHi) +
-                    LINEA_CONE_SLACK);
+         c.reach *
+             (shared::groupTriangleReach(c.tOLo, c.tOHi, 0.0f, 1.0f, t.x, t.y) + LINEA_CONE_SLACK);
 }
 
 bool outsideWedge(const Occluders& occluders, std::uint32_t i, const TileCone& c) {
@@ -430,8 +432,8 @@ void gatherKind(const LightBuffers& buffers, const Occluders& occluders,
         }
         GpuCellEntry& m = list[std::size_t(slot)];
         m.axisDistance = std::min(m.axisDistance, e.axisDistance);
-        m.tLo = std::min(m.tLo, e.tLo);
-        m.tHi = std::max(m.tHi, e.tHi);
+        m.axisDistanceMax = std::max(m.axisDistanceMax, e.axisDistanceMax);
+        m.axialExtent = widerAxialExtent(m.axialExtent, e.axialExtent);
       }
     }
   }

@@ -2,6 +2,8 @@
 // occluder that hides part of a fragment's light is among those the fragment's cells give it,
 // and the shaded result is bit-identical to testing every occluder, for any sector count.
 #include <algorithm>
+#include <cmath>
+#include <limits>
 #include <random>
 #include <set>
 
@@ -262,6 +264,99 @@ TEST(LightBuffer, SlabsPartitionTheAxis) {
   }
 }
 
+// An entry's axial extent, two half floats: what the shaders read back (unpackHalf2x16) holds
+// the extent packed, within a half's rounding, at every scale from subnormal to past the
+// largest half (then infinite); the CPU's reading (unpackAxialExtent) is the shaders' bit for
+// bit, and widerAxialExtent is the packing of the union.
+TEST(LightBuffer, PackedAxialExtentsHoldTheExtent) {
+  std::mt19937 rng(21);
+  std::uniform_real_distribution<double> U(0.0, 1.0);
+  auto draw = [&] {
+    const double magnitude = std::pow(10.0, -9.0 + 15.0 * U(rng));  // 1e-9 .. 1e6
+    return U(rng) < 0.5 ? -magnitude : magnitude;
+  };
+  auto read = [](std::uint32_t packed) {
+    return shared::entryAxialExtent(GpuCellEntry{0u, 0.0f, packed, 0.0f});
+  };
+  for (int i = 0; i < 200000; ++i) {
+    double lo = i % 97 == 0 ? 0.0 : draw(), hi = draw();
+    if (lo > hi) std::swap(lo, hi);
+    const std::uint32_t packed = packAxialExtent(lo, hi);
+    const vec2 t = read(packed);
+    ASSERT_LE(double(t.x), lo) << lo;
+    ASSERT_GE(double(t.y), hi) << hi;
+    // Within a half's relative rounding (2^-10), or its least subnormal (2^-24) near 0; past
+    // the largest half (65504), the end towards 0 is that half and the other infinite.
+    if (std::abs(lo) < 65504.0) {
+      ASSERT_LE(lo - double(t.x), std::abs(lo) * 0x1p-10 + 0x1p-24) << lo;
+    } else {
+      ASSERT_EQ(t.x, lo > 0.0 ? 65504.0f : -std::numeric_limits<float>::infinity()) << lo;
+    }
+    if (std::abs(hi) < 65504.0) {
+      ASSERT_LE(double(t.y) - hi, std::abs(hi) * 0x1p-10 + 0x1p-24) << hi;
+    } else {
+      ASSERT_EQ(t.y, hi > 0.0 ? std::numeric_limits<float>::infinity() : -65504.0f) << hi;
+    }
+    const vec2 cpu = unpackAxialExtent(packed);
+    ASSERT_EQ(cpu.x, t.x);
+    ASSERT_EQ(cpu.y, t.y);
+    double lo2 = draw(), hi2 = draw();
+    if (lo2 > hi2) std::swap(lo2, hi2);
+    const std::uint32_t other = packAxialExtent(lo2, hi2);
+    const vec2 u = read(other);
+    const std::uint32_t wider = widerAxialExtent(packed, other);
+    ASSERT_EQ(read(wider).x, std::min(t.x, u.x));
+    ASSERT_EQ(read(wider).y, std::max(t.y, u.y));
+  }
+}
+
+// The light triangle's cone test with its near side (outsideLightTriangle), against points: in
+// the half-plane of the axis (t) and the distance from it (d), the light triangle is the
+// triangle (lo, 0), (hi, 0), (tO, r), and an entry bounds its occluder's part by [tLo, tHi] x
+// [axisDistance, axisDistanceMax]. Wherever the test says the entry misses the triangle, no point
+// of that box lies inside it (corners, edges and random points). The near side must rule out
+// entries the cone test alone keeps, most where the apex lies beyond an end of the light.
+TEST(LightBuffer, LightTriangleTestRulesOutOnlyWhatMissesTheTriangle) {
+  std::mt19937 rng(8);
+  std::uniform_real_distribution<float> U(0.0f, 1.0f);
+  long outside = 0, byNearSide = 0;
+  for (int i = 0; i < 200000; ++i) {
+    const float lo = -0.5f + U(rng), hi = lo + 1.5f * U(rng);
+    const float tO = -3.0f + 7.0f * U(rng), r = 0.01f + 3.0f * U(rng);
+    const float ta = -4.0f + 9.0f * U(rng), tb = ta + 2.0f * U(rng) * U(rng);
+    const float d0 = r * 1.2f * U(rng), d1 = d0 + r * U(rng) * U(rng);
+    GpuCellEntry e{0u, d0, packAxialExtent(ta, tb), d1};
+    const vec2 t = shared::entryAxialExtent(e);
+    const float reach = r * (1.0f + shared::LINEA_REACH_MARGIN);
+    if (!shared::outsideLightTriangle(e, tO, lo, hi, reach)) continue;
+    ++outside;
+    const bool cone = e.axisDistance > reach * (shared::lightTriangleReach(tO, lo, hi, t.x, t.y) +
+                                                shared::LINEA_CONE_SLACK);
+    byNearSide += !cone;
+    // Inside the triangle by more than rounding: on the inner side of all three edges.
+    auto inside = [&](double pt, double pd) {
+      auto side = [](double ax, double ay, double bx, double by, double px, double py) {
+        return (bx - ax) * (py - ay) - (by - ay) * (px - ax);
+      };
+      const double s0 = side(lo, 0, hi, 0, pt, pd), s1 = side(hi, 0, tO, r, pt, pd),
+                   s2 = side(tO, r, lo, 0, pt, pd);
+      const double eps = 1e-6 * (1.0 + std::abs(tO) + r) * (1.0 + std::abs(pt) + r);
+      return (s0 > eps && s1 > eps && s2 > eps) || (s0 < -eps && s1 < -eps && s2 < -eps);
+    };
+    for (int k = 0; k < 64; ++k) {
+      const double ft = k < 4 ? double(k & 1) : (k < 16 ? (k - 4) / 11.0 : double(U(rng)));
+      const double fd = k < 4 ? double(k >> 1) : (k < 16 ? double(k & 1) : double(U(rng)));
+      const double pt = double(t.x) + ft * (double(t.y) - double(t.x));
+      const double pd = double(d0) + fd * (double(d1) - double(d0));
+      ASSERT_FALSE(inside(pt, pd))
+          << "entry t [" << t.x << ", " << t.y << "] d [" << d0 << ", " << d1 << "], triangle lo "
+          << lo << " hi " << hi << " O (" << tO << ", " << r << ")";
+    }
+  }
+  EXPECT_GT(outside, 50000);
+  EXPECT_GT(byNearSide, outside / 10) << "the near side must rule out what the cone keeps";
+}
+
 }  // namespace
 }  // namespace linea
 
@@ -293,6 +388,8 @@ TEST(LightBuffer, ParallelBuildEqualsSequential) {
   for (std::size_t i = 0; i < one.entries.size(); ++i) {
     ASSERT_EQ(all.entries[i].occluder, one.entries[i].occluder);
     ASSERT_EQ(all.entries[i].axisDistance, one.entries[i].axisDistance);
+    ASSERT_EQ(all.entries[i].axialExtent, one.entries[i].axialExtent);
+    ASSERT_EQ(all.entries[i].axisDistanceMax, one.entries[i].axisDistanceMax);
   }
 }
 
