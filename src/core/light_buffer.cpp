@@ -529,8 +529,8 @@ void buildLightCells(const LightBuffers& buffers, const glm::vec3& a, const glm:
 }  // namespace
 
 int defaultSectors(std::size_t occluders) {
-  const double steps = std::round(std::sqrt(double(occluders) / 4096.0));
-  return 72 * int(std::clamp(steps, 1.0, 10.0));
+  const double steps = std::round(double(occluders) / 4096.0);
+  return 72 * int(std::clamp(steps, 1.0, 20.0));
 }
 
 LightSegment pointLightSegment(const glm::vec3& x, const glm::vec3& axis, float halfLength) {

@@ -30,12 +30,15 @@ using shared::GpuPointLight;
 inline constexpr double kSectorAnglePad = 1e-3;
 
 // The sector count S where the user names none, for a scene of n occluders (its triangles, boxes
-// and spheres: occluderCount): 72 up to about 9000, then 72 round(sqrt(n / 4096)), at most 720. A
-// fragment's lists shrink as 1 / S while the build and the buffer grow with S. Measured at 320x240
-// on llvmpipe: the hotel room (99k triangles) lights in 496 ms at S = 72, 302 at 360 (its build 72
-// -> 146 ms); the cafeteria (4560 triangles, 391 occluders) 557 ms at 72 and 639 at 360; Table
-// III's tetrahedron (16k) and sphereflake are faster at 144 than at 72, the Cornell box (17k)
-// lights in 102 ms at 72 and 68 at 144.
+// and spheres: occluderCount): 72 round(n / 4096), at least 72 and at most 1440, so that a sector
+// holds about as many occluders in every scene. A fragment's walk pays for the entries it
+// visits in its sector's cells (since the near-side test, more than for those it tests), and
+// they shrink as 1 / S, while the build and the buffer grow with S. Measured at 320x240 on
+// llvmpipe, lighting pass: the hotel room (99k triangles) 130 ms at S = 360, 112-116 at 720, 105
+// at 1440 (its rebuild 27 -> 51 ms); the Cornell box (16k) 45-51 ms at 144, 37-41 at 288; the
+// SPD balls (7383 spheres) 168-176 ms at 72, 128-136 at 144; the SPD gears (37k) 817-857 ms at
+// 216, 769-831 at 648. Up to 6143 occluders (the cafeteria's 391, the library's 2038) S stays
+// 72, where a software rasteriser uses screen tiles' lists (tile_lists.h).
 int defaultSectors(std::size_t occluders);
 // Padding of the region boundaries, in units of the light's parameter t.
 inline constexpr double kRegionPad = 1e-4;

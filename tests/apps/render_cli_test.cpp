@@ -773,7 +773,7 @@ TEST_F(RenderCli, SceneWithoutLightsGetsDefaultLightAndNote) {
 
 // The real scenes: render at a small size, status 0, no NaN, not black.
 // `sectors`: what the render chooses for the scene where none is named (defaultSectors: 72 for
-// small scenes, more for large ones: 144 for the Cornell box's 17k triangles, 360 for the hotel
+// small scenes, more for large ones: 288 for the Cornell box's 16k occluders, 1440 for the hotel
 // room's 99k).
 void renderRealScene(const std::string& scene, const std::vector<std::string>& extra, int sectors) {
   SCOPED_TRACE(scene);
@@ -817,13 +817,13 @@ void renderRealScene(const std::string& scene, const std::vector<std::string>& e
 }
 
 TEST_F(RenderCli, RealSceneCornellBox) {
-  renderRealScene(kShared + "/models-real/cornell-box-nvpro/cornellBox.gltf", {}, 144);
+  renderRealScene(kShared + "/models-real/cornell-box-nvpro/cornellBox.gltf", {}, 288);
 }
 
 TEST_F(RenderCli, RealSceneHotelRoomWithAddedTube) {
   // Millimetres; the room spans x 6791..13274, z -11129..-1134: a tube across its middle.
   renderRealScene(kShared + "/models-real/hotel-room/hotel-room.gltf",
-                  {"--add-light", "7500,2000,-6130:12500,2000,-6130:1000"}, 360);
+                  {"--add-light", "7500,2000,-6130:12500,2000,-6130:1000"}, 1440);
   // A named count is kept.
   renderRealScene(kShared + "/models-real/hotel-room/hotel-room.gltf",
                   {"--add-light", "7500,2000,-6130:12500,2000,-6130:1000", "--sectors", "36"}, 36);

@@ -455,16 +455,18 @@ TEST(LightBuffer, WalkOfManyCellsIsBoundedAsOne) {
 // more for large scenes, in steps of 72 that never shrink as the scene grows, bounded.
 TEST(LightBuffer, DefaultSectorsGrowWithTheSceneAndStayBounded) {
   EXPECT_EQ(defaultSectors(0), 72);
-  EXPECT_EQ(defaultSectors(4560), 72);    // the cafeteria's triangles
-  EXPECT_EQ(defaultSectors(16384), 144);  // a level-6 Sierpinski tetrahedron
-  EXPECT_EQ(defaultSectors(99029), 360);  // the hotel room
-  EXPECT_EQ(defaultSectors(std::size_t(1) << 40), 720);
+  EXPECT_EQ(defaultSectors(391), 72);      // the cafeteria's occluders
+  EXPECT_EQ(defaultSectors(2038), 72);     // the library's
+  EXPECT_EQ(defaultSectors(7383), 144);    // the SPD balls
+  EXPECT_EQ(defaultSectors(16384), 288);   // a level-6 Sierpinski tetrahedron
+  EXPECT_EQ(defaultSectors(99029), 1440);  // the hotel room
+  EXPECT_EQ(defaultSectors(std::size_t(1) << 40), 1440);
   int previous = 0;
   for (std::size_t n = 0; n < 2000000; n += 997) {
     const int s = defaultSectors(n);
     EXPECT_EQ(s % 72, 0) << n;
     EXPECT_GE(s, previous) << n;
-    EXPECT_LE(s, 720) << n;
+    EXPECT_LE(s, 1440) << n;
     previous = s;
   }
 }
