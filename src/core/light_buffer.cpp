@@ -300,6 +300,9 @@ void buildLightCells(const LightBuffers& buffers, const glm::vec3& a, const glm:
 }  // namespace
 
 std::uint32_t packAxialExtent(double lo, double hi) {
+  // No extent (a NaN, or lo > hi) is kept as all of the axis: an entry is never ruled out by
+  // what is not known.
+  if (!(lo <= hi)) return 0xFC00u | 0x7C00u << 16u;
   // The nearest half floats, then stepped outwards until they bound [lo, hi] (unpacking is
   // exact, on the GPU as here).
   std::uint16_t a = glm::packHalf1x16(float(lo));

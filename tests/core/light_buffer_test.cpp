@@ -308,6 +308,12 @@ TEST(LightBuffer, PackedAxialExtentsHoldTheExtent) {
     ASSERT_EQ(read(wider).x, std::min(t.x, u.x));
     ASSERT_EQ(read(wider).y, std::max(t.y, u.y));
   }
+  // What is no extent reads back as all of the axis.
+  for (const vec2 bad : {vec2(std::nanf(""), 1.0f), vec2(0.0f, std::nanf("")), vec2(2.0f, 1.0f)}) {
+    const vec2 t = read(packAxialExtent(bad.x, bad.y));
+    EXPECT_EQ(t.x, -std::numeric_limits<float>::infinity());
+    EXPECT_EQ(t.y, std::numeric_limits<float>::infinity());
+  }
 }
 
 // The light triangle's cone test with its near side (outsideLightTriangle), against points: in
