@@ -73,6 +73,12 @@ struct Measured {
   gpu::Frame frame;
 };
 Measured measureFrames(const Scene& scene, const gpu::RenderSettings& settings, int frames);
+// The same for several settings of one scene, their frames in turn (one of each, then the next
+// of each), so that what else the machine does at the time falls on all of them alike: the
+// ratios between them are then measured under the same conditions.
+std::vector<Measured> measureFramesInterleaved(const Scene& scene,
+                                               const std::vector<gpu::RenderSettings>& settings,
+                                               int frames);
 
 // Error of `frame` against `reference` (diffuse + specular), over covered pixels, in 1/256 of
 // the reference's peak.

@@ -8,6 +8,7 @@
 #include <ctime>
 #include <filesystem>
 #include <fstream>
+#include <memory>
 #include <sstream>
 #include <thread>
 
@@ -30,33 +31,53 @@ double median(std::vector<double> v) {
   return n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
 }
 
-Measured measureFrames(const Scene& scene, const gpu::RenderSettings& settings, int frames) {
-  gpu::Renderer renderer(scene, settings);
-  renderer.render();  // warm-up: caches, first-use allocations
-  std::vector<double> g, l, t, w, tiles;
-  Measured m;
-  for (int i = 0; i < std::max(frames, 1); ++i) {
-    const auto t0 = Clock::now();
-    gpu::Frame f = renderer.render();
-    w.push_back(std::chrono::duration<double, std::milli>(Clock::now() - t0).count());
-    g.push_back(f.times.gbuffer);
-    l.push_back(f.times.lighting);
-    t.push_back(f.times.tonemap);
-    tiles.push_back(f.times.tileLists);
-    m.occludersTested = f.meanOccludersTested;
-    m.overflowedPixels = f.overflowedPixels;
-    m.truncatedPixels = f.truncatedPixels;
-    m.frame = std::move(f);
+std::vector<Measured> measureFramesInterleaved(const Scene& scene,
+                                               const std::vector<gpu::RenderSettings>& settings,
+                                               int frames) {
+  std::vector<std::unique_ptr<gpu::Renderer>> renderers;
+  for (const gpu::RenderSettings& s : settings) {
+    renderers.push_back(std::make_unique<gpu::Renderer>(scene, s));
+    renderers.back()->render();  // warm-up: caches, first-use allocations
   }
-  m.gbuffer = median(g);
-  // The lighting's cost includes building its tile lists (CPU), in every suite: on a software
-  // rasteriser the CPU is what runs the pass.
-  m.lighting = median(l) + median(tiles);
-  m.tonemap = median(t);
-  m.tileLists = median(tiles);
-  m.wall = median(w);
-  m.lightBuffer = renderer.lightBufferInfo();
-  return m;
+  struct Samples {
+    std::vector<double> g, l, t, w, tiles;
+  };
+  std::vector<Samples> samples(settings.size());
+  std::vector<Measured> out(settings.size());
+  for (int i = 0; i < std::max(frames, 1); ++i) {
+    for (std::size_t k = 0; k < renderers.size(); ++k) {
+      Samples& s = samples[k];
+      Measured& m = out[k];
+      const auto t0 = Clock::now();
+      gpu::Frame f = renderers[k]->render();
+      s.w.push_back(std::chrono::duration<double, std::milli>(Clock::now() - t0).count());
+      s.g.push_back(f.times.gbuffer);
+      s.l.push_back(f.times.lighting);
+      s.t.push_back(f.times.tonemap);
+      s.tiles.push_back(f.times.tileLists);
+      m.occludersTested = f.meanOccludersTested;
+      m.overflowedPixels = f.overflowedPixels;
+      m.truncatedPixels = f.truncatedPixels;
+      m.frame = std::move(f);
+    }
+  }
+  for (std::size_t k = 0; k < renderers.size(); ++k) {
+    const Samples& s = samples[k];
+    Measured& m = out[k];
+    m.gbuffer = median(s.g);
+    // The lighting's cost includes building its tile lists (CPU), in every suite: on a software
+    // rasteriser the CPU is what runs the pass.
+    m.lighting = median(s.l) + median(s.tiles);
+    m.tonemap = median(s.t);
+    m.tileLists = median(s.tiles);
+    m.wall = median(s.w);
+    m.lightBuffer = renderers[k]->lightBufferInfo();
+  }
+  return out;
+}
+
+Measured measureFrames(const Scene& scene, const gpu::RenderSettings& settings, int frames) {
+  return std::move(measureFramesInterleaved(scene, {settings}, frames).front());
 }
 
 ImageError256 errorAgainst(const gpu::Frame& frame, const gpu::Frame& reference) {

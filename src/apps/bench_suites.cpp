@@ -732,7 +732,8 @@ void benchRooms(BenchRun& run) {
   md << "## Rooms: the cost of exact shadows\n\n"
      << "Each room with shadows and without (`--no-shadows`), in the same run, "
      << run.options.width << "x" << run.options.height << ", median of " << run.options.frames
-     << " frames: the lighting pass's time with shadows over its time without, the occluders "
+     << " frames (the three settings' frames in turn, so that the machine's other load falls on "
+        "all alike): the lighting pass's time with shadows over its time without, the occluders "
      << "tested per covered pixel and linear light, the pixels that needed more walks of their "
      << "cells than the bound (32 per light) or whose walk of a cell was cut at its bound, and the "
         "CPU rebuild of every light buffer with the "
@@ -773,9 +774,12 @@ void benchRooms(BenchRun& run) {
     none.shadows = false;
     gpu::RenderSettings ownCells = rs;
     ownCells.tileSize = 0;
-    const Measured shadowed = measureFrames(room.scene, rs, run.options.frames);
-    const Measured walked = measureFrames(room.scene, ownCells, run.options.frames);
-    const Measured open = measureFrames(room.scene, none, run.options.frames);
+    // In turn, frame by frame: the ratio's two sides under the same load.
+    const std::vector<Measured> m =
+        measureFramesInterleaved(room.scene, {rs, ownCells, none}, run.options.frames);
+    const Measured& shadowed = m[0];
+    const Measured& walked = m[1];
+    const Measured& open = m[2];
     const double ratio = shadowed.lighting / std::max(open.lighting, 1e-6);  // with the lists
     const std::size_t lights = std::max<std::size_t>(1, room.scene.linearLights.size());
     const double tested = shadowed.occludersTested / double(lights);
