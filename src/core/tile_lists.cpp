@@ -140,6 +140,11 @@ struct Occluders {
     glm::dvec3 edge[3];
     glm::dvec3 axis[3];    // edge[i] normalised
     glm::dvec2 extent[3];  // the box's along axis[i] (extentAlong from the origin)
+    // Half the box's extent along n: the sum of its half-edges' projections.
+    double radiusAlong(const glm::dvec3& n) const {
+      return std::abs(glm::dot(edge[0], n)) + std::abs(glm::dot(edge[1], n)) +
+             std::abs(glm::dot(edge[2], n));
+    }
   };
   struct Plane {
     glm::dvec3 n;                  // (p1 - p0) x (p2 - p0)
@@ -171,10 +176,7 @@ struct Occluders {
       b.edge[2] = glm::dvec3(shared::boxThirdEdge(o));
       for (int k = 0; k < 3; ++k) b.axis[k] = glm::normalize(b.edge[k]);
       for (int k = 0; k < 3; ++k) {
-        const double c = glm::dot(p0, b.axis[k]);
-        const double r = std::abs(glm::dot(b.edge[0], b.axis[k])) +
-                         std::abs(glm::dot(b.edge[1], b.axis[k])) +
-                         std::abs(glm::dot(b.edge[2], b.axis[k]));
+        const double c = glm::dot(p0, b.axis[k]), r = b.radiusAlong(b.axis[k]);
         b.extent[k] = {c - r, c + r};
       }
       boxes.push_back(b);
@@ -197,9 +199,7 @@ void extentAlong(const Occluders& occluders, std::uint32_t i, const glm::dvec3& 
     return;
   }
   if (kind == shared::LINEA_OCCLUDER_BOX) {
-    const Occluders::Box& b = occluders.box(i);
-    const double r = std::abs(glm::dot(b.edge[0], n)) + std::abs(glm::dot(b.edge[1], n)) +
-                     std::abs(glm::dot(b.edge[2], n));
+    const double r = occluders.box(i).radiusAlong(n);
     lo = c - r;
     hi = c + r;
     return;
@@ -355,8 +355,9 @@ bool belowTheTile(const Occluders& occluders, std::uint32_t index, const TilePix
   const int kind = int(o.p0.w);
   if (kind == shared::LINEA_OCCLUDER_TRIANGLE) {
     const glm::dvec3 p0(o.p0), p1(o.p1), p2(o.p2);
-    const glm::dvec3 n = glm::cross(p1 - p0, p2 - p0);
-    const double d = glm::dot(n, p0);
+    const Occluders::Plane& t = occluders.plane(index);  // made once per build
+    const glm::dvec3& n = t.n;
+    const double d = t.d;
     const glm::dvec3 mid = 0.5 * (c.lo + c.hi);
     const double extent =
         glm::length(0.5 * (c.hi - c.lo)) +
