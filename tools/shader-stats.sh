@@ -73,15 +73,17 @@ spirv() {  # STAGE FILE OUT DEFINES...
 # name | vertex | fragment or compute | colour attachments | vertex attributes | defines
 # The lighting pass's variants are those src/gpu/renderer.cpp builds (lightingVariant):
 # lighting-shadowed is linea render's (statistics, no AOVs) for a scene of triangles and spheres,
-# -boxes for one with boxes as well, -nospheres for boxes and triangles (the variants below
-# test every kind: the most registers), -tiles for a scene of every kind with the screen tiles'
+# -quads for one with quads as well (pairs of a mesh's triangles: scene/occluders.h), -boxes for
+# one with boxes (no quads), -nospheres for boxes and triangles (the variants below test every
+# kind: the most registers), -tiles for a scene of every kind with the screen tiles'
 # occluder lists (core/tile_lists.h; linea render's default at 72 sectors; the others walk each
 # pixel's own cells), -aovs with --aov or linea view's diffuse, specular and heat views,
 # -fraction the visible-fraction view, -picture linea view's picture (beauty only).
 programs=(
   "gbuffer|gbuffer.vert|gbuffer.frag|5|3|"
-  "lighting-shadowed|fullscreen.vert|lighting.frag|4|0|LINEA_SHADOWS=1 LINEA_AOV_OUTPUTS=0 LINEA_BOX_CELLS=0 LINEA_LINEAR_WALK=1 LINEA_TEXEL_BUFFERS=1"
-  "lighting-shadowed-boxes|fullscreen.vert|lighting.frag|4|0|LINEA_SHADOWS=1 LINEA_AOV_OUTPUTS=0 LINEA_LINEAR_WALK=1 LINEA_TEXEL_BUFFERS=1"
+  "lighting-shadowed|fullscreen.vert|lighting.frag|4|0|LINEA_SHADOWS=1 LINEA_AOV_OUTPUTS=0 LINEA_BOX_CELLS=0 LINEA_QUADS=0 LINEA_LINEAR_WALK=1 LINEA_TEXEL_BUFFERS=1"
+  "lighting-shadowed-quads|fullscreen.vert|lighting.frag|4|0|LINEA_SHADOWS=1 LINEA_AOV_OUTPUTS=0 LINEA_BOX_CELLS=0 LINEA_LINEAR_WALK=1 LINEA_TEXEL_BUFFERS=1"
+  "lighting-shadowed-boxes|fullscreen.vert|lighting.frag|4|0|LINEA_SHADOWS=1 LINEA_AOV_OUTPUTS=0 LINEA_QUADS=0 LINEA_LINEAR_WALK=1 LINEA_TEXEL_BUFFERS=1"
   "lighting-shadowed-tiles|fullscreen.vert|lighting.frag|4|0|LINEA_SHADOWS=1 LINEA_AOV_OUTPUTS=0 LINEA_LINEAR_WALK=2 LINEA_TEXEL_BUFFERS=1"
   "lighting-shadowed-nospheres|fullscreen.vert|lighting.frag|4|0|LINEA_SHADOWS=1 LINEA_AOV_OUTPUTS=0 LINEA_SPHERES=0 LINEA_LINEAR_WALK=1 LINEA_TEXEL_BUFFERS=1"
   "lighting-shadowed-aovs|fullscreen.vert|lighting.frag|4|0|LINEA_SHADOWS=1 LINEA_AOV_OUTPUTS=1 LINEA_LINEAR_WALK=1 LINEA_TEXEL_BUFFERS=1"

@@ -41,11 +41,19 @@ struct GpuPointLight {
                    // points:N light stands for, or the point light's own virtual segment
 };
 
-// Occluders, one array for all lights. Kind in p0.w. A box is a convex solid (a closed mesh of
-// 12 triangles with 8 corners c +- e0 +- e1 +- e2, its edges orthogonal) tested as one occluder.
+// Occluders, one array for all lights. Kind in p0.w (with a solid's index above it:
+// occluderKind, visibility.glsl). A box is a convex solid (a closed mesh of 12 triangles with 8
+// corners c +- e0 +- e1 +- e2, its edges orthogonal) tested as one occluder; a quad is two
+// triangles of one mesh that share an edge and make a planar convex quadrilateral (a cylinder's
+// side, a wall), tested as one.
 const int LINEA_OCCLUDER_TRIANGLE = 0;
 const int LINEA_OCCLUDER_SPHERE = 1;
 const int LINEA_OCCLUDER_BOX = 2;
+const int LINEA_OCCLUDER_QUAD = 3;
+// p0.w = kind + LINEA_OCCLUDER_SOLID_STEP (solid index + 1) for a triangle or quad of a closed,
+// outward-wound mesh (light_buffer.h, SolidBounds): exact in a float up to 2^21 solids; a
+// power of two, so that the kind is its low bits.
+const int LINEA_OCCLUDER_SOLID_STEP = 8;
 // The kinds a program tests ("model only what a scene requires"): the lighting pass is built for
 // those its scene has (src/gpu/renderer.cpp), so that it neither runs nor holds registers for
 // the tests of the others (a SIMD rasteriser such as llvmpipe runs every branch of a loop body
@@ -58,6 +66,9 @@ const int LINEA_OCCLUDER_BOX = 2;
 #ifndef LINEA_BOX_CELLS
 #define LINEA_BOX_CELLS 1
 #endif
+#ifndef LINEA_QUADS
+#define LINEA_QUADS 1
+#endif
 // How linear lights find their occluders, as bits: 1, the cells of their own light buffer; 2,
 // the lists of the fragment's screen tile (src/core/tile_lists.h); 3, either, as the caller
 // says (the C++ build). A program has only the walk it uses.
@@ -65,10 +76,11 @@ const int LINEA_OCCLUDER_BOX = 2;
 #define LINEA_LINEAR_WALK 3
 #endif
 struct GpuOccluder {
-  vec4 p0;  // triangle: vertex 0; sphere, box: centre c. w: kind
-  vec4 p1;  // triangle: vertex 1 (w: solid index + 1); sphere: x = radius; box: e0, w: lambda
-  vec4 p2;  // triangle: vertex 2; box: e1 (e2 = lambda (e0 x e1))
-};
+  vec4 p0;  // triangle, quad: vertex 0; sphere, box: centre c. w: kind (and solid)
+  vec4 p1;  // triangle, quad: vertex 1, w: a; sphere: x = radius; box: e0, w: lambda
+  vec4 p2;  // triangle, quad: vertex 2, w: b; box: e1 (e2 = lambda (e0 x e1)), w: 0
+};  // a quad's vertex 3 is v2 + a (v1 - v0) + b (v2 - v0) (quadFourthCorner); a triangle's a and
+    // b are 0
 
 // The linear light buffer (DESIGN.md section 3): per light, S sectors x 3 regions (before A,
 // between A and B, after B), each region cut into slabs along the axis, so that a fragment

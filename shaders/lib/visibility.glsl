@@ -210,22 +210,33 @@ vec2 edgeCrossing(vec2 pa, float za, vec2 pb, float zb) {
   return pb + (pa - pb) * (zb / (zb - za));
 }
 
-// A convex quad v0 v1 v2 v3 (a triangle is v0 v1 v2 v2) cuts the light plane in a segment,
-// between the two edges that cross it (a vertex with z >= 0 counts as above, so a vertex on the
-// plane is found once; the edge v2 v2 never crosses). One test for triangles and box faces, so
-// that it is compiled once and a box takes three steps of the walk, not six. A polygon in the
-// plane itself hides nothing of positive measure for almost every fragment and is skipped.
-// The corners are given relative to O (X - origin - offset, see LightPlane).
-vec2 hiddenByQuadFromO(LightPlane lp, vec3 r0, vec3 r1, vec3 r2, vec3 r3) {
+// A convex quad v0 v1 v2 v3 cuts the light plane in a segment, between the two edges that cross
+// it (a vertex with z >= 0 counts as above, so a vertex on the plane is found once). Its fourth
+// corner is v2 + a (v1 - v0) + b (v2 - v0) (quadFourthCorner): a = b = 0 makes the triangle v0
+// v1 v2 (v3 = v2 exactly: the edge v2 v3 never crosses), a = -1, b = 0 a parallelogram (a box
+// face). Made in the light plane's frame, where the projection is linear: one test for
+// triangles, quads and box faces, without a select between kinds (a SIMD rasteriser runs both
+// sides of one), so that it is compiled once and a box takes three steps of the walk, not six.
+// A polygon in the plane itself hides nothing of positive measure for almost every fragment and
+// is skipped. The corners are given relative to O (X - origin - offset, see LightPlane).
+vec2 hiddenByQuadFromO(LightPlane lp, vec3 r0, vec3 r1, vec3 r2, float a, float b) {
   // Each vertex in the light plane's frame (x along u, y along e2, z along m), projected before
   // the crossings are chosen: the selections below then move 2D points, not 3D vectors.
-  vec4 z = vec4(dot(r0, lp.m), dot(r1, lp.m), dot(r2, lp.m), dot(r3, lp.m));
+  vec3 p0 = vec3(dot(r0, lp.u), dot(r0, lp.e2), dot(r0, lp.m));
+  vec3 p1 = vec3(dot(r1, lp.u), dot(r1, lp.e2), dot(r1, lp.m));
+  vec3 p2 = vec3(dot(r2, lp.u), dot(r2, lp.e2), dot(r2, lp.m));
+#if LINEA_QUADS || LINEA_BOX_CELLS
+  vec3 p3 = p2 + a * (p1 - p0) + b * (p2 - p0);
+#else
+  vec3 p3 = p2;  // triangles only
+#endif
+  vec4 z = vec4(p0.z, p1.z, p2.z, p3.z);
   bvec4 above = greaterThanEqual(z, vec4(0.0f));
   if (all(above) || !any(above)) return emptyInterval();
-  vec2 q0 = vec2(dot(r0, lp.u), dot(r0, lp.e2));
-  vec2 q1 = vec2(dot(r1, lp.u), dot(r1, lp.e2));
-  vec2 q2 = vec2(dot(r2, lp.u), dot(r2, lp.e2));
-  vec2 q3 = vec2(dot(r3, lp.u), dot(r3, lp.e2));
+  vec2 q0 = vec2(p0);
+  vec2 q1 = vec2(p1);
+  vec2 q2 = vec2(p2);
+  vec2 q3 = vec2(p3);
   // The first crossing edge in the order 0-1, 1-2, 2-3, 3-0 and the last (exactly two cross),
   // chosen before their crossings are computed: one edgeCrossing each.
   bvec4 crosses = notEqual(above, bvec4(above.y, above.z, above.w, above.x));
@@ -242,8 +253,7 @@ vec2 hiddenByQuadFromO(LightPlane lp, vec3 r0, vec3 r1, vec3 r2, vec3 r3) {
 vec3 fromO(LightPlane lp, vec3 X) { return (X - lp.origin) - lp.offset; }
 
 vec2 hiddenByTriangle(LightPlane lp, vec3 v0, vec3 v1, vec3 v2) {
-  vec3 r2 = fromO(lp, v2);
-  return hiddenByQuadFromO(lp, fromO(lp, v0), fromO(lp, v1), r2, r2);
+  return hiddenByQuadFromO(lp, fromO(lp, v0), fromO(lp, v1), fromO(lp, v2), 0.0f, 0.0f);
 }
 
 // A sphere cuts the light plane in a disk (centre c2, radius rho). What it hides is the
@@ -291,15 +301,25 @@ vec2 hiddenBySphere(LightPlane lp, vec3 c, float r) {
   return vec2(max(tMin, lp.t0), min(tMax, lp.t1));
 }
 
+// The occluder's kind (LINEA_OCCLUDER_*): p0.w holds it below a solid's index (types.glsl).
+int occluderKind(GpuOccluder o) { return int(o.p0.w) & (LINEA_OCCLUDER_SOLID_STEP - 1); }
+
+// A quad's fourth corner from its first three, v2 + a (v1 - v0) + b (v2 - v0) (types.glsl; a
+// triangle's a = b = 0 make it v2), the three given relative to any point (O, or the origin): the
+// result is relative to the same one.
+vec3 quadFourthCorner(GpuOccluder o, vec3 r0, vec3 r1, vec3 r2) {
+  return r2 + o.p1.w * (r1 - r0) + o.p2.w * (r2 - r0);
+}
+
 // A box's third half-edge vector, e2 = lambda (e0 x e1) (types.glsl).
 vec3 boxThirdEdge(GpuOccluder o) { return cross(vec3(o.p1), vec3(o.p2)) * o.p1.w; }
 
 // Piece `piece` (0..2) of box o: its face across axis e_piece turned towards the point at
-// rel = X - c from its centre c, as a quad with corners relative to X. False when neither face
+// rel = X - c from its centre c, as a parallelogram's first three corners relative to X (the
+// fourth is r2 - (r1 - r0)). False when neither face
 // of the pair faces X (X lies between their planes), so that for X outside the box exactly the
 // faces a ray from X can enter through are given (at most three), and none for X inside it.
-bool boxFace(GpuOccluder o, vec3 rel, int piece, OUT(vec3) r0, OUT(vec3) r1, OUT(vec3) r2,
-             OUT(vec3) r3) {
+bool boxFace(GpuOccluder o, vec3 rel, int piece, OUT(vec3) r0, OUT(vec3) r1, OUT(vec3) r2) {
   vec3 e0 = vec3(o.p1);
   vec3 e1 = vec3(o.p2);
   vec3 e2 = boxThirdEdge(o);
@@ -318,44 +338,48 @@ bool boxFace(GpuOccluder o, vec3 rel, int piece, OUT(vec3) r0, OUT(vec3) r1, OUT
   r0 = low - t;
   r1 = high - t;
   r2 = high + t;
-  r3 = low + t;
   return abs(side) > dot(f, f);
 }
 
-// A triangle or a sphere.
+// A triangle, a quad or a sphere.
 vec2 hiddenByTriangleOrSphere(LightPlane lp, GpuOccluder o) {
 #if LINEA_SPHERES
-  if (int(o.p0.w) == LINEA_OCCLUDER_SPHERE) return hiddenBySphere(lp, vec3(o.p0), o.p1.x);
+  if (occluderKind(o) == LINEA_OCCLUDER_SPHERE) return hiddenBySphere(lp, vec3(o.p0), o.p1.x);
 #endif
-  return hiddenByTriangle(lp, vec3(o.p0), vec3(o.p1), vec3(o.p2));
+  return hiddenByQuadFromO(lp, fromO(lp, vec3(o.p0)), fromO(lp, vec3(o.p1)), fromO(lp, vec3(o.p2)),
+                           o.p1.w, o.p2.w);
 }
 
-// What piece `piece` of an occluder hides: a triangle or a sphere is one piece (0); a box three,
-// its faces turned towards O (boxFace), empty for an axis along which none is.
+// What piece `piece` of an occluder hides: a triangle, a quad or a sphere is one piece (0); a
+// box three, its faces turned towards O (boxFace), empty for an axis along which none is.
 vec2 hiddenByPiece(LightPlane lp, GpuOccluder o, int piece) {
-  int kind = int(o.p0.w);
+  int kind = occluderKind(o);
 #if LINEA_SPHERES
   if (kind == LINEA_OCCLUDER_SPHERE) return hiddenBySphere(lp, vec3(o.p0), o.p1.x);
 #endif
   vec3 r0 = fromO(lp, vec3(o.p0));
   vec3 r1 = fromO(lp, vec3(o.p1));
   vec3 r2 = fromO(lp, vec3(o.p2));
-  vec3 r3 = r2;
-  // One call of the quad test for both kinds: each inlined copy costs instructions. For a box
-  // r0 is its centre relative to O, so O - c = -r0.
-  if (kind == LINEA_OCCLUDER_BOX && !boxFace(o, -r0, piece, r0, r1, r2, r3))
-    return emptyInterval();
-  return hiddenByQuadFromO(lp, r0, r1, r2, r3);
+  // One call of the quad test for every kind: each inlined copy costs instructions. For a box
+  // r0 is its centre relative to O, so O - c = -r0; its face is a parallelogram (a = -1; its
+  // p2.w, b, is 0).
+  bool box = kind == LINEA_OCCLUDER_BOX;
+  if (box && !boxFace(o, -r0, piece, r0, r1, r2)) return emptyInterval();
+#if LINEA_QUADS
+  return hiddenByQuadFromO(lp, r0, r1, r2, box ? -1.0f : o.p1.w, o.p2.w);
+#else
+  return hiddenByQuadFromO(lp, r0, r1, r2, box ? -1.0f : 0.0f, 0.0f);  // a triangle's are 0
+#endif
 }
 
 // Whether the occluder can cut the light plane at all: a cheap test before the exact one
 // (hiddenByPiece), which finds nothing for an occluder wholly on one side of the plane. A
-// triangle's corners are classed as hiddenByQuadFromO classes them, a sphere as hiddenBySphere
+// triangle's or quad's corners are classed as hiddenByQuadFromO classes them, a sphere as hiddenBySphere
 // does; a box by its centre's height against its extent across the plane, with slack for the
 // rounding of the corners its faces' tests make: of the order of a float step of the centre's
 // distance and of the edges' lengths (1-norms here, which bound them), however thin the box.
 bool meetsLightPlane(LightPlane lp, GpuOccluder o) {
-  int kind = int(o.p0.w);
+  int kind = occluderKind(o);
   vec3 r0 = fromO(lp, vec3(o.p0));
   float z0 = dot(r0, lp.m);
 #if LINEA_SPHERES
@@ -369,14 +393,20 @@ bool meetsLightPlane(LightPlane lp, GpuOccluder o) {
     vec3 sizes = abs(r0) + abs(e0) + abs(e1) + abs(e2);
     return abs(z0) <= extent * (1.0f + 1e-4f) + 1e-6f * (sizes.x + sizes.y + sizes.z);
   }
+  vec3 r1 = fromO(lp, vec3(o.p1));
+  vec3 r2 = fromO(lp, vec3(o.p2));
   bool above0 = z0 >= 0.0f;
-  bool above1 = dot(fromO(lp, vec3(o.p1)), lp.m) >= 0.0f;
-  bool above2 = dot(fromO(lp, vec3(o.p2)), lp.m) >= 0.0f;
-  return !(above0 && above1 && above2) && (above0 || above1 || above2);
+  bool above1 = dot(r1, lp.m) >= 0.0f;
+  bool above2 = dot(r2, lp.m) >= 0.0f;
+  bool above3 = above2;
+#if LINEA_QUADS
+  above3 = dot(quadFourthCorner(o, r0, r1, r2), lp.m) >= 0.0f;  // a triangle's is v2
+#endif
+  return !(above0 && above1 && above2 && above3) && (above0 || above1 || above2 || above3);
 }
 
 // The pieces an occluder is tested as (hiddenByPiece).
-int occluderPieces(GpuOccluder o) { return int(o.p0.w) == LINEA_OCCLUDER_BOX ? 3 : 1; }
+int occluderPieces(GpuOccluder o) { return occluderKind(o) == LINEA_OCCLUDER_BOX ? 3 : 1; }
 
 // What an occluder hides. A box hides what its faces turned towards O hide: a segment from O to
 // the line that meets the (convex) box enters it through such a face, so the hidden intervals
@@ -459,12 +489,20 @@ bool segmentHitsBox(vec3 O, vec3 X, GpuOccluder o) {
 }
 
 bool segmentHitsOccluder(vec3 O, vec3 X, GpuOccluder o) {
-  int kind = int(o.p0.w);
+  int kind = occluderKind(o);
 #if LINEA_SPHERES
   if (kind == LINEA_OCCLUDER_SPHERE) return segmentHitsSphere(O, X, vec3(o.p0), o.p1.x);
 #endif
 #if LINEA_BOX_CELLS
   if (kind == LINEA_OCCLUDER_BOX) return segmentHitsBox(O, X, o);
 #endif
-  return segmentHitsTriangle(O, X, vec3(o.p0), vec3(o.p1), vec3(o.p2));
+  vec3 v0 = vec3(o.p0);
+  vec3 v2 = vec3(o.p2);
+#if LINEA_QUADS
+  // A quad as its two triangles, v0 v1 v2 and v0 v2 v3.
+  if (kind == LINEA_OCCLUDER_QUAD &&
+      segmentHitsTriangle(O, X, v0, v2, quadFourthCorner(o, v0, vec3(o.p1), v2)))
+    return true;
+#endif
+  return segmentHitsTriangle(O, X, v0, vec3(o.p1), v2);
 }

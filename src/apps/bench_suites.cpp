@@ -802,6 +802,7 @@ void benchRooms(BenchRun& run) {
                    {"linear_lights", room.scene.linearLights.size()},
                    {"occluders", shadowed.lightBuffer.occluders},
                    {"occluder_boxes", shadowed.lightBuffer.boxes},
+                   {"occluder_quads", shadowed.lightBuffer.quads},
                    {"sectors", rs.sectors},
                    {"lighting_ms", shadowed.lighting},  // the tile lists' CPU time included
                    {"tile_lists_ms", shadowed.tileLists},
@@ -821,10 +822,10 @@ void benchRooms(BenchRun& run) {
              {"rebuild_ms", rebuildMs}})
       run.results.add("rooms", room.name, "", 0, metric, v);
     md << "| " << room.name << " | " << room.scene.linearLights.size() << " | "
-       << shadowed.lightBuffer.occluders << " (" << shadowed.lightBuffer.boxes
-       << " boxes; S = " << rs.sectors << ") | " << fixed(walked.lighting) << " | "
-       << fixed(shadowed.lighting - shadowed.tileLists) << " + " << fixed(shadowed.tileLists)
-       << " ("
+       << shadowed.lightBuffer.occluders << " (" << shadowed.lightBuffer.boxes << " boxes, "
+       << shadowed.lightBuffer.quads << " quads; S = " << rs.sectors << ") | "
+       << fixed(walked.lighting) << " | " << fixed(shadowed.lighting - shadowed.tileLists) << " + "
+       << fixed(shadowed.tileLists) << " ("
        << (shadowed.lightBuffer.tileSize > 0
                ? std::to_string(shadowed.lightBuffer.tileSize) + " px tiles"
                : "none")

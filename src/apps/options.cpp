@@ -96,7 +96,7 @@ options:
                            the paper's 1/256 at degree 6, smaller for higher degrees)
   --sectors S              angular sectors of each linear light buffer (1..4096; default 72,
                            more for scenes of over ~6000 occluders: triangles,
-                           boxes and spheres, 72 per 4096, up to 1440);
+                           quads, boxes and spheres, 72 per 4096, up to 1440);
                            1 tests every occluder near the light's axis
   --tile-size T            linear lights' occluders gathered once per screen tile of T x T
                            pixels (0..256), then tested per pixel: the same image; 0 has every

@@ -48,7 +48,7 @@ struct Frame {
   }
 };
 
-// A convex polygon of at most N corners (a triangle clipped by two planes has at most 5).
+// A convex polygon of at most N corners (a quad clipped by two planes has at most 6).
 template <int N>
 struct PolygonOf {
   AxisPoint v[N];
@@ -317,10 +317,48 @@ std::uint32_t widerAxialExtent(std::uint32_t x, std::uint32_t y) {
   return ((a.x <= b.x ? x : y) & 0xFFFFu) | ((a.y >= b.y ? x : y) & 0xFFFF0000u);
 }
 
+namespace {
+float kindAndSolid(int kind, int solid) {
+  return float(kind + shared::LINEA_OCCLUDER_SOLID_STEP * (std::max(solid, -1) + 1));
+}
+}  // namespace
+
 GpuOccluder triangleOccluder(const glm::vec3& v0, const glm::vec3& v1, const glm::vec3& v2,
                              int solid) {
-  return {glm::vec4(v0, float(shared::LINEA_OCCLUDER_TRIANGLE)), glm::vec4(v1, float(solid + 1)),
+  return {glm::vec4(v0, kindAndSolid(shared::LINEA_OCCLUDER_TRIANGLE, solid)), glm::vec4(v1, 0.0f),
           glm::vec4(v2, 0.0f)};
+}
+
+GpuOccluder quadOccluder(const glm::vec3& v0, const glm::vec3& v1, const glm::vec3& v2,
+                         const glm::vec3& v3, int solid) {
+  // v3 - v2 = a e1 + b e2 (types.glsl): the normal equations of the least-squares fit (Cramer's
+  // rule). A parallelogram's is a = -1, b = 0.
+  const dvec3 e1 = dvec3(v1) - dvec3(v0), e2 = dvec3(v2) - dvec3(v0), d = dvec3(v3) - dvec3(v2);
+  const double g11 = glm::dot(e1, e1), g12 = glm::dot(e1, e2), g22 = glm::dot(e2, e2);
+  const double r1 = glm::dot(d, e1), r2 = glm::dot(d, e2);
+  const double det = g11 * g22 - g12 * g12;
+  const double a = det > 0.0 ? (r1 * g22 - r2 * g12) / det : 0.0;
+  const double b = det > 0.0 ? (g11 * r2 - g12 * r1) / det : 0.0;
+  return {glm::vec4(v0, kindAndSolid(shared::LINEA_OCCLUDER_QUAD, solid)), glm::vec4(v1, float(a)),
+          glm::vec4(v2, float(b))};
+}
+
+int occluderSolid(const GpuOccluder& o) {
+  const int kind = shared::occluderKind(o);
+  if (kind != shared::LINEA_OCCLUDER_TRIANGLE && kind != shared::LINEA_OCCLUDER_QUAD) return -1;
+  return int(o.p0.w) / shared::LINEA_OCCLUDER_SOLID_STEP - 1;
+}
+
+int polygonCorners(const GpuOccluder& o, dvec3 corners[4]) {
+  const int kind = shared::occluderKind(o);
+  if (kind != shared::LINEA_OCCLUDER_TRIANGLE && kind != shared::LINEA_OCCLUDER_QUAD) return 0;
+  corners[0] = dvec3(glm::vec3(o.p0));
+  corners[1] = dvec3(glm::vec3(o.p1));
+  corners[2] = dvec3(glm::vec3(o.p2));
+  if (kind == shared::LINEA_OCCLUDER_TRIANGLE) return 3;
+  corners[3] =
+      dvec3(shared::quadFourthCorner(o, glm::vec3(o.p0), glm::vec3(o.p1), glm::vec3(o.p2)));
+  return 4;
 }
 
 GpuOccluder sphereOccluder(const glm::vec3& center, float radius) {
@@ -458,7 +496,7 @@ void buildLightCells(const LightBuffers& buffers, const glm::vec3& a, const glm:
   for (std::size_t i = 0; i < buffers.occluders.size(); ++i) {
     const GpuOccluder& o = buffers.occluders[i];
     const auto index = std::uint32_t(i);
-    const int solid = int(o.p0.w) == shared::LINEA_OCCLUDER_TRIANGLE ? int(o.p1.w) - 1 : -1;
+    const int solid = occluderSolid(o);
     if (solid >= 0 && solid < int(clear.size()) && clear[std::size_t(solid)]) {
       const dvec3 p0(glm::vec3(o.p0));
       const dvec3 n = glm::cross(dvec3(glm::vec3(o.p1)) - p0, dvec3(glm::vec3(o.p2)) - p0);
@@ -466,7 +504,8 @@ void buildLightCells(const LightBuffers& buffers, const glm::vec3& a, const glm:
       const double tol = 1e-6 * glm::length(n) * (glm::length(B - A) + glm::length(A - p0));
       if (glm::dot(n, A - p0) < -tol && glm::dot(n, B - p0) < -tol) continue;
     }
-    if (int(o.p0.w) == shared::LINEA_OCCLUDER_SPHERE) {
+    const int kind = shared::occluderKind(o);
+    if (kind == shared::LINEA_OCCLUDER_SPHERE) {
       const AxisPoint c = f.of(glm::vec3(o.p0));
       const double r = o.p1.x;
       AngularExtent e;
@@ -489,21 +528,24 @@ void buildLightCells(const LightBuffers& buffers, const glm::vec3& a, const glm:
       }
       continue;
     }
-    if (int(o.p0.w) == shared::LINEA_OCCLUDER_BOX) {
+    if (kind == shared::LINEA_OCCLUDER_BOX) {
       listBox(listings, f, o, sectors, index);
       continue;
     }
+    // A triangle or a quad.
+    dvec3 corners[4];
     Polygon tri;
-    tri.n = 3;
-    tri.v[0] = f.of(glm::vec3(o.p0));
-    tri.v[1] = f.of(glm::vec3(o.p1));
-    tri.v[2] = f.of(glm::vec3(o.p2));
-    const double tMin = std::min({tri.v[0].t, tri.v[1].t, tri.v[2].t});
-    const double tMax = std::max({tri.v[0].t, tri.v[1].t, tri.v[2].t});
+    tri.n = polygonCorners(o, corners);
+    double tMin = INFINITY, tMax = -INFINITY;
+    for (int q = 0; q < tri.n; ++q) {
+      tri.v[q] = f.of(corners[q]);
+      tMin = std::min(tMin, tri.v[q].t);
+      tMax = std::max(tMax, tri.v[q].t);
+    }
     int k0, k1;
     slabRange(tMin, tMax, k0, k1);
     for (int k = k0; k <= k1; ++k) {
-      // A triangle within one slab needs no clipping.
+      // A polygon within one slab needs no clipping.
       const Polygon part = k0 == k1 ? tri : clipToSlab(tri, slabLo(k), slabHi(k));
       if (part.n == 0) continue;
       double lo = part.v[0].t, hi = part.v[0].t;

@@ -29,13 +29,14 @@ using shared::GpuPointLight;
 // length from the axis.
 inline constexpr double kSectorAnglePad = 1e-3;
 
-// The sector count S where the user names none, for a scene of n occluders (its triangles, boxes
-// and spheres: occluderCount): 72 round(n / 4096), at least 72 and at most 1440, so that a sector
+// The sector count S where the user names none, for a scene of n occluders (its triangles, quads,
+// boxes and spheres: occluderCount): 72 round(n / 4096), at least 72 and at most 1440, so that a sector
 // holds about as many occluders in every scene. A fragment's walk pays for the entries it
 // visits in its sector's cells (since the near-side test, more than for those it tests), and
 // they shrink as 1 / S, while the build and the buffer grow with S. Measured at 320x240 on
 // llvmpipe, lighting pass: the hotel room (99k triangles) 130 ms at S = 360, 112-116 at 720, 105
-// at 1440 (its rebuild 27 -> 51 ms); the Cornell box (16k) 45-51 ms at 144, 37-41 at 288; the
+// at 1440 (its rebuild 27 -> 51 ms); the Cornell box (16k triangles) 45-51 ms at 144, 37-41 at
+// 288, and since its triangles pair into quads (11,906 occluders) 32-39 at 216, 34-36 at 288; the
 // SPD balls (7383 spheres) 168-176 ms at 72, 128-136 at 144; the SPD gears (37k) 817-857 ms at
 // 216, 769-831 at 648. Up to 6143 occluders (the cafeteria's 391, the library's 2038) S stays
 // 72, where a software rasteriser uses screen tiles' lists (tile_lists.h).
@@ -67,6 +68,15 @@ std::uint32_t widerAxialExtent(std::uint32_t x, std::uint32_t y);
 
 GpuOccluder triangleOccluder(const glm::vec3& v0, const glm::vec3& v1, const glm::vec3& v2,
                              int solid = -1);
+// The quad v0 v1 v2 v3 (in order around it, convex, planar: v3 is then v2 + a (v1 - v0) + b
+// (v2 - v0), a and b fitted by least squares; types.glsl).
+GpuOccluder quadOccluder(const glm::vec3& v0, const glm::vec3& v1, const glm::vec3& v2,
+                         const glm::vec3& v3, int solid = -1);
+// The solid (SolidBounds) a triangle or quad belongs to, -1 for none.
+int occluderSolid(const GpuOccluder& o);
+// The corners of a triangle (3) or quad (4) in double precision, the quad's fourth as
+// quadFourthCorner makes it (visibility.glsl). Returns their count, 0 for other kinds.
+int polygonCorners(const GpuOccluder& o, glm::dvec3 corners[4]);
 GpuOccluder sphereOccluder(const glm::vec3& center, float radius);
 // A box with centre c and orthogonal half-edge vectors e0, e1, e2 (right-handed: e2 along
 // e0 x e1; types.glsl).

@@ -134,7 +134,8 @@ TileCone tileCone(const GpuLinearLight& light, glm::vec3 lo, glm::vec3 hi, bool 
 // from the other two, as the fragments make it, in float) and their directions, once per build
 // rather than at every test of every tile (the lists' largest cost: perf, in the commit message).
 // So too what the separating-axis tests need of an occluder alone (separatedFromHull): a
-// triangle's plane, a box's extent along each of its axes; every tile of a frame tests them.
+// triangle's or quad's plane (and a quad's fourth corner), a box's extent along each of its axes;
+// every tile of a frame tests them.
 struct Occluders {
   struct Box {
     glm::dvec3 edge[3];
@@ -149,6 +150,7 @@ struct Occluders {
   struct Plane {
     glm::dvec3 n;                  // (p1 - p0) x (p2 - p0)
     double d = 0.0, length = 0.0;  // n . p0, |n|
+    glm::dvec3 fourth;             // a quad's fourth corner (polygonCorners), a triangle's p2
   };
   const std::vector<GpuOccluder>& all;
   std::vector<std::int32_t> slot;  // per occluder: its index in boxes or planes, -1 for spheres
@@ -160,15 +162,17 @@ struct Occluders {
     for (std::size_t i = 0; i < occluders.size(); ++i) {
       const GpuOccluder& o = occluders[i];
       const glm::dvec3 p0(o.p0);
-      if (int(o.p0.w) == shared::LINEA_OCCLUDER_TRIANGLE) {
+      glm::dvec3 corners[4];
+      if (const int n = polygonCorners(o, corners)) {
         slot[i] = std::int32_t(planes.size());
         Plane t;
-        t.n = glm::cross(glm::dvec3(o.p1) - p0, glm::dvec3(o.p2) - p0);
+        t.n = glm::cross(corners[1] - corners[0], corners[2] - corners[0]);
         t.d = glm::dot(p0, t.n);
         t.length = glm::length(t.n);
+        t.fourth = corners[n - 1];
         planes.push_back(t);
       }
-      if (int(o.p0.w) != shared::LINEA_OCCLUDER_BOX) continue;
+      if (shared::occluderKind(o) != shared::LINEA_OCCLUDER_BOX) continue;
       slot[i] = std::int32_t(boxes.size());
       Box b;
       b.edge[0] = glm::dvec3(o.p1);
@@ -191,7 +195,7 @@ struct Occluders {
 void extentAlong(const Occluders& occluders, std::uint32_t i, const glm::dvec3& o,
                  const glm::dvec3& n, double& lo, double& hi) {
   const GpuOccluder& oc = occluders[i];
-  const int kind = int(oc.p0.w);
+  const int kind = shared::occluderKind(oc);
   const double c = glm::dot(glm::dvec3(oc.p0) - o, n);
   if (kind == shared::LINEA_OCCLUDER_SPHERE) {
     lo = c - double(oc.p1.x);
@@ -207,6 +211,11 @@ void extentAlong(const Occluders& occluders, std::uint32_t i, const glm::dvec3& 
   const double c1 = glm::dot(glm::dvec3(oc.p1) - o, n), c2 = glm::dot(glm::dvec3(oc.p2) - o, n);
   lo = std::min(c, std::min(c1, c2));
   hi = std::max(c, std::max(c1, c2));
+  if (kind == shared::LINEA_OCCLUDER_QUAD) {
+    const double c3 = glm::dot(occluders.plane(i).fourth - o, n);
+    lo = std::min(lo, c3);
+    hi = std::max(hi, c3);
+  }
 }
 
 // The cone test of the tile's light triangles (groupTriangleReach) for an entry. Inlined: called
@@ -250,7 +259,7 @@ unsigned boxPieces(const Occluders& occluders, std::uint32_t index, const TileCo
 // tile's box reaches inside the box) leaves 0, which means every piece.
 void markPieces(const Occluders& occluders, const TileCone& c, std::vector<GpuCellEntry>& list) {
   for (GpuCellEntry& e : list) {
-    if (int(occluders[e.occluder].p0.w) == shared::LINEA_OCCLUDER_BOX)
+    if (shared::occluderKind(occluders[e.occluder]) == shared::LINEA_OCCLUDER_BOX)
       e.occluder |= boxPieces(occluders, e.occluder, c) << shared::LINEA_ENTRY_PIECES_SHIFT;
   }
 }
@@ -272,11 +281,11 @@ bool apart(double lo, double hi, glm::dvec2 hull, const TileCone& c, double nLen
 }
 
 // Separating-axis tests between the occluder and the tile's hull on the occluder's own face
-// normals (a triangle's, a box's three) and on the sloping sides of the light triangle at the
-// tile's centre (roofA, roofB).
+// normals (a triangle's or quad's, a box's three) and on the sloping sides of the light triangle
+// at the tile's centre (roofA, roofB).
 bool separatedFromHull(const Occluders& occluders, std::uint32_t index, const TileCone& c) {
-  const int kind = int(occluders[index].p0.w);
-  if (kind == shared::LINEA_OCCLUDER_TRIANGLE) {
+  const int kind = shared::occluderKind(occluders[index]);
+  if (kind == shared::LINEA_OCCLUDER_TRIANGLE || kind == shared::LINEA_OCCLUDER_QUAD) {
     const Occluders::Plane& t = occluders.plane(index);
     if (apart(t.d, t.d, hullExtent(c, t.n), c, t.length)) return true;
   } else if (kind == shared::LINEA_OCCLUDER_BOX) {
@@ -345,23 +354,23 @@ bool tileAbovePlane(const TilePixels& px, const TileCone& c, glm::dvec3 n, doubl
   return true;
 }
 
-// Whether the tile's pixels lie on the plane of a triangle occluder with all their light
+// Whether the tile's pixels lie on the plane of a triangle or quad occluder with all their light
 // triangles above it (tileAbovePlane): a room's floor, walls and ceiling are large triangles
 // that every pixel on them tested (1.1 of the cafeteria's 2.55 occluders tested per pixel and
 // light). Boxes' faces are not tried: that cost the lists more time than it saved the walk.
 bool belowTheTile(const Occluders& occluders, std::uint32_t index, const TilePixels& px,
                   const TileCone& c) {
   const GpuOccluder& o = occluders[index];
-  const int kind = int(o.p0.w);
-  if (kind == shared::LINEA_OCCLUDER_TRIANGLE) {
+  const int kind = shared::occluderKind(o);
+  if (kind == shared::LINEA_OCCLUDER_TRIANGLE || kind == shared::LINEA_OCCLUDER_QUAD) {
     const glm::dvec3 p0(o.p0), p1(o.p1), p2(o.p2);
     const Occluders::Plane& t = occluders.plane(index);  // made once per build
     const glm::dvec3& n = t.n;
     const double d = t.d;
     const glm::dvec3 mid = 0.5 * (c.lo + c.hi);
-    const double extent =
-        glm::length(0.5 * (c.hi - c.lo)) +
-        std::max({glm::length(p0 - mid), glm::length(p1 - mid), glm::length(p2 - mid)});
+    const double extent = glm::length(0.5 * (c.hi - c.lo)) +
+                          std::max({glm::length(p0 - mid), glm::length(p1 - mid),
+                                    glm::length(p2 - mid), glm::length(t.fourth - mid)});
     return tileAbovePlane(px, c, n, d, extent) || tileAbovePlane(px, c, -n, -d, extent);
   }
   return false;

@@ -324,10 +324,11 @@ struct Renderer::Impl {
     // beside every triangle's on llvmpipe.
     const bool boxes = shadowsActive && bufferInfo.boxes > 0;
     const bool spheres = shadowsActive && bufferInfo.spheres > 0;
+    const bool quads = shadowsActive && bufferInfo.quads > 0;
     const bool tiled = tilesActive();
     const int key = (shadowsActive ? 1 : 0) | (fraction ? 2 : 0) | (outputs.aovs ? 4 : 0) |
                     (outputs.stats ? 8 : 0) | (boxes ? 16 : 0) | (spheres ? 32 : 0) |
-                    (tiled ? 64 : 0) | (texelBuffers ? 128 : 0);
+                    (tiled ? 64 : 0) | (texelBuffers ? 128 : 0) | (quads ? 256 : 0);
     auto it = lightingVariants.find(key);
     if (it != lightingVariants.end()) return it->second;
     LightingVariant v;
@@ -339,6 +340,7 @@ struct Renderer::Impl {
                       {"LINEA_STATS_OUTPUT", outputs.stats ? "1" : "0"},
                       {"LINEA_BOX_CELLS", boxes ? "1" : "0"},
                       {"LINEA_SPHERES", spheres ? "1" : "0"},
+                      {"LINEA_QUADS", quads ? "1" : "0"},
                       {"LINEA_LINEAR_WALK", tiled ? "2" : "1"},
                       {"LINEA_TEXEL_BUFFERS", texelBuffers ? "1" : "0"}});
     const GLuint prog = v.program.get();
@@ -398,7 +400,8 @@ struct Renderer::Impl {
   void gatherShadowOccluders() {
     shadowData = LightBuffers{};
     if (settings.shadows)
-      shadowData.occluders = gatherOccluders(scene, &shadowData.solids, /*boxes=*/true);
+      shadowData.occluders =
+          gatherOccluders(scene, &shadowData.solids, /*boxes=*/true, /*quads=*/true);
     // A light buffer entry names its occluder in LINEA_ENTRY_INDEX's bits (types.glsl).
     if (shadowData.occluders.size() > std::size_t(shared::LINEA_ENTRY_INDEX))
       throw GpuError("the scene has " + std::to_string(shadowData.occluders.size()) +
@@ -677,9 +680,10 @@ struct Renderer::Impl {
   void uploadOccluders() {
     bufferInfo = LightBufferInfo{};
     for (const GpuOccluder& o : shadowData.occluders) {
-      const int kind = int(o.p0.w);
+      const int kind = shared::occluderKind(o);
       ++(kind == shared::LINEA_OCCLUDER_SPHERE ? bufferInfo.spheres
          : kind == shared::LINEA_OCCLUDER_BOX  ? bufferInfo.boxes
+         : kind == shared::LINEA_OCCLUDER_QUAD ? bufferInfo.quads
                                                : bufferInfo.triangles);
     }
     bufferInfo.occluders = shadowData.occluders.size();

@@ -45,6 +45,61 @@ EdgeKey edgeKey(const glm::vec3& a, const glm::vec3& b) {
   return k;
 }
 
+// Appends a mesh's triangles as occluders, with `quads` those that pair into quads: a triangle
+// and its neighbour across an edge (the same edge, run the other way) whose union is a planar,
+// strictly convex quadrilateral, taken greedily in the mesh's order. The quad holds the first
+// triangle's corners as they are (its winding, hence its normal, too) and the neighbour's far
+// corner fitted into their plane (quadOccluder); a corner farther from that plane than a
+// millionth of the quad's size keeps the pair apart (what it would move is below what float
+// positions resolve at that size). A quad hides what its two triangles hide: one test and one
+// interval (a convex set) where there were two, and no rounding crack along its diagonal.
+void appendMeshOccluders(const std::vector<std::array<glm::vec3, 3>>& triangles, int solid,
+                         bool quads, std::vector<GpuOccluder>& out) {
+  if (!quads) {
+    for (const auto& t : triangles) out.push_back(triangleOccluder(t[0], t[1], t[2], solid));
+    return;
+  }
+  std::unordered_map<EdgeKey, std::uint32_t, EdgeHash> byEdge;
+  byEdge.reserve(3 * triangles.size());
+  for (std::uint32_t i = 0; i < triangles.size(); ++i)
+    for (int e = 0; e < 3; ++e)
+      byEdge.emplace(edgeKey(triangles[i][e], triangles[i][(e + 1) % 3]), i);  // the first
+  std::vector<char> used(triangles.size(), 0);
+  for (std::uint32_t i = 0; i < triangles.size(); ++i) {
+    if (used[i]) continue;
+    const auto& t = triangles[i];
+    const glm::dvec3 n =
+        glm::cross(glm::dvec3(t[1]) - glm::dvec3(t[0]), glm::dvec3(t[2]) - glm::dvec3(t[0]));
+    bool paired = false;
+    for (int e = 0; e < 3 && !paired; ++e) {
+      const auto it = byEdge.find(edgeKey(t[(e + 1) % 3], t[e]));
+      if (it == byEdge.end() || it->second == i || used[it->second]) continue;
+      const auto& u = triangles[it->second];
+      // u's corner off the shared edge: the one that is neither end.
+      int far = 0;
+      while (far < 2 && (u[far] == t[e] || u[far] == t[(e + 1) % 3])) ++far;
+      // The quad in t's winding: t's corners from the edge's far end, then u's far corner.
+      const glm::vec3 q[4] = {t[(e + 1) % 3], t[(e + 2) % 3], t[e], u[far]};
+      double size = 0.0;
+      for (int k = 0; k < 4; ++k)
+        size = std::max(size, glm::length(glm::dvec3(q[(k + 1) % 4]) - glm::dvec3(q[k])));
+      const double nl = glm::length(n);
+      if (!(std::abs(glm::dot(glm::dvec3(q[3]) - glm::dvec3(q[0]), n)) <= 1e-6 * size * nl))
+        continue;
+      bool convex = true;
+      for (int k = 0; k < 4 && convex; ++k) {
+        const glm::dvec3 a(q[k]), b(q[(k + 1) % 4]), c(q[(k + 2) % 4]);
+        convex = glm::dot(glm::cross(b - a, c - b), n) > 0.0;
+      }
+      if (!convex) continue;
+      out.push_back(quadOccluder(q[0], q[1], q[2], q[3], solid));
+      used[i] = used[it->second] = 1;
+      paired = true;
+    }
+    if (!paired) out.push_back(triangleOccluder(t[0], t[1], t[2], solid));
+  }
+}
+
 }  // namespace
 
 std::optional<GpuOccluder> boxOf(const Mesh& m) {
@@ -113,12 +168,18 @@ bool isOutwardClosedSolid(const Mesh& m) {
 }
 
 std::vector<GpuOccluder> gatherOccluders(const Scene& scene, std::vector<SolidBounds>* solids,
-                                         bool boxes) {
+                                         bool boxes, bool quads) {
   std::vector<GpuOccluder> out;
   int solid = -1;
+  std::vector<std::array<glm::vec3, 3>> mesh;  // the current mesh's triangles
+  auto flush = [&] {
+    appendMeshOccluders(mesh, solid, quads, out);
+    mesh.clear();
+  };
   forEachShadowTriangle(
       scene,
       [&](const Mesh& m) {
+        flush();
         solid = -1;
         if (boxes) {
           if (const std::optional<GpuOccluder> box = boxOf(m)) {
@@ -137,23 +198,15 @@ std::vector<GpuOccluder> gatherOccluders(const Scene& scene, std::vector<SolidBo
         return false;
       },
       [&](const glm::vec3& a, const glm::vec3& b, const glm::vec3& c) {
-        out.push_back(triangleOccluder(a, b, c, solid));
+        mesh.push_back({a, b, c});
       });
+  flush();
   for (const SphereOccluder& s : scene.spheres) out.push_back(sphereOccluder(s.center, s.radius));
   return out;
 }
 
 std::size_t occluderCount(const Scene& scene) {
-  std::size_t n = scene.spheres.size();
-  forEachShadowTriangle(
-      scene,
-      [&](const Mesh& m) {
-        if (!boxOf(m)) return false;
-        ++n;
-        return true;
-      },
-      [&](const glm::vec3&, const glm::vec3&, const glm::vec3&) { ++n; });
-  return n;
+  return gatherOccluders(scene, nullptr, /*boxes=*/true, /*quads=*/true).size();
 }
 
 reference::Occluders referenceOccluders(const Scene& scene) {

@@ -12,14 +12,16 @@
 namespace linea {
 
 // For the GPU's light buffers; triangles with no area are left out (they hide nothing). With
-// `boxes`, a mesh that is a box (boxOf) is one box occluder instead of its 12 triangles. When
+// `boxes`, a mesh that is a box (boxOf) is one box occluder instead of its 12 triangles; with
+// `quads`, two triangles of a mesh that share an edge and make a planar convex quadrilateral are
+// one quad occluder (types.glsl), found greedily in the mesh's order. When
 // `solids` is given, the other meshes that are closed and wound outwards (every edge, by
 // position, shared by exactly two triangles in opposite directions; positive volume) are
-// recorded there and their triangles marked with the solid's index (light_buffer.h,
+// recorded there and their triangles and quads marked with the solid's index (light_buffer.h,
 // SolidBounds), so that each light's cells can leave out the faces that turn their back on it.
 std::vector<GpuOccluder> gatherOccluders(const Scene& scene,
                                          std::vector<SolidBounds>* solids = nullptr,
-                                         bool boxes = false);
+                                         bool boxes = false, bool quads = false);
 
 // The box occluder a mesh stands for: a closed, outward-wound mesh of 12 triangles over 8
 // corners that are c +- e0 +- e1 +- e2 with orthogonal e0, e1, e2, up to what float positions
@@ -30,8 +32,8 @@ std::optional<GpuOccluder> boxOf(const Mesh& mesh);
 // Whether the mesh is a closed surface wound outwards (as gatherOccluders decides).
 bool isOutwardClosedSolid(const Mesh& mesh);
 
-// How many occluders the GPU's light buffers hold for the scene (gatherOccluders with boxes),
-// without building them: what the sector count is chosen by (defaultSectors).
+// How many occluders the GPU's light buffers hold for the scene (gatherOccluders with boxes and
+// quads): what the sector count is chosen by (defaultSectors).
 std::size_t occluderCount(const Scene& scene);
 
 // The same occluders in double precision for the ray-sampled reference.

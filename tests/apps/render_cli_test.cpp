@@ -773,8 +773,8 @@ TEST_F(RenderCli, SceneWithoutLightsGetsDefaultLightAndNote) {
 
 // The real scenes: render at a small size, status 0, no NaN, not black.
 // `sectors`: what the render chooses for the scene where none is named (defaultSectors: 72 for
-// small scenes, more for large ones: 288 for the Cornell box's 16k occluders, 1440 for the hotel
-// room's 99k).
+// small scenes, more for large ones: 216 for the Cornell box's 12k occluders (its 16k triangles,
+// some paired into quads), 1440 for the hotel room's 85k).
 void renderRealScene(const std::string& scene, const std::vector<std::string>& extra, int sectors) {
   SCOPED_TRACE(scene);
   ASSERT_TRUE(fs::exists(scene)) << scene;
@@ -817,7 +817,7 @@ void renderRealScene(const std::string& scene, const std::vector<std::string>& e
 }
 
 TEST_F(RenderCli, RealSceneCornellBox) {
-  renderRealScene(kShared + "/models-real/cornell-box-nvpro/cornellBox.gltf", {}, 288);
+  renderRealScene(kShared + "/models-real/cornell-box-nvpro/cornellBox.gltf", {}, 216);
 }
 
 TEST_F(RenderCli, RealSceneHotelRoomWithAddedTube) {

@@ -22,7 +22,7 @@ TEST(ShaderStats, LightingPassOnRdna2) {
   const std::string cmd =
       "bash " + shellQuote(std::string(LINEA_SOURCE_DIR) + "/tools/shader-stats.sh") +
       " --family navi21 --program lighting-shadowed --program lighting-shadowed-boxes "
-      "--program lighting-shadowed-tiles "
+      "--program lighting-shadowed-tiles --program lighting-shadowed-quads "
       "--program gbuffer >" +
       shellQuote(out.string()) + " 2>" + shellQuote(err.string());
   const int raw = std::system(cmd.c_str());
@@ -55,6 +55,7 @@ TEST(ShaderStats, LightingPassOnRdna2) {
     byProgram[program] = s;
   }
   ASSERT_EQ(byProgram.count("lighting-shadowed"), 1u) << readText(out);
+  ASSERT_EQ(byProgram.count("lighting-shadowed-quads"), 1u) << readText(out);
   ASSERT_EQ(byProgram.count("lighting-shadowed-boxes"), 1u) << readText(out);
   ASSERT_EQ(byProgram.count("lighting-shadowed-tiles"), 1u) << readText(out);
   ASSERT_EQ(byProgram.count("gbuffer"), 1u) << readText(out);
@@ -75,6 +76,13 @@ TEST(ShaderStats, LightingPassOnRdna2) {
   const Stats& tiles = byProgram["lighting-shadowed-tiles"];
   EXPECT_LE(tiles.instructions, 3500);
   EXPECT_LE(tiles.vgprs, 88);
+  // A scene with quads (pairs of a mesh's triangles, one test each): the quad test holds a
+  // fourth corner in the light plane (three registers more at its peak), 88 VGPRs and 10 waves
+  // since they landed (the boxes' program's), where a quad saves one of two tests.
+  const Stats& quads = byProgram["lighting-shadowed-quads"];
+  EXPECT_LE(quads.instructions, 3500);
+  EXPECT_LE(quads.vgprs, 88);
+  EXPECT_GE(quads.waves, 10);
 }
 
 }  // namespace

@@ -5,6 +5,7 @@
 
 #include <gtest/gtest.h>
 
+#include <array>
 #include <optional>
 #include <random>
 
@@ -47,6 +48,38 @@ struct Shading {
     return visible;
   }
 };
+
+// The lights of the shading tests, with their cells in `buffers`: linear lights a->b and a2->b2
+// (records 0 and 1) and a point light at X, whose shadow rays walk record 2's cells.
+std::vector<GpuLinearLight> lightsOf(LightBuffers& buffers, const vec3& a, const vec3& b,
+                                     const vec3& a2, const vec3& b2, const vec3& X) {
+  std::vector<GpuLinearLight> lights;
+  for (const auto& [p, q] : {std::pair{a, b}, std::pair{a2, b2}})
+    lights.push_back(gpuLinearLight(p, q, vec3(1), appendLinearLightCells(buffers, p, q, 36), 36));
+  lights.push_back(appendPointLightCells(buffers, X, vec3(0, -1, 0), 1e-4f, 36));
+  return lights;
+}
+
+// Linear light l's shading of P with each of two sets of buffers over the same lights, and
+// without shadows; not `valid` past the walks' bound in either (what is kept then depends on the
+// order of the cuts).
+struct ShadedTwice {
+  vec4 first, second, open;
+  bool valid;
+};
+ShadedTwice shadeTwice(const Shading& first, const Shading& second, std::size_t l, const vec3& P,
+                       const vec3& N, const ChebFit& fit) {
+  ShadedTwice r;
+  r.first = first.linear(l, P, N, fit);
+  r.second = second.linear(l, P, N, fit);
+  r.open = shared::linearLightShadowed(P, N, N, first.lights[l], fit, false);
+  r.valid = r.first.w == 0.0f && r.second.w == 0.0f;
+  return r;
+}
+
+GpuPointLight pointLightAt(const vec3& X) {
+  return {glm::vec4(X, 1), glm::vec4(1), glm::ivec4(2, 0, 0, 0)};
+}
 
 // A receiver: on a random triangle of one of the scene's meshes (odd f), or on a floor below.
 void randomReceiver(const Scene& scene, int f, std::mt19937& rng, vec3& P, vec3& N) {
@@ -128,9 +161,9 @@ TEST(Occluders, BoxesAreRecognised) {
   EXPECT_EQ(gatherOccluders(scene).size(), 12u + 4u);
 }
 
-// occluderCount counts what gatherOccluders gathers with boxes, without gathering: a box mesh
-// once, a sphere once, every other mesh's triangles but those with no area, and nothing of a
-// mesh that casts no shadow.
+// occluderCount counts what gatherOccluders gathers with boxes and quads: a box mesh once, a
+// sphere once, every other mesh's triangles but those with no area (two to a quad where they
+// pair), and nothing of a mesh that casts no shadow.
 TEST(Occluders, TheirCountIsWhatIsGathered) {
   Scene scene;
   scene.materials.push_back(Material{});
@@ -144,12 +177,108 @@ TEST(Occluders, TheirCountIsWhatIsGathered) {
   hidden.castsShadows = false;
   scene.meshes.push_back(hidden);
   scene.spheres.push_back({vec3(0, 5, 0), 1.0f});
-  const std::size_t gathered = gatherOccluders(scene, nullptr, true).size();
+  const std::size_t gathered = gatherOccluders(scene, nullptr, true, true).size();
   EXPECT_EQ(occluderCount(scene), gathered);
-  // Two boxes, the tetrahedron's 16 triangles, the squashed box's top and bottom (4 triangles;
-  // its sides have no area), one sphere.
-  EXPECT_EQ(gathered, 2u + 16u + 4u + 1u);
+  // Two boxes, the tetrahedron's 16 triangles (its four parts meet at corners only: no pair), the
+  // squashed box's top and bottom (4 triangles over one square, wound both ways, its sides have
+  // no area: 3 occluders, a triangle of the top and one of the bottom paired across an edge of
+  // the square, in the mesh's order), one sphere.
+  EXPECT_EQ(gathered, 2u + 16u + 3u + 1u);
+  EXPECT_EQ(gatherOccluders(scene, nullptr, true).size(), 2u + 16u + 4u + 1u);
   EXPECT_LT(occluderCount(scene), scene.triangleCount());
+}
+
+// A scene of one mesh made of the given triangles.
+Scene sceneOfTriangles(const std::vector<std::array<vec3, 3>>& triangles) {
+  Scene scene;
+  scene.materials.push_back(Material{});
+  Mesh m;
+  for (const auto& t : triangles)
+    for (const vec3& p : t) {
+      m.indices.push_back(std::uint32_t(m.positions.size()));
+      m.positions.push_back(p);
+      m.normals.push_back(vec3(0, 0, 1));
+    }
+  scene.meshes.push_back(m);
+  return scene;
+}
+
+// Whether p is within tol of one of the mesh's positions.
+bool nearAPosition(const Mesh& m, const glm::dvec3& p, double tol) {
+  for (const vec3& q : m.positions)
+    if (glm::length(glm::dvec3(q) - p) <= tol) return true;
+  return false;
+}
+
+// Two triangles of a mesh that share an edge become one quad where their union is planar and
+// strictly convex: the quad's corners are the triangles' (its fourth fitted into the plane of
+// the first three), wound as the first triangle, and of the mesh's solid where it has one.
+TEST(Occluders, TrianglePairsBecomeQuads) {
+  const vec3 a(0, 0, 0), b(2, 0, 0), c(2, 1, 0), d(0, 1, 0);
+  {
+    const std::vector<GpuOccluder> o =
+        gatherOccluders(sceneOfTriangles({{a, b, c}, {a, c, d}}), nullptr, false, true);
+    ASSERT_EQ(o.size(), 1u);
+    ASSERT_EQ(shared::occluderKind(o[0]), shared::LINEA_OCCLUDER_QUAD);
+    glm::dvec3 q[4];
+    ASSERT_EQ(polygonCorners(o[0], q), 4);
+    // The corners go around the square (every edge one of its sides) ...
+    for (int k = 0; k < 4; ++k)
+      EXPECT_NEAR(glm::length(q[(k + 1) % 4] - q[k]), k % 2 ? 1.0 : 2.0, 1e-6) << k;
+    // ... in the triangles' winding (their normal +z).
+    EXPECT_GT(glm::cross(q[1] - q[0], q[2] - q[0]).z, 0.0);
+    EXPECT_EQ(occluderSolid(o[0]), -1);
+    // Without quads, the two triangles.
+    EXPECT_EQ(gatherOccluders(sceneOfTriangles({{a, b, c}, {a, c, d}})).size(), 2u);
+  }
+  // A chevron: the union of (A, B, D) and (B, C, D) is concave at B.
+  const vec3 A(0, 0, 0), B(1, 0.5f, 0), C(2, 0, 0), D(1, 2, 0);
+  EXPECT_EQ(gatherOccluders(sceneOfTriangles({{A, B, D}, {B, C, D}}), nullptr, false, true).size(),
+            2u);
+  // Folded along the diagonal by a thousandth of the square: not planar.
+  const vec3 lifted(0, 1, 1e-3f);
+  EXPECT_EQ(
+      gatherOccluders(sceneOfTriangles({{a, b, c}, {a, c, lifted}}), nullptr, false, true).size(),
+      2u);
+  // One triangle twice, wound both ways (a two-sided sheet): no quad of the pair.
+  EXPECT_EQ(gatherOccluders(sceneOfTriangles({{a, b, c}, {a, c, b}}), nullptr, false, true).size(),
+            2u);
+  // Cylinders and cones (open, 32 sides of two triangles each): one quad per side, whose fourth
+  // corner is the mesh's within float rounding; rotated and moved off the origin as a scene's.
+  const glm::mat3 turn(glm::rotate(glm::mat4(1.0f), 0.7f, glm::normalize(vec3(1, 2, 3))));
+  for (const float top : {1.0f, 0.4f}) {
+    Scene scene;
+    scene.materials.push_back(Material{});
+    Mesh m = meshOf(shapes::cone(1.0f, top, 3.0f, 32));
+    for (vec3& p : m.positions) p = vec3(5, 2, -7) + turn * p;
+    scene.meshes.push_back(m);
+    const std::vector<GpuOccluder> o = gatherOccluders(scene, nullptr, false, true);
+    ASSERT_EQ(o.size(), 32u) << top;
+    for (const GpuOccluder& q : o) {
+      ASSERT_EQ(shared::occluderKind(q), shared::LINEA_OCCLUDER_QUAD);
+      glm::dvec3 corner[4];
+      ASSERT_EQ(polygonCorners(q, corner), 4);
+      for (const glm::dvec3& p : corner) EXPECT_TRUE(nearAPosition(m, p, 1e-5)) << top;
+    }
+  }
+  // A closed mesh that is no box (a box with boxes off stands for one): six quads of solid 0.
+  {
+    Scene scene;
+    scene.materials.push_back(Material{});
+    scene.meshes.push_back(meshOf(shapes::box(vec3(1, 2, 3))));
+    std::vector<SolidBounds> solids;
+    const std::vector<GpuOccluder> o = gatherOccluders(scene, &solids, false, true);
+    ASSERT_EQ(solids.size(), 1u);
+    ASSERT_EQ(o.size(), 6u);
+    for (const GpuOccluder& q : o) {
+      EXPECT_EQ(shared::occluderKind(q), shared::LINEA_OCCLUDER_QUAD);
+      EXPECT_EQ(occluderSolid(q), 0);
+      // Wound outwards, as the mesh: the normal points away from the centre.
+      const vec3 n = glm::cross(vec3(q.p1) - vec3(q.p0), vec3(q.p2) - vec3(q.p0));
+      EXPECT_GT(glm::dot(n, vec3(q.p0)), 0.0f);
+    }
+    EXPECT_EQ(gatherOccluders(scene, nullptr, true, true).size(), 1u);  // as a box
+  }
 }
 
 // Shading with boxes as one occluder each equals shading with their triangles, on random scenes
@@ -178,14 +307,9 @@ TEST(Occluders, BoxesShadowAsTheirTriangles) {
     tris.occluders = gatherOccluders(scene);
     boxes.occluders = gatherOccluders(scene, nullptr, true);
     ASSERT_EQ(boxes.occluders.size(), scene.meshes.size());
-    std::vector<GpuLinearLight> lt, lb;
-    for (const auto& [p, q] : {std::pair{a, b}, std::pair{a2, b2}}) {
-      lt.push_back(gpuLinearLight(p, q, vec3(1), appendLinearLightCells(tris, p, q, 36), 36));
-      lb.push_back(gpuLinearLight(p, q, vec3(1), appendLinearLightCells(boxes, p, q, 36), 36));
-    }
-    lt.push_back(appendPointLightCells(tris, X, vec3(0, -1, 0), 1e-4f, 36));
-    lb.push_back(appendPointLightCells(boxes, X, vec3(0, -1, 0), 1e-4f, 36));
-    const GpuPointLight point{glm::vec4(X, 1), glm::vec4(1), glm::ivec4(2, 0, 0, 0)};
+    const std::vector<GpuLinearLight> lt = lightsOf(tris, a, b, a2, b2, X);
+    const std::vector<GpuLinearLight> lb = lightsOf(boxes, a, b, a2, b2, X);
+    const GpuPointLight point = pointLightAt(X);
     for (int f = 0; f < 3000; ++f) {
       vec3 P, N;
       randomReceiver(scene, f, rng, P, N);
@@ -201,11 +325,10 @@ TEST(Occluders, BoxesShadowAsTheirTriangles) {
       }
       if (inside) continue;
       for (std::size_t l = 0; l < 2; ++l) {
-        const vec4 rt = Shading{tris, lt}.linear(l, P, N, fit);
-        const vec4 rb = Shading{boxes, lb}.linear(l, P, N, fit);
-        if (rt.w > 0.0f || rb.w > 0.0f) continue;  // past the walks' bound: the order's
+        const ShadedTwice r = shadeTwice({tris, lt}, {boxes, lb}, l, P, N, fit);
+        if (!r.valid) continue;
         ++compared;
-        const vec4 open = shared::linearLightShadowed(P, N, N, lt[l], fit, false);
+        const vec4 &rt = r.first, &rb = r.second, &open = r.open;
         shadowed += rt.x < 0.999f * open.x;
         // The box's corners are the mesh's up to float rounding: shadow edges move by as much.
         const float tol = 1e-4f * (1.0f + open.x);
@@ -222,6 +345,75 @@ TEST(Occluders, BoxesShadowAsTheirTriangles) {
   EXPECT_LE(differ, compared / 2000) << "fragments beyond 1e-4 of the triangles' value";
   std::printf("%ld fragments compared, %ld shadowed, %ld beyond 1e-4\n", compared, shadowed,
               differ);
+}
+
+// Shading with a mesh's triangle pairs as quads equals shading with its triangles, on random
+// scenes of open cylinders and cones (turned any way; trapezoid and rectangle sides), box meshes
+// (as solids: their back faces left out, with boxes off) and Sierpinski pyramids (no pairs) around
+// two linear lights and a point light. The quads' fourth corners are the meshes' up to float
+// rounding, which moves shadow edges by as much; where O lies within that of a face (a smooth
+// cylinder's neighbouring faces seen at grazing angles) a fragment's value moves by more.
+TEST(Occluders, QuadsShadowAsTheirTriangles) {
+  std::mt19937 rng(43);
+  std::uniform_real_distribution<float> U(0.0f, 1.0f);
+  const ChebFit fit = fitSpecularLobe(20.0f, {});
+  long compared = 0, shadowed = 0, differ = 0;
+  std::size_t quads = 0;
+  for (int trial = 0; trial < 4; ++trial) {
+    Scene scene;
+    scene.materials.push_back(Material{});
+    for (int k = 0; k < 24; ++k) {
+      const vec3 c(4.0f * U(rng) - 2.0f, 2.0f * U(rng), 4.0f * U(rng) - 2.0f);
+      const glm::mat3 turn(glm::rotate(glm::mat4(1.0f), 6.0f * U(rng),
+                                       glm::normalize(vec3(U(rng), U(rng), U(rng)) + 0.01f)));
+      const float r = 0.05f + 0.2f * U(rng);
+      Mesh m = k % 4 == 3   ? meshOf(shapes::sierpinskiTetrahedron(2), vec3(0.0f), 0.4f)
+               : k % 4 == 2 ? meshOf(shapes::box(vec3(r, 0.5f * r + 0.02f, 1.5f * r)))
+                            : meshOf(shapes::cone(r, k % 4 ? r : 0.3f * r, 0.3f + U(rng), 16));
+      for (vec3& p : m.positions) p = c + turn * p;
+      scene.meshes.push_back(m);
+    }
+    const vec3 a(-3.0f, 3.0f + U(rng), -1.0f + 2.0f * U(rng)), b(3.0f, 3.0f + U(rng), U(rng));
+    const vec3 a2(-3.0f, 1.0f, 0.0f), b2(3.0f, 1.2f, 0.3f);
+    const vec3 X(0.5f, 3.5f, 0.5f);
+    LightBuffers tris, paired;
+    tris.occluders = gatherOccluders(scene);
+    paired.occluders = gatherOccluders(scene, &paired.solids, false, true);
+    ASSERT_EQ(paired.solids.size(), 12u);  // the box meshes and the pyramids
+    for (const GpuOccluder& o : paired.occluders)
+      quads += shared::occluderKind(o) == shared::LINEA_OCCLUDER_QUAD;
+    const std::vector<GpuLinearLight> lt = lightsOf(tris, a, b, a2, b2, X);
+    const std::vector<GpuLinearLight> lq = lightsOf(paired, a, b, a2, b2, X);
+    const GpuPointLight point = pointLightAt(X);
+    long pointsDiffer = 0, points = 0;
+    for (int f = 0; f < 3000; ++f) {
+      vec3 P, N;
+      randomReceiver(scene, f, rng, P, N);
+      for (std::size_t l = 0; l < 2; ++l) {
+        const ShadedTwice r = shadeTwice({tris, lt}, {paired, lq}, l, P, N, fit);
+        if (!r.valid) continue;
+        ++compared;
+        const vec4 &rt = r.first, &rq = r.second, &open = r.open;
+        shadowed += rt.x < 0.999f * open.x;
+        const float tol = 1e-4f * (1.0f + open.x);
+        differ += std::abs(rq.x - rt.x) > tol || std::abs(rq.y - rt.y) > 1e-4f * (1.0f + open.y);
+        ASSERT_NEAR(rq.x, rt.x, 1e-3f * (1.0f + open.x)) << "trial " << trial << " f " << f;
+        ASSERT_NEAR(rq.y, rt.y, 1e-3f * (1.0f + open.y)) << "trial " << trial << " f " << f;
+      }
+      // A shadow ray through a quad's diagonal meets one of its triangles or the other: the
+      // same answer but where the ray grazes the fitted corner's rounding.
+      const vec3 O = shared::shadowOrigin(P, N, X, X);
+      ++points;
+      pointsDiffer += Shading{paired, lq}.point(O, point) != Shading{tris, lt}.point(O, point);
+    }
+    EXPECT_LE(pointsDiffer, points / 1000) << "point light, trial " << trial;
+  }
+  EXPECT_GT(quads, 300u);
+  EXPECT_GT(compared, 10000);
+  EXPECT_GT(shadowed, 1500);
+  EXPECT_LE(differ, compared / 2000) << "fragments beyond 1e-4 of the triangles' value";
+  std::printf("%zu quads; %ld fragments compared, %ld shadowed, %ld beyond 1e-4\n", quads, compared,
+              shadowed, differ);
 }
 
 TEST(Occluders, BackFacesOfSolidsChangeNoShadow) {
@@ -247,26 +439,20 @@ TEST(Occluders, BackFacesOfSolidsChangeNoShadow) {
     full.occluders = gatherOccluders(scene);
     culled.occluders = gatherOccluders(scene, &culled.solids);
     ASSERT_EQ(culled.solids.size(), scene.meshes.size());
-    std::vector<GpuLinearLight> lf, lc;
-    for (const auto& [p, q] : {std::pair{a, b}, std::pair{a2, b2}}) {
-      lf.push_back(gpuLinearLight(p, q, vec3(1), appendLinearLightCells(full, p, q, 36), 36));
-      lc.push_back(gpuLinearLight(p, q, vec3(1), appendLinearLightCells(culled, p, q, 36), 36));
-    }
-    lf.push_back(appendPointLightCells(full, X, vec3(0, -1, 0), 1e-4f, 36));
-    lc.push_back(appendPointLightCells(culled, X, vec3(0, -1, 0), 1e-4f, 36));
+    const std::vector<GpuLinearLight> lf = lightsOf(full, a, b, a2, b2, X);
+    const std::vector<GpuLinearLight> lc = lightsOf(culled, a, b, a2, b2, X);
     kept += culled.entries.size();
     all += full.entries.size();
-    const GpuPointLight point{glm::vec4(X, 1), glm::vec4(1), glm::ivec4(2, 0, 0, 0)};
+    const GpuPointLight point = pointLightAt(X);
     for (int f = 0; f < 3000; ++f) {
       // Receivers on the solids' surfaces and on a floor.
       vec3 P, N;
       randomReceiver(scene, f, rng, P, N);
       for (std::size_t l = 0; l < 2; ++l) {
-        const vec4 rf = Shading{full, lf}.linear(l, P, N, fit);
-        const vec4 rc = Shading{culled, lc}.linear(l, P, N, fit);
-        if (rf.w > 0.0f || rc.w > 0.0f) continue;  // past the walks' bound: the order's
+        const ShadedTwice r = shadeTwice({full, lf}, {culled, lc}, l, P, N, fit);
+        if (!r.valid) continue;
         ++compared;
-        const vec4 unshadowed = shared::linearLightShadowed(P, N, N, lf[l], fit, false);
+        const vec4 &rf = r.first, &rc = r.second, &unshadowed = r.open;
         shadowed += rf.x < 0.999f * unshadowed.x;
         ASSERT_NEAR(rc.x, rf.x, 1e-5f * (1.0f + unshadowed.x)) << "trial " << trial << " f " << f;
         ASSERT_NEAR(rc.y, rf.y, 1e-5f * (1.0f + unshadowed.y)) << "trial " << trial << " f " << f;
