@@ -71,7 +71,12 @@ struct Measured {
   std::size_t truncatedPixels = 0;
   gpu::LightBufferInfo lightBuffer;
   gpu::Frame frame;
+  std::vector<double> lightingFrames;  // each measured frame's lighting (with its tile lists)
 };
+// The median over the rounds of measureFramesInterleaved of a's frame's lighting time over b's
+// (a and b measured in one call): each ratio of two frames rendered one after the other, so
+// that a slow stretch of the machine that falls on one side's median does not move it.
+double medianFrameRatio(const Measured& a, const Measured& b);
 Measured measureFrames(const Scene& scene, const gpu::RenderSettings& settings, int frames);
 // The same for several settings of one scene, their frames in turn (one of each, then the next
 // of each), so that what else the machine does at the time falls on all of them alike: the

@@ -72,8 +72,16 @@ std::vector<Measured> measureFramesInterleaved(const Scene& scene,
     m.tileLists = median(s.tiles);
     m.wall = median(s.w);
     m.lightBuffer = renderers[k]->lightBufferInfo();
+    for (std::size_t i = 0; i < s.l.size(); ++i) m.lightingFrames.push_back(s.l[i] + s.tiles[i]);
   }
   return out;
+}
+
+double medianFrameRatio(const Measured& a, const Measured& b) {
+  std::vector<double> ratios;
+  for (std::size_t i = 0; i < std::min(a.lightingFrames.size(), b.lightingFrames.size()); ++i)
+    ratios.push_back(a.lightingFrames[i] / std::max(b.lightingFrames[i], 1e-6));
+  return median(ratios);
 }
 
 Measured measureFrames(const Scene& scene, const gpu::RenderSettings& settings, int frames) {

@@ -733,7 +733,8 @@ void benchRooms(BenchRun& run) {
      << "Each room with shadows and without (`--no-shadows`), in the same run, "
      << run.options.width << "x" << run.options.height << ", median of " << run.options.frames
      << " frames (the three settings' frames in turn, so that the machine's other load falls on "
-        "all alike): the lighting pass's time with shadows over its time without, the occluders "
+        "all alike): the lighting pass's time with shadows over its time without (the median of "
+        "each round's ratio of its two frames), the occluders "
      << "tested per covered pixel and linear light, the pixels that needed more walks of their "
      << "cells than the bound (32 per light) or whose walk of a cell was cut at its bound, and the "
         "CPU rebuild of every light buffer with the "
@@ -780,7 +781,7 @@ void benchRooms(BenchRun& run) {
     const Measured& shadowed = m[0];
     const Measured& walked = m[1];
     const Measured& open = m[2];
-    const double ratio = shadowed.lighting / std::max(open.lighting, 1e-6);  // with the lists
+    const double ratio = medianFrameRatio(shadowed, open);  // with the lists
     const std::size_t lights = std::max<std::size_t>(1, room.scene.linearLights.size());
     const double tested = shadowed.occludersTested / double(lights);
     std::vector<double> rebuild;
