@@ -4,7 +4,6 @@
 #include <array>
 #include <cmath>
 #include <cstring>
-#include <unordered_map>
 
 namespace linea {
 
@@ -28,22 +27,63 @@ void forEachShadowTriangle(const Scene& scene, const M& onMesh, const F& f) {
   }
 }
 
-// A directed edge by the bits of its end points' positions.
-using EdgeKey = std::array<std::uint32_t, 6>;
-struct EdgeHash {
-  std::size_t operator()(const EdgeKey& k) const {
-    std::size_t h = 1469598103934665603ull;
-    for (std::uint32_t v : k) h = (h ^ v) * 1099511628211ull;
-    return h;
-  }
-};
+// A mesh's directed edges by the bits of their end points' positions: edge 3 t + e of triangle t
+// runs from its corner e to corner e + 1 (corners(t) gives the three). An open-addressed table
+// of edge numbers, probed linearly, whose keys are read back from the corners: a
+// std::unordered_map's node per edge made the hotel room's 97k-triangle mesh take 250 ms to pair.
+template <typename Corners>
+class EdgeTable {
+ public:
+  static constexpr std::uint32_t kNone = ~0u;
 
-EdgeKey edgeKey(const glm::vec3& a, const glm::vec3& b) {
-  EdgeKey k;
-  std::memcpy(k.data(), &a, sizeof a);
-  std::memcpy(k.data() + 3, &b, sizeof b);
-  return k;
-}
+  EdgeTable(std::size_t triangles, Corners corners) : corners_(corners) {
+    std::size_t size = 16;
+    while (size < 6 * triangles) size *= 2;  // at most half full
+    slots_.assign(size, kNone);
+  }
+  // Inserts edge `edge` unless one with its end points is in; returns that one, or `edge`.
+  std::uint32_t insert(std::uint32_t edge) {
+    const auto [a, b] = ends(edge);
+    for (std::size_t i = slotOf(a, b);; i = (i + 1) & (slots_.size() - 1)) {
+      if (slots_[i] == kNone) return slots_[i] = edge;
+      if (same(slots_[i], a, b)) return slots_[i];
+    }
+  }
+  // The edge from a to b, kNone where there is none.
+  std::uint32_t find(const glm::vec3& a, const glm::vec3& b) const {
+    for (std::size_t i = slotOf(a, b);; i = (i + 1) & (slots_.size() - 1)) {
+      if (slots_[i] == kNone || same(slots_[i], a, b)) return slots_[i];
+    }
+  }
+  std::pair<glm::vec3, glm::vec3> ends(std::uint32_t edge) const {
+    const std::array<glm::vec3, 3> c = corners_(edge / 3);
+    return {c[edge % 3], c[(edge + 1) % 3]};
+  }
+
+ private:
+  static std::array<std::uint32_t, 6> bits(const glm::vec3& a, const glm::vec3& b) {
+    std::array<std::uint32_t, 6> k;
+    std::memcpy(k.data(), &a, sizeof a);
+    std::memcpy(k.data() + 3, &b, sizeof b);
+    return k;
+  }
+  std::size_t slotOf(const glm::vec3& a, const glm::vec3& b) const {
+    // FNV-1a over the words, then MurmurHash3's finaliser: the low bits index the table, and
+    // positions in whole units (millimetres) leave the low bits of every word zero.
+    std::uint64_t h = 1469598103934665603ull;
+    for (std::uint32_t v : bits(a, b)) h = (h ^ v) * 1099511628211ull;
+    h ^= h >> 33;
+    h *= 0xff51afd7ed558ccdull;
+    h ^= h >> 33;
+    return std::size_t(h) & (slots_.size() - 1);
+  }
+  bool same(std::uint32_t edge, const glm::vec3& a, const glm::vec3& b) const {
+    const auto [x, y] = ends(edge);
+    return bits(x, y) == bits(a, b);
+  }
+  Corners corners_;
+  std::vector<std::uint32_t> slots_;
+};
 
 // Appends a mesh's triangles as occluders, with `quads` those that pair into quads: a triangle
 // and its neighbour across an edge (the same edge, run the other way) whose union is a planar,
@@ -59,11 +99,8 @@ void appendMeshOccluders(const std::vector<std::array<glm::vec3, 3>>& triangles,
     for (const auto& t : triangles) out.push_back(triangleOccluder(t[0], t[1], t[2], solid));
     return;
   }
-  std::unordered_map<EdgeKey, std::uint32_t, EdgeHash> byEdge;
-  byEdge.reserve(3 * triangles.size());
-  for (std::uint32_t i = 0; i < triangles.size(); ++i)
-    for (int e = 0; e < 3; ++e)
-      byEdge.emplace(edgeKey(triangles[i][e], triangles[i][(e + 1) % 3]), i);  // the first
+  EdgeTable byEdge(triangles.size(), [&](std::uint32_t t) { return triangles[t]; });
+  for (std::uint32_t edge = 0; edge < 3 * triangles.size(); ++edge) byEdge.insert(edge);  // first
   std::vector<char> used(triangles.size(), 0);
   for (std::uint32_t i = 0; i < triangles.size(); ++i) {
     if (used[i]) continue;
@@ -72,9 +109,10 @@ void appendMeshOccluders(const std::vector<std::array<glm::vec3, 3>>& triangles,
         glm::cross(glm::dvec3(t[1]) - glm::dvec3(t[0]), glm::dvec3(t[2]) - glm::dvec3(t[0]));
     bool paired = false;
     for (int e = 0; e < 3 && !paired; ++e) {
-      const auto it = byEdge.find(edgeKey(t[(e + 1) % 3], t[e]));
-      if (it == byEdge.end() || it->second == i || used[it->second]) continue;
-      const auto& u = triangles[it->second];
+      const std::uint32_t reverse = byEdge.find(t[(e + 1) % 3], t[e]);
+      if (reverse == byEdge.kNone || reverse / 3 == i || used[reverse / 3]) continue;
+      const std::uint32_t neighbour = reverse / 3;
+      const auto& u = triangles[neighbour];
       // u's corner off the shared edge: the one that is neither end.
       int far = 0;
       while (far < 2 && (u[far] == t[e] || u[far] == t[(e + 1) % 3])) ++far;
@@ -93,7 +131,7 @@ void appendMeshOccluders(const std::vector<std::array<glm::vec3, 3>>& triangles,
       }
       if (!convex) continue;
       out.push_back(quadOccluder(q[0], q[1], q[2], q[3], solid));
-      used[i] = used[it->second] = 1;
+      used[i] = used[neighbour] = 1;
       paired = true;
     }
     if (!paired) out.push_back(triangleOccluder(t[0], t[1], t[2], solid));
@@ -150,19 +188,23 @@ std::optional<GpuOccluder> boxOf(const Mesh& m) {
 
 bool isOutwardClosedSolid(const Mesh& m) {
   if (m.indices.size() < 12) return false;  // a solid needs four faces
-  std::unordered_map<EdgeKey, int, EdgeHash> edges;
-  edges.reserve(m.indices.size());
+  const std::size_t triangles = m.indices.size() / 3;
+  EdgeTable edges(triangles, [&](std::uint32_t t) {
+    return std::array<glm::vec3, 3>{m.positions[m.indices[3 * t]],
+                                    m.positions[m.indices[3 * t + 1]],
+                                    m.positions[m.indices[3 * t + 2]]};
+  });
   double volume = 0.0;
-  for (std::size_t i = 0; i + 2 < m.indices.size(); i += 3) {
-    const glm::vec3* v[3] = {&m.positions[m.indices[i]], &m.positions[m.indices[i + 1]],
-                             &m.positions[m.indices[i + 2]]};
-    for (int e = 0; e < 3; ++e)
-      if (++edges[edgeKey(*v[e], *v[(e + 1) % 3])] > 1) return false;
-    volume += glm::dot(glm::dvec3(*v[0]), glm::cross(glm::dvec3(*v[1]), glm::dvec3(*v[2])));
+  for (std::uint32_t t = 0; t < triangles; ++t) {
+    for (std::uint32_t e = 0; e < 3; ++e)
+      if (edges.insert(3 * t + e) != 3 * t + e) return false;  // a directed edge twice
+    const auto [a, b] = edges.ends(3 * t);
+    const glm::vec3 c = edges.ends(3 * t + 2).first;
+    volume += glm::dot(glm::dvec3(a), glm::cross(glm::dvec3(b), glm::dvec3(c)));
   }
-  for (const auto& [k, count] : edges) {
-    const EdgeKey reverse = {k[3], k[4], k[5], k[0], k[1], k[2]};
-    if (edges.find(reverse) == edges.end()) return false;
+  for (std::uint32_t edge = 0; edge < 3 * triangles; ++edge) {
+    const auto [a, b] = edges.ends(edge);
+    if (edges.find(b, a) == edges.kNone) return false;  // no neighbour across it
   }
   return volume > 0.0;
 }
