@@ -319,7 +319,8 @@ std::uint32_t widerAxialExtent(std::uint32_t x, std::uint32_t y) {
 
 namespace {
 float kindAndSolid(int kind, int solid) {
-  return float(kind + shared::LINEA_OCCLUDER_SOLID_STEP * (std::max(solid, -1) + 1));
+  const int named = solid >= 0 && solid < kMaxSolids ? solid + 1 : 0;
+  return float(kind + shared::LINEA_OCCLUDER_SOLID_STEP * named);
 }
 }  // namespace
 

@@ -30,8 +30,8 @@ using shared::GpuPointLight;
 inline constexpr double kSectorAnglePad = 1e-3;
 
 // The sector count S where the user names none, for a scene of n occluders (its triangles, quads,
-// boxes and spheres: occluderCount): 72 round(n / 4096), at least 72 and at most 1440, so that a sector
-// holds about as many occluders in every scene. A fragment's walk pays for the entries it
+// boxes and spheres: occluderCount): 72 round(n / 4096), at least 72 and at most 1440, so that a
+// sector holds about as many occluders in every scene. A fragment's walk pays for the entries it
 // visits in its sector's cells (since the near-side test, more than for those it tests), and
 // they shrink as 1 / S, while the build and the buffer grow with S. Measured at 320x240 on
 // llvmpipe, lighting pass: the hotel room (99k triangles) 130 ms at S = 360, 112-116 at 720, 105
@@ -72,6 +72,9 @@ GpuOccluder triangleOccluder(const glm::vec3& v0, const glm::vec3& v1, const glm
 // (v2 - v0), a and b fitted by least squares; types.glsl).
 GpuOccluder quadOccluder(const glm::vec3& v0, const glm::vec3& v1, const glm::vec3& v2,
                          const glm::vec3& v3, int solid = -1);
+// The solids a triangle or quad can name (p0.w holds kind + 8 (solid + 1), exact in a float up to
+// 2^24): a larger index makes it of no solid (its faces are then all kept, as an open mesh's).
+inline constexpr int kMaxSolids = (1 << 24) / shared::LINEA_OCCLUDER_SOLID_STEP - 1;
 // The solid (SolidBounds) a triangle or quad belongs to, -1 for none.
 int occluderSolid(const GpuOccluder& o);
 // The corners of a triangle (3) or quad (4) in double precision, the quad's fourth as

@@ -229,7 +229,9 @@ std::vector<GpuOccluder> gatherOccluders(const Scene& scene, std::vector<SolidBo
             return true;
           }
         }
-        if (!solids || !isOutwardClosedSolid(m)) return false;
+        // Past kMaxSolids a closed mesh keeps all its faces (as an open one does).
+        if (!solids || solids->size() >= std::size_t(kMaxSolids) || !isOutwardClosedSolid(m))
+          return false;
         SolidBounds b{glm::vec3(1e30f), glm::vec3(-1e30f)};
         for (const glm::vec3& p : m.positions) {
           b.lo = glm::min(b.lo, p);

@@ -279,6 +279,18 @@ TEST(Occluders, TrianglePairsBecomeQuads) {
     }
     EXPECT_EQ(gatherOccluders(scene, nullptr, true, true).size(), 1u);  // as a box
   }
+  // The solid index shares p0.w with the kind, exactly up to kMaxSolids; past it, no solid.
+  const vec3 e(0, 0, 1);
+  for (const GpuOccluder& o :
+       {triangleOccluder(a, b, c, kMaxSolids - 1), quadOccluder(a, b, c, d, kMaxSolids - 1)}) {
+    EXPECT_EQ(occluderSolid(o), kMaxSolids - 1);
+    EXPECT_TRUE(shared::occluderKind(o) == shared::LINEA_OCCLUDER_TRIANGLE ||
+                shared::occluderKind(o) == shared::LINEA_OCCLUDER_QUAD);
+  }
+  EXPECT_EQ(shared::occluderKind(quadOccluder(a, b, c, d, kMaxSolids)),
+            shared::LINEA_OCCLUDER_QUAD);
+  EXPECT_EQ(occluderSolid(quadOccluder(a, b, c, d, kMaxSolids)), -1);
+  EXPECT_EQ(occluderSolid(triangleOccluder(a, b, c + e, -1)), -1);
 }
 
 // Shading with boxes as one occluder each equals shading with their triangles, on random scenes
