@@ -93,9 +93,9 @@ void lightAxisFrame(const glm::vec3& a, const glm::vec3& b, glm::vec3& e1, glm::
 GpuLinearLight gpuLinearLight(const glm::vec3& a, const glm::vec3& b, const glm::vec3& intensity,
                               int firstCell, int sectors);
 
-// The bounds of a closed, outward-wound mesh (a solid). Its triangles carry the solid's index + 1
-// in p1.w (0: not part of a solid). A shadow ray that crosses a solid leaves it through a face
-// with the light in front; so for a light outside the solid's bounds, a face with the whole
+// The bounds of a closed, outward-wound mesh (a solid). Its triangles and quads carry the solid's
+// index in p0.w (occluderSolid; types.glsl). A shadow ray that crosses a solid leaves it through a
+// face with the light in front; so for a light outside the solid's bounds, a face with the whole
 // light behind its plane can never be that face, and the light's cells leave it out.
 struct SolidBounds {
   glm::vec3 lo, hi;
