@@ -1,8 +1,8 @@
 // Shadows of linear lights, per fragment and analytic (DESIGN.md section 3; Poulin & Amanatides
 // 1990, section 5). For a shadow origin O and the light's visible window [t0, t1] after the
 // tangent-plane cut, the light triangle is (O, X(t0), X(t1)) with X(t) = A + t (B - A). Each
-// occluder that cuts it hides one interval of t (occluders are convex: a triangle or a sphere);
-// the hidden intervals are subtracted from the visible set, and the integrals of
+// occluder that cuts it hides one interval of t (occluders are convex: a triangle, a quad, a box
+// or a sphere); the hidden intervals are subtracted from the visible set, and the integrals of
 // linear_light.glsl are taken over what remains.
 // Requires prelude.glsl, types.glsl, safe_math.glsl, chebyshev.glsl and linear_light.glsl.
 
@@ -374,10 +374,11 @@ vec2 hiddenByPiece(LightPlane lp, GpuOccluder o, int piece) {
 
 // Whether the occluder can cut the light plane at all: a cheap test before the exact one
 // (hiddenByPiece), which finds nothing for an occluder wholly on one side of the plane. A
-// triangle's or quad's corners are classed as hiddenByQuadFromO classes them, a sphere as hiddenBySphere
-// does; a box by its centre's height against its extent across the plane, with slack for the
-// rounding of the corners its faces' tests make: of the order of a float step of the centre's
-// distance and of the edges' lengths (1-norms here, which bound them), however thin the box.
+// triangle's or quad's corners are classed as hiddenByQuadFromO classes them, a sphere as
+// hiddenBySphere does; a box by its centre's height against its extent across the plane, with
+// slack for the rounding of the corners its faces' tests make: of the order of a float step of
+// the centre's distance and of the edges' lengths (1-norms here, which bound them), however thin
+// the box.
 bool meetsLightPlane(LightPlane lp, GpuOccluder o) {
   int kind = occluderKind(o);
   vec3 r0 = fromO(lp, vec3(o.p0));
