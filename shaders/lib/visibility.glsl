@@ -252,10 +252,6 @@ vec2 hiddenByQuadFromO(LightPlane lp, vec3 r0, vec3 r1, vec3 r2, float a, float 
 // X relative to O, exact for X near the origin P, where it matters (LightPlane).
 vec3 fromO(LightPlane lp, vec3 X) { return (X - lp.origin) - lp.offset; }
 
-vec2 hiddenByTriangle(LightPlane lp, vec3 v0, vec3 v1, vec3 v2) {
-  return hiddenByQuadFromO(lp, fromO(lp, v0), fromO(lp, v1), fromO(lp, v2), 0.0f, 0.0f);
-}
-
 // A sphere cuts the light plane in a disk (centre c2, radius rho). What it hides is the
 // projection of the disk's part in the strip between O and the line; that convex region's
 // extreme directions from O are tangent points of the circle inside the strip, or corners where
