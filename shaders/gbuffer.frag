@@ -11,8 +11,13 @@ uniform float shininessSlot;
 uniform int hasBaseColorTexture;
 uniform int doubleSided;
 layout(binding = 0) uniform sampler2D baseColor;
+// The draw's first triangle in the scene's numbering (src/scene/occluders.h, ReceiverGroups),
+// -1 where the lighting pass needs none.
+uniform int firstTriangle;
 
-layout(location = 0) out vec4 gPosition;  // xyz world position, w = 1 where covered
+layout(location = 0) out vec4 gPosition;  // xyz world position, w = 2 + the triangle's number
+                                          // (exact below 2^24), 1 for none, 0 where nothing
+                                          // is drawn
 layout(location = 1) out vec4 gNormal;    // xyz unit world normal, w = shininess slot
                                           // (-1: emission only, a light's tube)
 layout(location = 2) out vec4 gDiffuse;   // rgb kd
@@ -34,7 +39,7 @@ void main() {
   if (doubleSided != 0 && !gl_FrontFacing) n = -n;
   vec3 albedo = kd;
   if (hasBaseColorTexture != 0) albedo *= texture(baseColor, vUv).rgb;
-  gPosition = vec4(vWorld, 1.0);
+  gPosition = vec4(vWorld, firstTriangle >= 0 ? float(2 + firstTriangle + gl_PrimitiveID) : 1.0);
   gNormal = vec4(n, shininessSlot);
   gDiffuse = vec4(albedo, 1.0);
   gSpecular = vec4(ks, 1.0);

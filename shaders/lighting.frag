@@ -63,6 +63,17 @@ GpuOccluder occluderAt(int i) { return occluders[i]; }
 GpuCell cellAt(int i) { return cells[i]; }
 GpuCellEntry cellEntryAt(int i) { return cellEntries[i]; }
 #endif
+// The receiver groups (types.glsl), two RGBA32UI texels each, and each triangle's (R32I).
+#if LINEA_RECEIVER_GROUPS
+layout(binding = LINEA_TEXTURE_UNIT_RECEIVER_GROUPS) uniform usamplerBuffer receiverGroupTexels;
+layout(binding = LINEA_TEXTURE_UNIT_TRIANGLE_GROUPS) uniform isamplerBuffer triangleGroupTexels;
+GpuReceiverGroup receiverGroupAt(int i) {
+  uvec4 a = texelFetch(receiverGroupTexels, 2 * i);
+  uvec4 b = texelFetch(receiverGroupTexels, 2 * i + 1);
+  return GpuReceiverGroup(uintBitsToFloat(a), b.x, b.y, uintBitsToFloat(b.z),
+                          uintBitsToFloat(b.w));
+}
+#endif
 #include "lib/light_buffer.glsl"
 
 uniform vec3 eyeWorld;
@@ -144,6 +155,14 @@ void main() {
   }
   vec3 P = position.xyz;
   vec3 N = normalSlot.xyz;
+  // The receiver group of the pixel's triangle (gbuffer.frag writes w = 2 + its number, 1 for
+  // none): read per pixel here rather than per fragment drawn there.
+#if LINEA_RECEIVER_GROUPS
+  int triangle = int(position.w) - 2;
+  int receiver = triangle >= 0 ? texelFetch(triangleGroupTexels, triangle).x : -1;
+#else
+  int receiver = -1;
+#endif
   // The shininess slot; each light reads its fit where it is used (a fit held through the
   // light loops, and the cylinder model's beside it, cost registers).
   int slot = int(normalSlot.w + 0.5);
@@ -171,7 +190,7 @@ void main() {
     ChebFit lightFit = fetchChebFit(
         chebTable, emissionOf(light) == LINEA_EMISSION_CYLINDER ? slot + cylinderFitOffset : slot);
     vec4 terms = linearLightShadowedIn(P, N, R, light, lightFit, shadows,
-                                       tileCells >= 0 ? tileCells + i : -1);
+                                       tileCells >= 0 ? tileCells + i : -1, receiver);
     if (i == 0) {
       firstVisible = terms.x;
       firstUnshadowed = shadows && visibleFraction

@@ -78,17 +78,21 @@ spirv() {  # STAGE FILE OUT DEFINES...
 # kind: the most registers), -tiles for a scene of every kind with the screen tiles'
 # occluder lists (core/tile_lists.h; linea render's default at 72 sectors; the others walk each
 # pixel's own cells), -aovs with --aov or linea view's diffuse, specular and heat views,
-# -fraction the visible-fraction view, -picture linea view's picture (beauty only).
+# -fraction the visible-fraction view, -picture linea view's picture (beauty only). Those are
+# without receiver groups (scene/occluders.h); -groups is -quads with them (a room's meshes: the
+# hotel room's program) and -tiles-groups -tiles with them (the cafeteria's, the library's).
 programs=(
   "gbuffer|gbuffer.vert|gbuffer.frag|5|3|"
-  "lighting-shadowed|fullscreen.vert|lighting.frag|4|0|LINEA_SHADOWS=1 LINEA_AOV_OUTPUTS=0 LINEA_BOX_CELLS=0 LINEA_QUADS=0 LINEA_LINEAR_WALK=1 LINEA_TEXEL_BUFFERS=1"
-  "lighting-shadowed-quads|fullscreen.vert|lighting.frag|4|0|LINEA_SHADOWS=1 LINEA_AOV_OUTPUTS=0 LINEA_BOX_CELLS=0 LINEA_LINEAR_WALK=1 LINEA_TEXEL_BUFFERS=1"
-  "lighting-shadowed-boxes|fullscreen.vert|lighting.frag|4|0|LINEA_SHADOWS=1 LINEA_AOV_OUTPUTS=0 LINEA_QUADS=0 LINEA_LINEAR_WALK=1 LINEA_TEXEL_BUFFERS=1"
-  "lighting-shadowed-tiles|fullscreen.vert|lighting.frag|4|0|LINEA_SHADOWS=1 LINEA_AOV_OUTPUTS=0 LINEA_LINEAR_WALK=2 LINEA_TEXEL_BUFFERS=1"
-  "lighting-shadowed-nospheres|fullscreen.vert|lighting.frag|4|0|LINEA_SHADOWS=1 LINEA_AOV_OUTPUTS=0 LINEA_SPHERES=0 LINEA_LINEAR_WALK=1 LINEA_TEXEL_BUFFERS=1"
-  "lighting-shadowed-aovs|fullscreen.vert|lighting.frag|4|0|LINEA_SHADOWS=1 LINEA_AOV_OUTPUTS=1 LINEA_LINEAR_WALK=1 LINEA_TEXEL_BUFFERS=1"
-  "lighting-shadowed-fraction|fullscreen.vert|lighting.frag|4|0|LINEA_SHADOWS=1 LINEA_AOV_OUTPUTS=1 LINEA_VISIBLE_FRACTION=1 LINEA_LINEAR_WALK=1 LINEA_TEXEL_BUFFERS=1"
-  "lighting-shadowed-picture|fullscreen.vert|lighting.frag|4|0|LINEA_SHADOWS=1 LINEA_AOV_OUTPUTS=0 LINEA_STATS_OUTPUT=0 LINEA_LINEAR_WALK=1 LINEA_TEXEL_BUFFERS=1"
+  "lighting-shadowed|fullscreen.vert|lighting.frag|4|0|LINEA_SHADOWS=1 LINEA_AOV_OUTPUTS=0 LINEA_BOX_CELLS=0 LINEA_QUADS=0 LINEA_LINEAR_WALK=1 LINEA_TEXEL_BUFFERS=1 LINEA_RECEIVER_GROUPS=0"
+  "lighting-shadowed-quads|fullscreen.vert|lighting.frag|4|0|LINEA_SHADOWS=1 LINEA_AOV_OUTPUTS=0 LINEA_BOX_CELLS=0 LINEA_LINEAR_WALK=1 LINEA_TEXEL_BUFFERS=1 LINEA_RECEIVER_GROUPS=0"
+  "lighting-shadowed-groups|fullscreen.vert|lighting.frag|4|0|LINEA_SHADOWS=1 LINEA_AOV_OUTPUTS=0 LINEA_BOX_CELLS=0 LINEA_LINEAR_WALK=1 LINEA_TEXEL_BUFFERS=1"
+  "lighting-shadowed-boxes|fullscreen.vert|lighting.frag|4|0|LINEA_SHADOWS=1 LINEA_AOV_OUTPUTS=0 LINEA_QUADS=0 LINEA_LINEAR_WALK=1 LINEA_TEXEL_BUFFERS=1 LINEA_RECEIVER_GROUPS=0"
+  "lighting-shadowed-tiles|fullscreen.vert|lighting.frag|4|0|LINEA_SHADOWS=1 LINEA_AOV_OUTPUTS=0 LINEA_LINEAR_WALK=2 LINEA_TEXEL_BUFFERS=1 LINEA_RECEIVER_GROUPS=0"
+  "lighting-shadowed-tiles-groups|fullscreen.vert|lighting.frag|4|0|LINEA_SHADOWS=1 LINEA_AOV_OUTPUTS=0 LINEA_LINEAR_WALK=2 LINEA_TEXEL_BUFFERS=1"
+  "lighting-shadowed-nospheres|fullscreen.vert|lighting.frag|4|0|LINEA_SHADOWS=1 LINEA_AOV_OUTPUTS=0 LINEA_SPHERES=0 LINEA_LINEAR_WALK=1 LINEA_TEXEL_BUFFERS=1 LINEA_RECEIVER_GROUPS=0"
+  "lighting-shadowed-aovs|fullscreen.vert|lighting.frag|4|0|LINEA_SHADOWS=1 LINEA_AOV_OUTPUTS=1 LINEA_LINEAR_WALK=1 LINEA_TEXEL_BUFFERS=1 LINEA_RECEIVER_GROUPS=0"
+  "lighting-shadowed-fraction|fullscreen.vert|lighting.frag|4|0|LINEA_SHADOWS=1 LINEA_AOV_OUTPUTS=1 LINEA_VISIBLE_FRACTION=1 LINEA_LINEAR_WALK=1 LINEA_TEXEL_BUFFERS=1 LINEA_RECEIVER_GROUPS=0"
+  "lighting-shadowed-picture|fullscreen.vert|lighting.frag|4|0|LINEA_SHADOWS=1 LINEA_AOV_OUTPUTS=0 LINEA_STATS_OUTPUT=0 LINEA_LINEAR_WALK=1 LINEA_TEXEL_BUFFERS=1 LINEA_RECEIVER_GROUPS=0"
   "lighting-unshadowed|fullscreen.vert|lighting.frag|4|0|LINEA_SHADOWS=0 LINEA_AOV_OUTPUTS=0 LINEA_TEXEL_BUFFERS=1"
   "tonemap|fullscreen.vert|tonemap.frag|1|0|"
   "display|fullscreen.vert|display.frag|1|0|"
@@ -96,7 +100,7 @@ programs=(
   "test-eval-linear-light||test/eval_linear_light.comp|0|0|"
 )
 
-printf '%-28s %-8s %-9s %6s %6s %8s %11s %13s\n' program family stage VGPRs SGPRs scratch waves/SIMD instructions
+printf '%-31s %-8s %-9s %6s %6s %8s %11s %13s\n' program family stage VGPRs SGPRs scratch waves/SIMD instructions
 status=0
 for entry in "${programs[@]}"; do
   IFS='|' read -r name vert frag colors attribs defines <<< "$entry"
@@ -134,7 +138,7 @@ for entry in "${programs[@]}"; do
       }
       END {
         if (n == "") { print "shader-stats: no statistics for " name > "/dev/stderr"; exit 1 }
-        printf "%-28s %-8s %-9s %6d %6d %8d %11d %13d\n", name, family, stage, v, s, sc, w, n
+        printf "%-31s %-8s %-9s %6d %6d %8d %11d %13d\n", name, family, stage, v, s, sc, w, n
       }' "$work/stats.txt" || status=1
   done
 done

@@ -2,7 +2,8 @@
 // and the shaded terms of a light with shadows. The includer provides the buffers as
 //   GpuLinearLight linearLightAt(int), GpuOccluder occluderAt(int), GpuCell cellAt(int),
 //   GpuCellEntry cellEntryAt(int)
-// (storage buffers in the lighting pass, arrays in the C++ build).
+//   GpuReceiverGroup receiverGroupAt(int) (where LINEA_RECEIVER_GROUPS)
+// (storage buffers and buffer textures in the lighting pass, arrays in the C++ build).
 // Requires visibility.glsl and what it requires.
 
 // Relative margin on a fragment's distance to the axis before the sorted lists are cut off:
@@ -139,8 +140,9 @@ float groupTriangleReach(float tOLo, float tOHi, float lo, float hi, float ta, f
 // turned towards O (hiddenByPiece, boxFace), so that the walk has one quad test and one
 // subtraction for every kind of occluder (each inlined copy costs registers and instructions);
 // the cracks that rounding opens between a box's faces are dropped as a mesh's are
-// (LINEA_MIN_VISIBLE_PIECE).
-void subtractCell(int cell, float ta, float tb, LightPlane lp, float tO, float reach,
+// (LINEA_MIN_VISIBLE_PIECE). The occluders [skip.x, skip.x + skip.y) are passed by unread (the
+// receiver's group: receiverSkip).
+void subtractCell(int cell, float ta, float tb, LightPlane lp, float tO, float reach, uvec2 skip,
                   INOUT(VisibleSet) vs, INOUT(float) spanHi, INOUT(int) budget,
                   INOUT(int) tested, INOUT(bool) truncated) {
   GpuCell c = cellAt(cell);
@@ -163,6 +165,9 @@ void subtractCell(int cell, float ta, float tb, LightPlane lp, float tO, float r
       for (; i < last; ++i) {
         GpuCellEntry e = cellEntryAt(int(i));
         if (e.axisDistance > slabReach) break;
+#if LINEA_RECEIVER_GROUPS
+        if ((e.occluder & LINEA_ENTRY_INDEX) - skip.x < skip.y) continue;
+#endif
         if (outsideLightTriangle(e, tO, vs.lo[0], spanHi, reach)) continue;
         ++tested;
 #if LINEA_BOX_CELLS && (LINEA_LINEAR_WALK & 2) != 0
@@ -245,15 +250,15 @@ bool cellBlocksSegment(int cell, int slab, vec3 O, vec3 X, float tO, float tX, f
 // Subtracts from vs what the occluders listed in the fragment's cells hide (the light's own cells
 // around O, or its tile's list: linearLightShadowedIn); counts as subtractCell.
 void subtractCells(GpuLinearLight light, int sector, float tO, float reach, LightPlane lp,
-                   int tileCells, INOUT(VisibleSet) vs, INOUT(int) budget, INOUT(int) tested,
-                   INOUT(bool) truncated) {
+                   int tileCells, uvec2 skip, INOUT(VisibleSet) vs, INOUT(int) budget,
+                   INOUT(int) tested, INOUT(bool) truncated) {
   if (vs.count == 0) return;
   // The set is one interval, [lp.t0, lp.t1].
   float spanHi = lp.t1;
 #if (LINEA_LINEAR_WALK & 2) != 0
   if (tileCells >= 0) {
-    subtractCell(tileCells, -LINEA_HUGE, LINEA_HUGE, lp, tO, reach, vs, spanHi, budget, tested,
-                 truncated);
+    subtractCell(tileCells, -LINEA_HUGE, LINEA_HUGE, lp, tO, reach, skip, vs, spanHi, budget,
+                 tested, truncated);
     return;
   }
 #endif
@@ -280,8 +285,8 @@ void subtractCells(GpuLinearLight light, int sector, float tO, float reach, Ligh
     int k = findLSB(slabs);
     slabs &= slabs - 1u;
     float before = spanHi;
-    subtractCell(cells + k, slabEdge(k), slabEdge(k + 1), lp, tO, reach, vs, spanHi, budget,
-                 tested, truncated);
+    subtractCell(cells + k, slabEdge(k), slabEdge(k + 1), lp, tO, reach, skip, vs, spanHi,
+                 budget, tested, truncated);
     if (vs.count == 0) break;
     if (spanHi < before) {
       span &= slabsThrough(slabOf(max(tO, spanHi)));
@@ -292,19 +297,44 @@ void subtractCells(GpuLinearLight light, int sector, float tO, float reach, Ligh
   // The slabs the light triangle spans, from O's towards the light's far end; the span shrinks
   // with the visible set.
   for (int k = slabOf(min(tO, lp.t0)); k <= slabOf(max(tO, spanHi)); ++k) {
-    subtractCell(base + k, slabEdge(k), slabEdge(k + 1), lp, tO, reach, vs, spanHi, budget,
-                 tested, truncated);
+    subtractCell(base + k, slabEdge(k), slabEdge(k + 1), lp, tO, reach, skip, vs, spanHi,
+                 budget, tested, truncated);
     if (vs.count == 0) break;
   }
 #endif
 }
 
+float maxAbsComponent(vec3 v) { return max(max(abs(v.x), abs(v.y)), abs(v.z)); }
+
+// The occluders a walk may pass by unread, as [x, x + y): the receiver's group g where the light
+// triangle O, X(t0), X(t1) (O = Q + offset) lies wholly above the group's band or wholly below
+// it (a triangle is convex: beyond the band at its corners, it is beyond it everywhere, and
+// meets no occluder within the band), else none. The corners' heights are compared with a
+// margin for their rounding: a float dot product of the unit n with x, less d, is off by under
+// 4e-7 (|d| + 2 max |x_i|), and X(t) by as much again. O's height is taken as Q's plus the
+// offset's, the offset kept apart as the light plane keeps it.
+uvec2 receiverSkip(GpuReceiverGroup g, vec3 Q, vec3 offset, LightAxis ax, float t0, float t1) {
+  if (g.count == 0u) return uvec2(0u);
+  vec3 n = vec3(g.plane);
+  float d = g.plane.w;
+  float margin =
+      1e-6f * (abs(d) + 2.0f * max(maxAbsComponent(Q), max(maxAbsComponent(ax.A),
+                                                           maxAbsComponent(ax.B))));
+  float hO = (dot(n, Q) - d) + dot(n, offset);
+  float h0 = dot(n, ax.A + t0 * ax.ab) - d;
+  float h1 = dot(n, ax.A + t1 * ax.ab) - d;
+  bool above = min(hO, min(h0, h1)) > g.hi + margin;
+  bool below = max(hO, max(h0, h1)) < g.lo - margin;
+  return above || below ? uvec2(g.first, g.count) : uvec2(0u);
+}
+
 // Subtracts from vs, the visible set of [t0, t1], what the occluders hide from Q (the lifted
 // fragment, normal N) through its cells; counts as subtractCell. What depends on the window
 // (the light plane's range) is found here, per walk, so that nothing of it is held while the
-// visible pieces are integrated.
+// visible pieces are integrated. `receiver` names the group of the fragment's own surface
+// (receiverGroupAt; -1 for none), read here, per walk, so that no register holds it.
 void subtractShadows(vec3 Q, vec3 N, GpuLinearLight light, float t0, float t1, int tileCells,
-                     INOUT(VisibleSet) vs, INOUT(int) budget, INOUT(int) tested,
+                     int receiver, INOUT(VisibleSet) vs, INOUT(int) budget, INOUT(int) tested,
                      INOUT(bool) truncated) {
   LightAxis ax = axisOf(light);
   vec3 offset = shadowOffset(Q, N, ax.A, ax.B);
@@ -315,7 +345,13 @@ void subtractShadows(vec3 Q, vec3 N, GpuLinearLight light, float t0, float t1, i
   int sector = lightSectorOf(light, Q + offset, region, axisDistance);
   float reach = axisDistance * (1.0f + LINEA_REACH_MARGIN);
   float tO = axialPosition(light, Q + offset);
-  subtractCells(light, sector, tO, reach, lp, tileCells, vs, budget, tested, truncated);
+#if LINEA_RECEIVER_GROUPS
+  uvec2 skip =
+      receiver >= 0 ? receiverSkip(receiverGroupAt(receiver), Q, offset, ax, t0, t1) : uvec2(0u);
+#else
+  uvec2 skip = uvec2(0u);
+#endif
+  subtractCells(light, sector, tO, reach, lp, tileCells, skip, vs, budget, tested, truncated);
 }
 
 // The most walks of a fragment's cells for one light (linearLightShadowedIn). A fragment that
@@ -328,7 +364,10 @@ const int LINEA_MAX_SHADOW_WALKS = 32;
 // and stopped there.
 // tileCells >= 0 names the cell of the fragment's screen tile for this light (tile_lists.h),
 // walked instead of the light's own (LINEA_LINEAR_WALK, types.glsl); it lists every occluder
-// that can hide anything of the tile's light triangles, so the result is the same.
+// that can hide anything of the tile's light triangles, so the result is the same. `receiver`
+// names the group of the fragment's own surface (GpuReceiverGroup, types.glsl; -1 for none),
+// whose occluders the walks pass by unread where the light triangle clears their band
+// (receiverSkip): the result is the same.
 // Exact beyond the visible set's capacity: a set that fills ends early (VisibleSet, types.glsl)
 // and holds the exact visible pieces of [t0, end]; they are integrated, and the cells are walked
 // again for [end, t1] (a fragment walks again when its set fills at some cut, which a light
@@ -338,7 +377,7 @@ const int LINEA_MAX_SHADOW_WALKS = 32;
 // loop measured no fewer registers on RDNA2: docs/bench/shader-stats.md); only fragments that
 // walk again pay for that.
 vec4 linearLightShadowedIn(vec3 P, vec3 N, vec3 R, GpuLinearLight light, ChebFit fit,
-                           bool shadows, int tileCells) {
+                           bool shadows, int tileCells, int receiver) {
   LightAxis ax = axisOf(light);
   if (!(ax.L > 0.0f)) return vec4(0.0f);
   vec3 Q = liftOffLightLine(P, N, ax);
@@ -359,7 +398,8 @@ vec4 linearLightShadowedIn(vec3 P, vec3 N, vec3 R, GpuLinearLight light, ChebFit
       break;
     }
     VisibleSet vs = visibleSetOf(from, t1);
-    if (shadows) subtractShadows(Q, N, light, from, t1, tileCells, vs, budget, tested, truncated);
+    if (shadows)
+      subtractShadows(Q, N, light, from, t1, tileCells, receiver, vs, budget, tested, truncated);
     LinearLightFrame frame = linearLightFrameOf(P, N, R, ax, emissionOf(light), fit);
     for (int i = 0; i < vs.count; ++i)
       sum += linearLightSegment(frame, vs.lo[i], vs.hi[i], vs.lo[i] == t0 && t0 > 0.0f,
@@ -371,10 +411,10 @@ vec4 linearLightShadowedIn(vec3 P, vec3 N, vec3 R, GpuLinearLight light, ChebFit
   return vec4(sum, float(tested), (overflowed ? 1.0f : 0.0f) + (truncated ? 2.0f : 0.0f));
 }
 
-// The same, walking the light's own cells.
+// The same, walking the light's own cells, with no receiver group.
 vec4 linearLightShadowed(vec3 P, vec3 N, vec3 R, GpuLinearLight light, ChebFit fit,
                          bool shadows) {
-  return linearLightShadowedIn(P, N, R, light, fit, shadows, -1);
+  return linearLightShadowedIn(P, N, R, light, fit, shadows, -1, -1);
 }
 
 // Whether the point light is visible from O, and the occluders tested on the way. The light's

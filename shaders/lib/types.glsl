@@ -114,6 +114,24 @@ struct GpuCellEntry {
   float axisDistanceMax;  // an upper bound of its distance to the axis within the cell
 };
 
+// A receiver group (src/scene/occluders.h, ReceiverGroups): the occluders [first, first + count)
+// of the array lie, every point of them, at heights n.x - d within [lo, hi] of the plane
+// (n unit). Made for each plane of a mesh's coplanar faces (a floor's quads: a band about 0)
+// and for each face of a box (the box behind it). The G-buffer names each pixel's triangle, and
+// so its group; where the fragment's light triangle lies wholly above hi or below lo, it meets none
+// of them, and the walk skips them without reading them (receiverSkip, light_buffer.glsl).
+struct GpuReceiverGroup {
+  vec4 plane;  // xyz: n, w: d
+  uint first;
+  uint count;
+  float lo;
+  float hi;
+};
+// Whether the lighting pass reads a receiver group per pixel (the scene has any: renderer.cpp).
+#ifndef LINEA_RECEIVER_GROUPS
+#define LINEA_RECEIVER_GROUPS 1
+#endif
+
 const uint LINEA_ENTRY_INDEX = 0x1FFFFFFFu;
 const uint LINEA_ENTRY_PIECES_SHIFT = 29u;
 
@@ -143,6 +161,10 @@ const int LINEA_TEXTURE_UNIT_CHEB = 5;
 const int LINEA_TEXTURE_UNIT_OCCLUDERS = 6;
 const int LINEA_TEXTURE_UNIT_CELLS = 7;
 const int LINEA_TEXTURE_UNIT_ENTRIES = 8;
+// The receiver groups (2 RGBA32UI texels each) and each triangle's group (R32I, -1 for none), in
+// the lighting pass.
+const int LINEA_TEXTURE_UNIT_RECEIVER_GROUPS = 9;
+const int LINEA_TEXTURE_UNIT_TRIANGLE_GROUPS = 10;
 
 // Per shininess slot, the Chebyshev table (a 1D R32F texture) holds: shininess, thetaC,
 // coefficient count, then LINEA_CHEB_MAX_COEFFS coefficients.

@@ -23,6 +23,7 @@ using shared::GpuCellEntry;
 using shared::GpuLinearLight;
 using shared::GpuOccluder;
 using shared::GpuPointLight;
+using shared::GpuReceiverGroup;
 
 // Angular padding of every occluder's extent around the axis, in radians: covers the rounding
 // of the fragment's angle on the GPU (float) down to a distance of about 1e-4 of the light's

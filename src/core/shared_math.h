@@ -26,6 +26,7 @@ struct ShadowBuffers {
   const GpuOccluder* occluders = nullptr;
   const GpuCell* cells = nullptr;
   const GpuCellEntry* entries = nullptr;
+  const GpuReceiverGroup* receiverGroups = nullptr;
 };
 thread_local ShadowBuffers boundShadowBuffers;
 GpuLinearLight linearLightAt(int i) {
@@ -39,6 +40,9 @@ GpuCell cellAt(int i) {
 }
 GpuCellEntry cellEntryAt(int i) {
   return boundShadowBuffers.entries[i];
+}
+GpuReceiverGroup receiverGroupAt(int i) {
+  return boundShadowBuffers.receiverGroups[i];
 }
 
 // GLSL's `precise` (no reassociation or fusion) is what C++ does anyway.

@@ -12,6 +12,7 @@ using shared::GpuCellEntry;
 using shared::GpuLinearLight;
 using shared::GpuOccluder;
 using shared::GpuPointLight;
+using shared::GpuReceiverGroup;
 
 static_assert(sizeof(GpuLinearLight) == 144, "std430 GpuLinearLight is 8 vec4 and an ivec4");
 static_assert(offsetof(GpuLinearLight, a) == 0);
@@ -37,5 +38,11 @@ static_assert(sizeof(GpuCellEntry) == 16,
 static_assert(offsetof(GpuCellEntry, axisDistance) == 4);
 static_assert(offsetof(GpuCellEntry, axialExtent) == 8);
 static_assert(offsetof(GpuCellEntry, axisDistanceMax) == 12);
+// Read as two RGBA32UI texels (lighting.frag, receiverGroupAt).
+static_assert(sizeof(GpuReceiverGroup) == 32, "GpuReceiverGroup is a vec4, 2 uint and 2 float");
+static_assert(offsetof(GpuReceiverGroup, first) == 16);
+static_assert(offsetof(GpuReceiverGroup, count) == 20);
+static_assert(offsetof(GpuReceiverGroup, lo) == 24);
+static_assert(offsetof(GpuReceiverGroup, hi) == 28);
 
 }  // namespace linea::gpu

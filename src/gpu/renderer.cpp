@@ -219,7 +219,7 @@ struct Renderer::Impl {
   // Uniform locations, looked up once.
   struct GbufferUniforms {
     GLint clipFromWorld = -1, kd = -1, ks = -1, emission = -1, shininessSlot = -1;
-    GLint hasBaseColorTexture = -1, doubleSided = -1;
+    GLint hasBaseColorTexture = -1, doubleSided = -1, firstTriangle = -1;
   } gbufferUniforms;
   GLint tonemapExposure = -1;
   Program gbufferProgram, tonemapProgram;
@@ -228,6 +228,13 @@ struct Renderer::Impl {
   // Views of the last three (texelBuffers), attached again before each pass: a storage buffer
   // that grows is a new buffer.
   Texture occluderTexels, cellTexels, entryTexels;
+  // The receiver groups (scene/occluders.h) and each triangle's, viewed as buffer textures by
+  // the lighting pass and the G-buffer pass; used where the scene has any and they fit the GL's
+  // buffer texture limit (receiverGroupsActive).
+  ReceiverGroups receivers;
+  StorageBuffer receiverGroupBuffer, triangleGroupBuffer;
+  Texture receiverGroupTexels, triangleGroupTexels;
+  bool receiverGroupsActive = false;
   // The linear lights' tubes (scene/lamps.h): emission only, moved with the lights.
   struct LampDraw {
     std::size_t firstIndex = 0;
@@ -279,7 +286,8 @@ struct Renderer::Impl {
                        gl::GetUniformLocation(g, "emission"),
                        gl::GetUniformLocation(g, "shininessSlot"),
                        gl::GetUniformLocation(g, "hasBaseColorTexture"),
-                       gl::GetUniformLocation(g, "doubleSided")};
+                       gl::GetUniformLocation(g, "doubleSided"),
+                       gl::GetUniformLocation(g, "firstTriangle")};
     tonemapExposure = gl::GetUniformLocation(tonemapProgram.get(), "exposure");
     emptyVao = VertexArray::create();
     // Timestamps rather than GL_TIME_ELAPSED: llvmpipe's first elapsed-time query of a context
@@ -325,10 +333,12 @@ struct Renderer::Impl {
     const bool boxes = shadowsActive && bufferInfo.boxes > 0;
     const bool spheres = shadowsActive && bufferInfo.spheres > 0;
     const bool quads = shadowsActive && bufferInfo.quads > 0;
+    const bool groups = shadowsActive && receiverGroupsActive;
     const bool tiled = tilesActive();
     const int key = (shadowsActive ? 1 : 0) | (fraction ? 2 : 0) | (outputs.aovs ? 4 : 0) |
                     (outputs.stats ? 8 : 0) | (boxes ? 16 : 0) | (spheres ? 32 : 0) |
-                    (tiled ? 64 : 0) | (texelBuffers ? 128 : 0) | (quads ? 256 : 0);
+                    (tiled ? 64 : 0) | (texelBuffers ? 128 : 0) | (quads ? 256 : 0) |
+                    (groups ? 512 : 0);
     auto it = lightingVariants.find(key);
     if (it != lightingVariants.end()) return it->second;
     LightingVariant v;
@@ -341,6 +351,7 @@ struct Renderer::Impl {
                       {"LINEA_BOX_CELLS", boxes ? "1" : "0"},
                       {"LINEA_SPHERES", spheres ? "1" : "0"},
                       {"LINEA_QUADS", quads ? "1" : "0"},
+                      {"LINEA_RECEIVER_GROUPS", groups ? "1" : "0"},
                       {"LINEA_LINEAR_WALK", tiled ? "2" : "1"},
                       {"LINEA_TEXEL_BUFFERS", texelBuffers ? "1" : "0"}});
     const GLuint prog = v.program.get();
@@ -399,9 +410,10 @@ struct Renderer::Impl {
 
   void gatherShadowOccluders() {
     shadowData = LightBuffers{};
+    receivers = ReceiverGroups{};
     if (settings.shadows)
-      shadowData.occluders =
-          gatherOccluders(scene, &shadowData.solids, /*boxes=*/true, /*quads=*/true);
+      shadowData.occluders = gatherOccluders(scene, &shadowData.solids, /*boxes=*/true,
+                                             /*quads=*/true, &receivers);
     // A light buffer entry names its occluder in LINEA_ENTRY_INDEX's bits (types.glsl).
     if (shadowData.occluders.size() > std::size_t(shared::LINEA_ENTRY_INDEX))
       throw GpuError("the scene has " + std::to_string(shadowData.occluders.size()) +
@@ -409,6 +421,25 @@ struct Renderer::Impl {
                      " can cast shadows");
     shadowsActive = !shadowData.occluders.empty();
     uploadOccluders();
+    uploadReceiverGroups();
+  }
+
+  void uploadReceiverGroups() {
+    // The G-buffer names a triangle in a float (gbuffer.frag): exact below 2^24.
+    receiverGroupsActive = shadowsActive && !receivers.groups.empty() &&
+                           2 * receivers.groups.size() <= std::size_t(maxTexels) &&
+                           receivers.ofTriangle.size() <= std::size_t(maxTexels) &&
+                           receivers.ofTriangle.size() < (std::size_t(1) << 24) - 2;
+    bufferInfo.receiverGroups = receiverGroupsActive ? receivers.groups.size() : 0;
+    if (!receiverGroupsActive) return;
+    fillStorage(receiverGroupBuffer, receivers.groups);
+    fillStorage(triangleGroupBuffer, receivers.ofTriangle);
+    if (!receiverGroupTexels) {
+      receiverGroupTexels = Texture(GL_TEXTURE_BUFFER);
+      triangleGroupTexels = Texture(GL_TEXTURE_BUFFER);
+    }
+    gl::TextureBuffer(receiverGroupTexels.get(), GL_RGBA32UI, receiverGroupBuffer.get());
+    gl::TextureBuffer(triangleGroupTexels.get(), GL_R32I, triangleGroupBuffer.get());
   }
 
   // Whether the lighting pass reads the shadow data through buffer textures (texelBuffers), as
@@ -831,6 +862,8 @@ struct Renderer::Impl {
     gl::ProgramUniformMatrix4fv(prog, u.clipFromWorld, 1, GL_FALSE, glm::value_ptr(clip));
     gl::BindVertexArray(meshVao.get());
     for (const Draw& d : draws) {
+      gl::ProgramUniform1i(prog, u.firstTriangle,
+                           receiverGroupsActive ? GLint(d.firstIndex / 3) : -1);
       const Material& m = scene.materials.at(static_cast<std::size_t>(d.material));
       gl::ProgramUniform3fv(prog, u.kd, 1, glm::value_ptr(m.kd));
       gl::ProgramUniform3fv(prog, u.ks, 1, glm::value_ptr(m.ks));
@@ -861,6 +894,7 @@ struct Renderer::Impl {
       gl::ProgramUniform1f(prog, u.shininessSlot, kEmissionOnlySlot);
       gl::ProgramUniform1i(prog, u.hasBaseColorTexture, 0);
       gl::ProgramUniform1i(prog, u.doubleSided, 0);
+      gl::ProgramUniform1i(prog, u.firstTriangle, -1);
       gl::Enable(GL_CULL_FACE);
       gl::CullFace(GL_BACK);
       gl::FrontFace(GL_CCW);
@@ -902,6 +936,10 @@ struct Renderer::Impl {
     const Texture* inputs[5] = {&gPosition, &gNormal, &gDiffuse, &gSpecular, &gEmission};
     for (int i = 0; i < 5; ++i) gl::BindTextureUnit(GLuint(i), inputs[i]->get());
     gl::BindTextureUnit(shared::LINEA_TEXTURE_UNIT_CHEB, chebTable.get());
+    if (receiverGroupsActive) {
+      gl::BindTextureUnit(shared::LINEA_TEXTURE_UNIT_RECEIVER_GROUPS, receiverGroupTexels.get());
+      gl::BindTextureUnit(shared::LINEA_TEXTURE_UNIT_TRIANGLE_GROUPS, triangleGroupTexels.get());
+    }
     gl::BindBufferBase(GL_SHADER_STORAGE_BUFFER, shared::LINEA_SSBO_LINEAR_LIGHTS,
                        linearLightBuffer.get());
     gl::BindBufferBase(GL_SHADER_STORAGE_BUFFER, shared::LINEA_SSBO_POINT_LIGHTS,
@@ -1017,6 +1055,8 @@ struct Renderer::Impl {
     checkGlError("rendering");
     const auto tr = Clock::now();
     f.position = readFloat(gbufferFb, 0, f.width, f.height);
+    // w names the triangle (gbuffer.frag); the position AOV's alpha is 1 where covered.
+    for (glm::vec4& p : f.position) p.w = p.w > 0.0f ? 1.0f : 0.0f;
     f.normal = readFloat(gbufferFb, 1, f.width, f.height);
     if (settings.reference) {
       // Only the CPU shading needs the materials back.

@@ -4,13 +4,15 @@
 #include <array>
 #include <cmath>
 #include <cstring>
+#include <limits>
 
 namespace linea {
 
 namespace {
 
 // Calls onMesh(mesh) for every mesh that casts shadows, then, unless it returned true (the mesh
-// was taken as a whole), f(a, b, c) for each of its triangles with an area.
+// was taken as a whole), f(a, b, c, i) for each of its triangles with an area (i: the triangle's
+// number in the mesh).
 template <typename M, typename F>
 void forEachShadowTriangle(const Scene& scene, const M& onMesh, const F& f) {
   for (const Mesh& m : scene.meshes) {
@@ -22,7 +24,7 @@ void forEachShadowTriangle(const Scene& scene, const M& onMesh, const F& f) {
       const glm::vec3& c = m.positions[m.indices[i + 2]];
       const glm::dvec3 n = glm::cross(glm::dvec3(b) - glm::dvec3(a), glm::dvec3(c) - glm::dvec3(a));
       if (!(glm::dot(n, n) > 0.0)) continue;
-      f(a, b, c);
+      f(a, b, c, static_cast<std::uint32_t>(i / 3));
     }
   }
 }
@@ -93,10 +95,16 @@ class EdgeTable {
 // millionth of the quad's size keeps the pair apart (what it would move is below what float
 // positions resolve at that size). A quad hides what its two triangles hide: one test and one
 // interval (a convex set) where there were two, and no rounding crack along its diagonal.
+// occluderOf[i] is set to the index in `out` of triangle i's occluder.
 void appendMeshOccluders(const std::vector<std::array<glm::vec3, 3>>& triangles, int solid,
-                         bool quads, std::vector<GpuOccluder>& out) {
+                         bool quads, std::vector<GpuOccluder>& out,
+                         std::vector<std::uint32_t>& occluderOf) {
+  occluderOf.assign(triangles.size(), 0);
   if (!quads) {
-    for (const auto& t : triangles) out.push_back(triangleOccluder(t[0], t[1], t[2], solid));
+    for (std::size_t i = 0; i < triangles.size(); ++i) {
+      occluderOf[i] = static_cast<std::uint32_t>(out.size());
+      out.push_back(triangleOccluder(triangles[i][0], triangles[i][1], triangles[i][2], solid));
+    }
     return;
   }
   EdgeTable byEdge(triangles.size(), [&](std::uint32_t t) { return triangles[t]; });
@@ -130,11 +138,167 @@ void appendMeshOccluders(const std::vector<std::array<glm::vec3, 3>>& triangles,
         convex = glm::dot(glm::cross(b - a, c - b), n) > 0.0;
       }
       if (!convex) continue;
+      occluderOf[i] = occluderOf[neighbour] = static_cast<std::uint32_t>(out.size());
       out.push_back(quadOccluder(q[0], q[1], q[2], q[3], solid));
       used[i] = used[neighbour] = 1;
       paired = true;
     }
-    if (!paired) out.push_back(triangleOccluder(t[0], t[1], t[2], solid));
+    if (!paired) {
+      occluderOf[i] = static_cast<std::uint32_t>(out.size());
+      out.push_back(triangleOccluder(t[0], t[1], t[2], solid));
+    }
+  }
+}
+
+// The band [lo, hi] of heights n.x - d over `points`, computed in double from the float plane
+// and widened by what float rounding moves the shaders' corners (a quad's fourth, a box's
+// third edge) and a float's rounding of the band itself.
+void bandOver(const glm::vec4& plane, const glm::dvec3* points, int count, float& lo, float& hi) {
+  const glm::dvec3 n = glm::dvec3(glm::vec3(plane));
+  const double d = plane.w;
+  double a = INFINITY, b = -INFINITY, scale = std::abs(d);
+  for (int k = 0; k < count; ++k) {
+    const double h = glm::dot(n, points[k]) - d;
+    a = std::min(a, h);
+    b = std::max(b, h);
+    scale = std::max({scale, std::abs(points[k].x), std::abs(points[k].y), std::abs(points[k].z)});
+  }
+  const double pad = 2.5e-7 * (std::abs(d) + 2.0 * scale);
+  lo = std::nextafter(float(a - pad), -INFINITY);
+  hi = std::nextafter(float(b + pad), INFINITY);
+}
+
+// The unit plane of a triangle or quad (its first three corners), as floats.
+// Not finite where the corners are not, or make no area.
+glm::vec4 planeOf(const glm::dvec3 corners[3]) {
+  const glm::dvec3 n = glm::cross(corners[1] - corners[0], corners[2] - corners[0]);
+  const double len = glm::length(n);
+  if (!(len > 0.0)) return glm::vec4(NAN);
+  const glm::vec3 unit(n / len);
+  return glm::vec4(unit, float(glm::dot(glm::dvec3(unit), corners[0])));
+}
+
+bool finitePlane(const glm::vec4& p) {
+  return std::isfinite(p.x) && std::isfinite(p.y) && std::isfinite(p.z) && std::isfinite(p.w);
+}
+
+// Orders a mesh's triangles and quads, out[begin, end), by their planes, and makes one receiver
+// group of each run in one plane: buckets of nearby planes (normals and offsets to 2^-10 of the
+// unit and of the mesh's coordinates), in which each face joins the first plane of the bucket
+// that its corners lie within a millionth of those coordinates of (or starts one). What a
+// modeller's flat floor or wall is, rounding and node transforms aside; the band is then
+// measured over the members, so that a loose or a tight choice is exact alike. occluderOf
+// (indices of out) follows the move; groupOf gets each occluder's group, in the new order.
+void groupByPlane(std::vector<GpuOccluder>& out, std::size_t begin,
+                  std::vector<std::uint32_t>& occluderOf, std::vector<GpuReceiverGroup>& groups,
+                  std::vector<std::int32_t>& groupOf) {
+  const std::size_t count = out.size() - begin;
+  struct Keyed {
+    std::array<long long, 5> key;  // bucket (4), then the plane within it
+    std::uint32_t index;           // in out
+  };
+  std::vector<Keyed> keyed(count);
+  std::vector<glm::vec4> planes(count);
+  std::vector<std::array<glm::dvec3, 4>> corners(count);
+  std::vector<int> cornerCount(count);
+  double scale = 0.0;
+  for (std::size_t k = 0; k < count; ++k) {
+    cornerCount[k] = polygonCorners(out[begin + k], corners[k].data());
+    for (int q = 0; q < cornerCount[k]; ++q)
+      scale = std::max(
+          {scale, std::abs(corners[k][q].x), std::abs(corners[k][q].y), std::abs(corners[k][q].z)});
+    planes[k] = planeOf(corners[k].data());
+  }
+  scale = std::max(scale, 1e-30);
+  const double tolerance = 1e-6 * scale;
+  constexpr long long kNoPlane = std::numeric_limits<long long>::max();
+  constexpr double kSteps = 1024.0;
+  for (std::size_t k = 0; k < count; ++k) {
+    const glm::vec4& p = planes[k];
+    keyed[k].index = static_cast<std::uint32_t>(begin + k);
+    keyed[k].key = {kNoPlane, kNoPlane, kNoPlane, kNoPlane, 0};
+    if (finitePlane(p))
+      keyed[k].key = {std::llround(p.x * kSteps), std::llround(p.y * kSteps),
+                      std::llround(p.z * kSteps), std::llround(p.w / scale * kSteps), 0};
+  }
+  const auto byKey = [](const Keyed& a, const Keyed& b) { return a.key < b.key; };
+  std::stable_sort(keyed.begin(), keyed.end(), byKey);
+  const auto bucketOf = [](const Keyed& k) {
+    return std::array{k.key[0], k.key[1], k.key[2], k.key[3]};
+  };
+  for (std::size_t run = 0; run < count;) {
+    std::size_t next = run + 1;
+    while (next < count && bucketOf(keyed[next]) == bucketOf(keyed[run])) ++next;
+    if (keyed[run].key[0] != kNoPlane) {
+      std::vector<std::size_t> leads;  // each plane's first face (of out, less begin)
+      for (std::size_t k = run; k < next; ++k) {
+        const std::size_t f = keyed[k].index - begin;
+        std::size_t s = 0;
+        for (; s < leads.size(); ++s) {
+          const glm::dvec3 n(glm::vec3(planes[leads[s]]));
+          const double d = planes[leads[s]].w;
+          bool within = true;
+          for (int q = 0; q < cornerCount[f] && within; ++q)
+            within = std::abs(glm::dot(n, corners[f][q]) - d) <= tolerance;
+          if (within) break;
+        }
+        if (s == leads.size()) leads.push_back(f);
+        keyed[k].key[4] = static_cast<long long>(s);
+      }
+    }
+    run = next;
+  }
+  std::stable_sort(keyed.begin(), keyed.end(), byKey);
+  std::vector<GpuOccluder> sorted(count);
+  std::vector<std::uint32_t> movedTo(count);
+  for (std::size_t k = 0; k < count; ++k) {
+    sorted[k] = out[keyed[k].index];
+    movedTo[keyed[k].index - begin] = static_cast<std::uint32_t>(begin + k);
+  }
+  std::copy(sorted.begin(), sorted.end(), out.begin() + std::ptrdiff_t(begin));
+  for (std::uint32_t& o : occluderOf) o = movedTo[o - begin];
+  groupOf.assign(count, -1);
+  std::vector<glm::dvec3> points;
+  for (std::size_t run = 0; run < count;) {
+    std::size_t next = run + 1;
+    while (next < count && keyed[next].key == keyed[run].key) ++next;
+    if (keyed[run].key[0] == kNoPlane) break;  // the last run: no plane, no group
+    GpuReceiverGroup g;
+    g.plane = planes[keyed[run].index - begin];
+    g.first = static_cast<std::uint32_t>(begin + run);
+    g.count = static_cast<std::uint32_t>(next - run);
+    points.clear();
+    for (std::size_t k = run; k < next; ++k) {
+      const std::size_t f = keyed[k].index - begin;
+      points.insert(points.end(), corners[f].begin(), corners[f].begin() + cornerCount[f]);
+    }
+    bandOver(g.plane, points.data(), int(points.size()), g.lo, g.hi);
+    for (std::size_t k = run; k < next; ++k) groupOf[k] = int(groups.size());
+    groups.push_back(g);
+    run = next;
+  }
+}
+
+// One receiver group per triangle of a box mesh: the box (occluder `box`) behind its plane.
+void boxFaceGroups(const Mesh& m, const GpuOccluder& boxOccluder, std::uint32_t box,
+                   std::int32_t* groupOfTriangle, std::vector<GpuReceiverGroup>& groups) {
+  const glm::dvec3 c(glm::vec3(boxOccluder.p0)), e0(glm::vec3(boxOccluder.p1)),
+      e1(glm::vec3(boxOccluder.p2)), e2(shared::boxThirdEdge(boxOccluder));
+  glm::dvec3 corners[8];
+  for (int i = 0; i < 8; ++i)
+    corners[i] = c + (i & 1 ? e0 : -e0) + (i & 2 ? e1 : -e1) + (i & 4 ? e2 : -e2);
+  for (std::size_t i = 0; i + 2 < m.indices.size(); i += 3) {
+    const glm::dvec3 t[3] = {glm::dvec3(m.positions[m.indices[i]]),
+                             glm::dvec3(m.positions[m.indices[i + 1]]),
+                             glm::dvec3(m.positions[m.indices[i + 2]])};
+    GpuReceiverGroup g;
+    g.plane = planeOf(t);
+    if (!finitePlane(g.plane)) continue;
+    g.first = box;
+    g.count = 1;
+    bandOver(g.plane, corners, 8, g.lo, g.hi);
+    groupOfTriangle[i / 3] = int(groups.size());
+    groups.push_back(g);
   }
 }
 
@@ -210,21 +374,44 @@ bool isOutwardClosedSolid(const Mesh& m) {
 }
 
 std::vector<GpuOccluder> gatherOccluders(const Scene& scene, std::vector<SolidBounds>* solids,
-                                         bool boxes, bool quads) {
+                                         bool boxes, bool quads, ReceiverGroups* receivers) {
   std::vector<GpuOccluder> out;
   int solid = -1;
+  // The first triangle of each mesh in the scene's numbering (the renderer's draw order).
+  std::vector<std::size_t> firstTriangle(scene.meshes.size() + 1, 0);
+  for (std::size_t k = 0; k < scene.meshes.size(); ++k)
+    firstTriangle[k + 1] = firstTriangle[k] + scene.meshes[k].indices.size() / 3;
+  if (receivers) {
+    receivers->groups.clear();
+    receivers->ofTriangle.assign(firstTriangle.back(), -1);
+  }
   std::vector<std::array<glm::vec3, 3>> mesh;  // the current mesh's triangles
+  std::vector<std::uint32_t> meshTriangle;     // their numbers in the mesh
+  std::size_t meshFirst = 0;                   // the current mesh's first triangle
+  std::vector<std::uint32_t> occluderOf;
+  std::vector<std::int32_t> groupOf;
   auto flush = [&] {
-    appendMeshOccluders(mesh, solid, quads, out);
+    const std::size_t begin = out.size();
+    appendMeshOccluders(mesh, solid, quads, out, occluderOf);
+    if (receivers && !mesh.empty()) {
+      groupByPlane(out, begin, occluderOf, receivers->groups, groupOf);
+      for (std::size_t i = 0; i < mesh.size(); ++i)
+        receivers->ofTriangle[meshFirst + meshTriangle[i]] = groupOf[occluderOf[i] - begin];
+    }
     mesh.clear();
+    meshTriangle.clear();
   };
   forEachShadowTriangle(
       scene,
       [&](const Mesh& m) {
         flush();
         solid = -1;
+        meshFirst = firstTriangle[std::size_t(&m - scene.meshes.data())];
         if (boxes) {
           if (const std::optional<GpuOccluder> box = boxOf(m)) {
+            if (receivers)
+              boxFaceGroups(m, *box, static_cast<std::uint32_t>(out.size()),
+                            receivers->ofTriangle.data() + meshFirst, receivers->groups);
             out.push_back(*box);
             return true;
           }
@@ -241,8 +428,9 @@ std::vector<GpuOccluder> gatherOccluders(const Scene& scene, std::vector<SolidBo
         solids->push_back(b);
         return false;
       },
-      [&](const glm::vec3& a, const glm::vec3& b, const glm::vec3& c) {
+      [&](const glm::vec3& a, const glm::vec3& b, const glm::vec3& c, std::uint32_t i) {
         mesh.push_back({a, b, c});
+        meshTriangle.push_back(i);
       });
   flush();
   for (const SphereOccluder& s : scene.spheres) out.push_back(sphereOccluder(s.center, s.radius));
@@ -257,7 +445,7 @@ reference::Occluders referenceOccluders(const Scene& scene) {
   reference::Occluders out;
   forEachShadowTriangle(
       scene, [](const Mesh&) { return false; },
-      [&](const glm::vec3& a, const glm::vec3& b, const glm::vec3& c) {
+      [&](const glm::vec3& a, const glm::vec3& b, const glm::vec3& c, std::uint32_t) {
         out.triangles.push_back({glm::dvec3(a), glm::dvec3(b), glm::dvec3(c)});
       });
   for (const SphereOccluder& s : scene.spheres)

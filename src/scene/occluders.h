@@ -2,6 +2,7 @@
 // shadows, and the exact spheres. CPU only.
 #pragma once
 
+#include <cstdint>
 #include <optional>
 #include <vector>
 
@@ -19,9 +20,24 @@ namespace linea {
 // position, shared by exactly two triangles in opposite directions; positive volume) are
 // recorded there and their triangles and quads marked with the solid's index (light_buffer.h,
 // SolidBounds), so that each light's cells can leave out the faces that turn their back on it.
+// With `receivers`, the receiver groups (GpuReceiverGroup, types.glsl) are made too: each mesh's
+// triangles and quads ordered by plane, each plane's run one group, and each face of a box the
+// box; see ReceiverGroups.
+struct ReceiverGroups;
 std::vector<GpuOccluder> gatherOccluders(const Scene& scene,
                                          std::vector<SolidBounds>* solids = nullptr,
-                                         bool boxes = false, bool quads = false);
+                                         bool boxes = false, bool quads = false,
+                                         ReceiverGroups* receivers = nullptr);
+
+// The receiver groups of gatherOccluders' occluders, and the group of every triangle of the
+// scene's meshes, numbered mesh by mesh in the scene's order (as the renderer draws them), -1
+// for none (a mesh that casts no shadow, a triangle with no area, a sphere's stand-in). A
+// fragment on a triangle of group g need not test g's occluders wherever its light triangle
+// clears g's band (receiverSkip, light_buffer.glsl): they lie in its own plane, or behind it.
+struct ReceiverGroups {
+  std::vector<GpuReceiverGroup> groups;
+  std::vector<std::int32_t> ofTriangle;
+};
 
 // The box occluder a mesh stands for: a closed, outward-wound mesh of 12 triangles over 8
 // corners that are c +- e0 +- e1 +- e2 with orthogonal e0, e1, e2, up to what float positions

@@ -23,6 +23,7 @@ TEST(ShaderStats, LightingPassOnRdna2) {
       "bash " + shellQuote(std::string(LINEA_SOURCE_DIR) + "/tools/shader-stats.sh") +
       " --family navi21 --program lighting-shadowed --program lighting-shadowed-boxes "
       "--program lighting-shadowed-tiles --program lighting-shadowed-quads "
+      "--program lighting-shadowed-groups --program lighting-shadowed-tiles-groups "
       "--program gbuffer >" +
       shellQuote(out.string()) + " 2>" + shellQuote(err.string());
   const int raw = std::system(cmd.c_str());
@@ -54,35 +55,37 @@ TEST(ShaderStats, LightingPassOnRdna2) {
     EXPECT_EQ(s.scratch, 0) << "spilled to scratch memory: " << line;
     byProgram[program] = s;
   }
-  ASSERT_EQ(byProgram.count("lighting-shadowed"), 1u) << readText(out);
-  ASSERT_EQ(byProgram.count("lighting-shadowed-quads"), 1u) << readText(out);
-  ASSERT_EQ(byProgram.count("lighting-shadowed-boxes"), 1u) << readText(out);
-  ASSERT_EQ(byProgram.count("lighting-shadowed-tiles"), 1u) << readText(out);
+  // Each program's limits: instructions, VGPRs, and the waves that share a SIMD (-1: any).
+  const auto within = [&](const std::string& name, int vgprs, int waves) {
+    ASSERT_EQ(byProgram.count(name), 1u) << name << ":\n" << readText(out);
+    const Stats& s = byProgram[name];
+    EXPECT_LE(s.instructions, 3500) << name;
+    EXPECT_LE(s.vgprs, vgprs) << name;
+    if (waves > 0) {
+      EXPECT_GE(s.waves, waves) << name;
+    }
+  };
   ASSERT_EQ(byProgram.count("gbuffer"), 1u) << readText(out);
-  const Stats& lighting = byProgram["lighting-shadowed"];
   // Issue 15: at most 80 VGPRs and 3500 instructions (120 and 5047 before the lean shader), so
   // that 12 waves share a SIMD.
-  EXPECT_LE(lighting.instructions, 3500);
-  EXPECT_LE(lighting.vgprs, 80);
-  EXPECT_GE(lighting.waves, 12);
+  within("lighting-shadowed", 80, 12);
   // A scene with boxes (issue 12: one occluder each, walked in cells of their own) gets the
   // program that walks them: within the same instruction budget; 120 VGPRs when it landed, 88
   // since the light's axis comes from its record and a box face's corners are not carried from
   // one step of the walk to the next. The screen tiles' walk (linea render's default on a
   // software rasteriser): 112 when it landed, 88 since.
-  const Stats& boxes = byProgram["lighting-shadowed-boxes"];
-  EXPECT_LE(boxes.instructions, 3500);
-  EXPECT_LE(boxes.vgprs, 88);
-  const Stats& tiles = byProgram["lighting-shadowed-tiles"];
-  EXPECT_LE(tiles.instructions, 3500);
-  EXPECT_LE(tiles.vgprs, 88);
+  within("lighting-shadowed-boxes", 88, -1);
+  within("lighting-shadowed-tiles", 88, -1);
   // A scene with quads (pairs of a mesh's triangles, one test each): the quad test holds a
   // fourth corner in the light plane (three registers more at its peak), 88 VGPRs and 10 waves
   // since they landed (the boxes' program's), where a quad saves one of two tests.
-  const Stats& quads = byProgram["lighting-shadowed-quads"];
-  EXPECT_LE(quads.instructions, 3500);
-  EXPECT_LE(quads.vgprs, 88);
-  EXPECT_GE(quads.waves, 10);
+  within("lighting-shadowed-quads", 88, 10);
+  // Receiver groups (a fragment passes its own plane's faces by unread: scene/occluders.h) hold
+  // the group's range through the walk and its index through the light loop: the quads'
+  // program stays at 88 VGPRs and 10 waves with them; the tiles' goes from 88 to 96, 10 waves
+  // either way (docs/bench/shader-stats.md).
+  within("lighting-shadowed-groups", 88, 10);
+  within("lighting-shadowed-tiles-groups", 96, 10);
 }
 
 }  // namespace

@@ -145,7 +145,7 @@ TEST(TileLists, ListEveryOccluderThatHidesAndShadeAsTheFragmentsOwnCells) {
                 << "occluder " << i << " missed for light " << k << " at pixel " << x << "," << y;
           const vec4 own = shared::linearLightShadowed(P, N, R, lights[k], fit, true);
           const vec4 got = shared::linearLightShadowedIn(P, N, R, lights[k], fit, true,
-                                                         int(buffers.cells.size() + cell));
+                                                         int(buffers.cells.size() + cell), -1);
           tested += long(got.z);
           testedOwn += long(own.z);
           // Past the walks' bound a set keeps what the order of its cuts leaves (types.glsl).
@@ -252,7 +252,7 @@ void checkSurfaceLeftOut(float half, bool leftOut) {
       const vec4 own = shared::linearLightShadowed(P, N, R, lights[0], fit, true);
       const vec4 open = shared::linearLightShadowed(P, N, R, lights[0], fit, false);
       const vec4 got = shared::linearLightShadowedIn(P, N, R, lights[0], fit, true,
-                                                     int(buffers.cells.size() + cell));
+                                                     int(buffers.cells.size() + cell), -1);
       shadowed += own.x < 0.99f * open.x;
       ASSERT_EQ(got.x, own.x) << x << "," << y << ", floor " << half;
       ASSERT_EQ(got.y, own.y) << x << "," << y << ", floor " << half;

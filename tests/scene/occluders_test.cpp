@@ -5,9 +5,12 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <array>
+#include <cstring>
 #include <optional>
 #include <random>
+#include <set>
 
 #include <glm/gtc/matrix_transform.hpp>
 
@@ -33,10 +36,19 @@ Mesh meshOf(const shapes::MeshData& d, const vec3& offset = vec3(0.0f), float sc
 struct Shading {
   const LightBuffers& buffers;
   const std::vector<GpuLinearLight>& lights;
+  const std::vector<GpuReceiverGroup>* groups = nullptr;  // for linearOn
   vec4 linear(std::size_t l, const vec3& P, const vec3& N, const ChebFit& fit) const {
     const shared::ShadowBufferBinding bind(
         {lights.data(), buffers.occluders.data(), buffers.cells.data(), buffers.entries.data()});
     return shared::linearLightShadowed(P, N, N, lights[l], fit, true);
+  }
+  // The same for a fragment on a triangle of receiver group `receiver` (-1: none).
+  vec4 linearOn(int receiver, std::size_t l, const vec3& P, const vec3& N,
+                const ChebFit& fit) const {
+    const shared::ShadowBufferBinding bind({lights.data(), buffers.occluders.data(),
+                                            buffers.cells.data(), buffers.entries.data(),
+                                            groups ? groups->data() : nullptr});
+    return shared::linearLightShadowedIn(P, N, N, lights[l], fit, true, -1, receiver);
   }
   bool point(const vec3& O, const GpuPointLight& light) const {
     const shared::ShadowBufferBinding bind(
@@ -426,6 +438,200 @@ TEST(Occluders, QuadsShadowAsTheirTriangles) {
   EXPECT_LE(differ, compared / 2000) << "fragments beyond 1e-4 of the triangles' value";
   std::printf("%zu quads; %ld fragments compared, %ld shadowed, %ld beyond 1e-4\n", quads, compared,
               shadowed, differ);
+}
+
+// A floor of n x n squares (two triangles each) at height y, facing +Y.
+Mesh tiledFloor(int n, float half, float y) {
+  shapes::MeshData d;
+  const float step = 2.0f * half / float(n);
+  for (int i = 0; i < n; ++i)
+    for (int j = 0; j < n; ++j) {
+      const float x = -half + step * float(i), z = -half + step * float(j);
+      d.addConvexPolygon({{x, y, z + step}, {x + step, y, z + step}, {x + step, y, z}, {x, y, z}});
+    }
+  return meshOf(d);
+}
+
+// The heights n.x - d of a group's plane at x, in double from its float plane.
+double heightAbove(const GpuReceiverGroup& g, const glm::dvec3& x) {
+  return glm::dot(glm::dvec3(glm::vec3(g.plane)), x) - double(g.plane.w);
+}
+
+// The corners of an occluder of any kind but a sphere (a box's 8).
+std::vector<glm::dvec3> occluderCorners(const GpuOccluder& o) {
+  glm::dvec3 c[4];
+  const int n = polygonCorners(o, c);
+  if (n > 0) return {c, c + n};
+  EXPECT_EQ(shared::occluderKind(o), shared::LINEA_OCCLUDER_BOX);
+  const glm::dvec3 m(vec3(o.p0)), e0(vec3(o.p1)), e1(vec3(o.p2)), e2(shared::boxThirdEdge(o));
+  std::vector<glm::dvec3> out;
+  for (int i = 0; i < 8; ++i)
+    out.push_back(m + (i & 1 ? e0 : -e0) + (i & 2 ? e1 : -e1) + (i & 4 ? e2 : -e2));
+  return out;
+}
+
+TEST(Occluders, ReceiverGroupsHoldTheirPlanes) {
+  // Turned off the axes, so that a plane's faces agree only up to rounding.
+  const glm::mat3 turn(glm::rotate(glm::mat4(1.0f), 0.7f, glm::normalize(vec3(1, 2, 3))));
+  const vec3 shift(12.5f, -3.0f, 40.0f);
+  Scene scene;
+  scene.materials.push_back(Material{});
+  scene.meshes.push_back(tiledFloor(12, 3.0f, 0.0f));
+  scene.meshes.push_back(meshOf(shapes::box(vec3(0.3f, 0.2f, 0.5f)), vec3(1, 0.2f, 0)));
+  scene.meshes.push_back(meshOf(shapes::cone(0.2f, 0.2f, 1.0f, 16), vec3(-1, 0, 0)));
+  scene.meshes.push_back(meshOf(shapes::sierpinskiTetrahedron(2), vec3(0, 0.5f, 1), 0.4f));
+  scene.meshes.push_back(meshOf(shapes::box(vec3(0.1f)), vec3(0, 2, 0)));
+  scene.meshes.back().castsShadows = false;
+  for (Mesh& m : scene.meshes)
+    for (vec3& p : m.positions) p = shift + turn * p;
+  ReceiverGroups rg;
+  std::vector<SolidBounds> solids;
+  const std::vector<GpuOccluder> occluders = gatherOccluders(scene, &solids, true, true, &rg);
+  // The same occluders as without the groups, in another order.
+  std::vector<GpuOccluder> plain = gatherOccluders(scene, nullptr, true, true);
+  for (GpuOccluder& o : plain) o.p0.w = float(shared::occluderKind(o));  // no solids there
+  std::vector<GpuOccluder> mine = occluders;
+  for (GpuOccluder& o : mine) o.p0.w = float(shared::occluderKind(o));
+  const auto bytesLess = [](const GpuOccluder& a, const GpuOccluder& b) {
+    return std::memcmp(&a, &b, sizeof a) < 0;
+  };
+  std::sort(plain.begin(), plain.end(), bytesLess);
+  std::sort(mine.begin(), mine.end(), bytesLess);
+  ASSERT_EQ(mine.size(), plain.size());
+  for (std::size_t i = 0; i < mine.size(); ++i)
+    ASSERT_EQ(std::memcmp(&mine[i], &plain[i], sizeof mine[i]), 0) << i;
+
+  std::size_t triangles = 0;
+  for (const Mesh& m : scene.meshes) triangles += m.indices.size() / 3;
+  ASSERT_EQ(rg.ofTriangle.size(), triangles);
+  // Every member of every group lies within its band, and its band is thin but for a box's.
+  for (const GpuReceiverGroup& g : rg.groups) {
+    ASSERT_LE(g.first + g.count, occluders.size());
+    ASSERT_GT(g.count, 0u);
+    EXPECT_NEAR(glm::length(vec3(g.plane)), 1.0f, 1e-6f);
+    for (std::uint32_t k = g.first; k < g.first + g.count; ++k)
+      for (const glm::dvec3& c : occluderCorners(occluders[k])) {
+        EXPECT_GE(heightAbove(g, c), double(g.lo)) << "occluder " << k;
+        EXPECT_LE(heightAbove(g, c), double(g.hi)) << "occluder " << k;
+      }
+    const bool box = shared::occluderKind(occluders[g.first]) == shared::LINEA_OCCLUDER_BOX;
+    if (box) {
+      EXPECT_LT(g.hi, 1e-4f);  // the box behind its face
+    } else {
+      EXPECT_LT(g.hi - g.lo, 1e-4f);
+    }
+  }
+  // Every triangle of a mesh that casts shadows has a group whose plane it lies in; the floor's
+  // triangles and quads make one group; the mesh that casts none has no groups.
+  std::size_t t = 0;
+  std::set<int> floorGroups;
+  for (std::size_t k = 0; k < scene.meshes.size(); ++k) {
+    const Mesh& m = scene.meshes[k];
+    for (std::size_t i = 0; i + 2 < m.indices.size(); i += 3, ++t) {
+      const int g = rg.ofTriangle[t];
+      if (!m.castsShadows) {
+        EXPECT_EQ(g, -1);
+        continue;
+      }
+      ASSERT_GE(g, 0) << "mesh " << k << " triangle " << i / 3;
+      const GpuReceiverGroup& group = rg.groups[std::size_t(g)];
+      const glm::dvec3 p[3] = {glm::dvec3(m.positions[m.indices[i]]),
+                               glm::dvec3(m.positions[m.indices[i + 1]]),
+                               glm::dvec3(m.positions[m.indices[i + 2]])};
+      const glm::dvec3 n = glm::normalize(glm::cross(p[1] - p[0], p[2] - p[0]));
+      EXPECT_GT(glm::dot(n, glm::dvec3(vec3(group.plane))), 1.0 - 1e-6);
+      for (const glm::dvec3& c : p) EXPECT_NEAR(heightAbove(group, c), 0.0, 1e-4);
+      if (k == 0) floorGroups.insert(g);
+    }
+  }
+  ASSERT_EQ(floorGroups.size(), 1u);
+  Scene floorOnly;
+  floorOnly.meshes.push_back(scene.meshes[0]);
+  EXPECT_EQ(rg.groups[std::size_t(*floorGroups.begin())].count,
+            gatherOccluders(floorOnly, nullptr, true, true).size());
+}
+
+TEST(Occluders, ReceiverGroupsChangeNoShadow) {
+  std::mt19937 rng(47);
+  std::uniform_real_distribution<float> U(0.0f, 1.0f);
+  const ChebFit fit = fitSpecularLobe(20.0f, {});
+  long compared = 0, shadowed = 0, skippedAway = 0, wrongSkips = 0;
+  long testedWith = 0, testedWithout = 0;
+  for (int trial = 0; trial < 4; ++trial) {
+    Scene scene;
+    scene.materials.push_back(Material{});
+    scene.meshes.push_back(tiledFloor(10, 3.0f, -0.5f));
+    for (int k = 0; k < 20; ++k) {
+      const vec3 c(4.0f * U(rng) - 2.0f, 2.0f * U(rng) - 0.3f, 4.0f * U(rng) - 2.0f);
+      const float r = 0.1f + 0.25f * U(rng);
+      Mesh m = k % 3 == 2   ? meshOf(shapes::sierpinskiTetrahedron(2), vec3(0.0f), 0.5f)
+               : k % 3 == 1 ? meshOf(shapes::box(vec3(r, 0.5f * r + 0.02f, 1.5f * r)))
+                            : meshOf(shapes::cone(r, r, 0.3f + U(rng), 12));
+      const glm::mat3 turn(glm::rotate(glm::mat4(1.0f), 6.0f * U(rng),
+                                       glm::normalize(vec3(U(rng), U(rng), U(rng)) + 0.01f)));
+      for (vec3& p : m.positions) p = c + turn * p;
+      scene.meshes.push_back(m);
+    }
+    const vec3 a(-3.0f, 3.0f + U(rng), -1.0f + 2.0f * U(rng)), b(3.0f, 3.0f + U(rng), U(rng));
+    const vec3 a2(-3.0f, 0.5f, 0.0f), b2(3.0f, 0.8f, 0.3f);  // among the occluders
+    LightBuffers buffers;
+    ReceiverGroups rg;
+    buffers.occluders = gatherOccluders(scene, &buffers.solids, true, true, &rg);
+    const std::vector<GpuLinearLight> lights = lightsOf(buffers, a, b, a2, b2, vec3(0, 4, 0));
+    const Shading shading{buffers, lights, &rg.groups};
+    // A wrong group for the negative control: every fragment skips it, whatever its plane.
+    std::vector<GpuReceiverGroup> forced = rg.groups;
+    for (GpuReceiverGroup& g : forced) g.lo = g.hi = 1e30f;
+    const Shading forcing{buffers, lights, &forced};
+    std::vector<std::size_t> firstTriangle;
+    std::size_t total = 0;
+    for (const Mesh& m : scene.meshes)
+      firstTriangle.push_back(total), total += m.indices.size() / 3;
+    for (int f = 0; f < 3000; ++f) {
+      // A point of a random triangle; its normal either way (a two-sided surface's back).
+      const std::size_t k = f % 3 ? 0 : 1 + std::size_t(U(rng) * 20.0f) % 20;
+      const Mesh& m = scene.meshes[k];
+      const std::size_t t =
+          std::size_t(U(rng) * float(m.indices.size() / 3)) % (m.indices.size() / 3);
+      const vec3 p0 = m.positions[m.indices[3 * t]], p1 = m.positions[m.indices[3 * t + 1]],
+                 p2 = m.positions[m.indices[3 * t + 2]];
+      float u = U(rng), v = U(rng);
+      if (u + v > 1.0f) u = 1.0f - u, v = 1.0f - v;
+      const vec3 P = p0 + u * (p1 - p0) + v * (p2 - p0);
+      vec3 N = glm::normalize(glm::cross(p1 - p0, p2 - p0));
+      if (f % 7 == 3) N = -N;
+      const int group = rg.ofTriangle[firstTriangle[k] + t];
+      ASSERT_GE(group, 0);
+      // Another mesh's group, forced to be skipped.
+      const int other = rg.ofTriangle[firstTriangle[(k + 1) % scene.meshes.size()]];
+      for (std::size_t l = 0; l < 2; ++l) {
+        const vec4 with = shading.linearOn(group, l, P, N, fit);
+        const vec4 without = shading.linearOn(-1, l, P, N, fit);
+        const vec4 open = shared::linearLightShadowed(P, N, N, lights[l], fit, false);
+        if (with.w != 0.0f || without.w != 0.0f) continue;  // past the walks' bound
+        ++compared;
+        shadowed += without.x < 0.999f * open.x;
+        testedWith += long(with.z);
+        testedWithout += long(without.z);
+        ASSERT_NEAR(with.x, without.x, 1e-5f * (1.0f + open.x)) << "trial " << trial << " f " << f;
+        ASSERT_NEAR(with.y, without.y, 1e-5f * (1.0f + open.y)) << "trial " << trial << " f " << f;
+        const vec4 wrong = forcing.linearOn(other, l, P, N, fit);
+        skippedAway += wrong.z < without.z;
+        wrongSkips += std::abs(wrong.x - without.x) > 1e-3f * (1.0f + open.x);
+      }
+    }
+  }
+  EXPECT_GT(compared, 20000);
+  EXPECT_GT(shadowed, 3000);
+  // The groups spare tests (the floor's own quads, a box's own box)...
+  EXPECT_LT(double(testedWith), 0.9 * double(testedWithout));
+  // ... and skipping a group the light triangle does not clear shows in the shadows.
+  EXPECT_GT(skippedAway, 1000);
+  EXPECT_GT(wrongSkips, 50);
+  std::printf(
+      "%ld fragments compared, %ld shadowed; tested %ld with groups, %ld without; a "
+      "wrong skip changed %ld\n",
+      compared, shadowed, testedWith, testedWithout, wrongSkips);
 }
 
 TEST(Occluders, BackFacesOfSolidsChangeNoShadow) {
