@@ -116,10 +116,10 @@ struct GpuCellEntry {
 
 // A receiver group (src/scene/occluders.h, ReceiverGroups): the occluders [first, first + count)
 // of the array lie, every point of them, at heights n.x - d within [lo, hi] of the plane
-// (n unit). Made for each plane of a mesh's coplanar faces (a floor's quads: a band about 0)
-// and for each face of a box (the box behind it). The G-buffer names each pixel's triangle, and
-// so its group; where the fragment's light triangle lies wholly above hi or below lo, it meets none
-// of them, and the walk skips them without reading them (receiverSkip, light_buffer.glsl).
+// (n unit): two or more faces of a mesh in one plane (a floor's quads: a band about 0). The
+// G-buffer names each pixel's triangle, and so its group; where the fragment's light triangle
+// lies wholly above hi or below lo, it meets none of them, and the walk skips them without
+// reading them (receiverSkip, light_buffer.glsl).
 struct GpuReceiverGroup {
   vec4 plane;  // xyz: n, w: d
   uint first;

@@ -183,9 +183,9 @@ bool finitePlane(const glm::vec4& p) {
 }
 
 // Orders a mesh's triangles and quads, out[begin, end), by their planes, and makes one receiver
-// group of each run in one plane: buckets of nearby planes (normals and offsets to 2^-10 of the
-// unit and of the mesh's coordinates), in which each face joins the first plane of the bucket
-// that its corners lie within a millionth of those coordinates of (or starts one). What a
+// group of each run of two or more in one plane: buckets of nearby planes (normals and offsets to
+// 2^-10 of the unit and of the mesh's coordinates), in which each face joins the first plane of the
+// bucket that its corners lie within a millionth of those coordinates of (or starts one). What a
 // modeller's flat floor or wall is, rounding and node transforms aside; the band is then
 // measured over the members, so that a loose or a tight choice is exact alike. occluderOf
 // (indices of out) follows the move; groupOf gets each occluder's group, in the new order.
@@ -263,6 +263,13 @@ void groupByPlane(std::vector<GpuOccluder>& out, std::size_t begin,
     std::size_t next = run + 1;
     while (next < count && keyed[next].key == keyed[run].key) ++next;
     if (keyed[run].key[0] == kNoPlane) break;  // the last run: no plane, no group
+    // A face alone in its plane: what a group would spare is the fragment's own face, which
+    // measured nothing against the group's reading per light (the hotel room: 10.98 tests per
+    // pixel and light without such groups, 10.93 with).
+    if (next - run < 2) {
+      run = next;
+      continue;
+    }
     GpuReceiverGroup g;
     g.plane = planes[keyed[run].index - begin];
     g.first = static_cast<std::uint32_t>(begin + run);
@@ -276,29 +283,6 @@ void groupByPlane(std::vector<GpuOccluder>& out, std::size_t begin,
     for (std::size_t k = run; k < next; ++k) groupOf[k] = int(groups.size());
     groups.push_back(g);
     run = next;
-  }
-}
-
-// One receiver group per triangle of a box mesh: the box (occluder `box`) behind its plane.
-void boxFaceGroups(const Mesh& m, const GpuOccluder& boxOccluder, std::uint32_t box,
-                   std::int32_t* groupOfTriangle, std::vector<GpuReceiverGroup>& groups) {
-  const glm::dvec3 c(glm::vec3(boxOccluder.p0)), e0(glm::vec3(boxOccluder.p1)),
-      e1(glm::vec3(boxOccluder.p2)), e2(shared::boxThirdEdge(boxOccluder));
-  glm::dvec3 corners[8];
-  for (int i = 0; i < 8; ++i)
-    corners[i] = c + (i & 1 ? e0 : -e0) + (i & 2 ? e1 : -e1) + (i & 4 ? e2 : -e2);
-  for (std::size_t i = 0; i + 2 < m.indices.size(); i += 3) {
-    const glm::dvec3 t[3] = {glm::dvec3(m.positions[m.indices[i]]),
-                             glm::dvec3(m.positions[m.indices[i + 1]]),
-                             glm::dvec3(m.positions[m.indices[i + 2]])};
-    GpuReceiverGroup g;
-    g.plane = planeOf(t);
-    if (!finitePlane(g.plane)) continue;
-    g.first = box;
-    g.count = 1;
-    bandOver(g.plane, corners, 8, g.lo, g.hi);
-    groupOfTriangle[i / 3] = int(groups.size());
-    groups.push_back(g);
   }
 }
 
@@ -409,9 +393,6 @@ std::vector<GpuOccluder> gatherOccluders(const Scene& scene, std::vector<SolidBo
         meshFirst = firstTriangle[std::size_t(&m - scene.meshes.data())];
         if (boxes) {
           if (const std::optional<GpuOccluder> box = boxOf(m)) {
-            if (receivers)
-              boxFaceGroups(m, *box, static_cast<std::uint32_t>(out.size()),
-                            receivers->ofTriangle.data() + meshFirst, receivers->groups);
             out.push_back(*box);
             return true;
           }

@@ -21,8 +21,8 @@ namespace linea {
 // recorded there and their triangles and quads marked with the solid's index (light_buffer.h,
 // SolidBounds), so that each light's cells can leave out the faces that turn their back on it.
 // With `receivers`, the receiver groups (GpuReceiverGroup, types.glsl) are made too: each mesh's
-// triangles and quads ordered by plane, each plane's run one group, and each face of a box the
-// box; see ReceiverGroups.
+// triangles and quads ordered by plane, each plane's run of two or more one group; see
+// ReceiverGroups.
 struct ReceiverGroups;
 std::vector<GpuOccluder> gatherOccluders(const Scene& scene,
                                          std::vector<SolidBounds>* solids = nullptr,
@@ -31,9 +31,10 @@ std::vector<GpuOccluder> gatherOccluders(const Scene& scene,
 
 // The receiver groups of gatherOccluders' occluders, and the group of every triangle of the
 // scene's meshes, numbered mesh by mesh in the scene's order (as the renderer draws them), -1
-// for none (a mesh that casts no shadow, a triangle with no area, a sphere's stand-in). A
-// fragment on a triangle of group g need not test g's occluders wherever its light triangle
-// clears g's band (receiverSkip, light_buffer.glsl): they lie in its own plane, or behind it.
+// for none (a mesh that casts no shadow, a box, a face alone in its plane, a triangle with no
+// area, a sphere's stand-in). A fragment on a triangle of group g need not test g's occluders
+// wherever its light triangle clears g's band (receiverSkip, light_buffer.glsl): they lie in its
+// own plane.
 struct ReceiverGroups {
   std::vector<GpuReceiverGroup> groups;
   std::vector<std::int32_t> ofTriangle;

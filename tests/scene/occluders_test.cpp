@@ -504,36 +504,36 @@ TEST(Occluders, ReceiverGroupsHoldTheirPlanes) {
   std::size_t triangles = 0;
   for (const Mesh& m : scene.meshes) triangles += m.indices.size() / 3;
   ASSERT_EQ(rg.ofTriangle.size(), triangles);
-  // Every member of every group lies within its band, and its band is thin but for a box's.
+  // Every member of every group lies within its band, which is thin; a group has two or more.
   for (const GpuReceiverGroup& g : rg.groups) {
     ASSERT_LE(g.first + g.count, occluders.size());
-    ASSERT_GT(g.count, 0u);
+    ASSERT_GE(g.count, 2u);
     EXPECT_NEAR(glm::length(vec3(g.plane)), 1.0f, 1e-6f);
     for (std::uint32_t k = g.first; k < g.first + g.count; ++k)
       for (const glm::dvec3& c : occluderCorners(occluders[k])) {
         EXPECT_GE(heightAbove(g, c), double(g.lo)) << "occluder " << k;
         EXPECT_LE(heightAbove(g, c), double(g.hi)) << "occluder " << k;
       }
-    const bool box = shared::occluderKind(occluders[g.first]) == shared::LINEA_OCCLUDER_BOX;
-    if (box) {
-      EXPECT_LT(g.hi, 1e-4f);  // the box behind its face
-    } else {
-      EXPECT_LT(g.hi - g.lo, 1e-4f);
-    }
+    EXPECT_LT(g.hi - g.lo, 1e-4f);
   }
-  // Every triangle of a mesh that casts shadows has a group whose plane it lies in; the floor's
-  // triangles and quads make one group; the mesh that casts none has no groups.
+  // A triangle of a group lies in its plane; the floor's triangles and quads make one group, the
+  // pyramid's small faces several (the planes of its large faces, and those parallel to them
+  // that hold two or more); the box (one occluder) and the mesh that casts no shadow have none,
+  // the cylinder's sides none where a side is one quad (turned, some sides' two triangles do not
+  // pair: then they are a group).
   std::size_t t = 0;
-  std::set<int> floorGroups;
+  std::set<int> floorGroups, tetrahedronGroups;
   for (std::size_t k = 0; k < scene.meshes.size(); ++k) {
     const Mesh& m = scene.meshes[k];
     for (std::size_t i = 0; i + 2 < m.indices.size(); i += 3, ++t) {
       const int g = rg.ofTriangle[t];
-      if (!m.castsShadows) {
-        EXPECT_EQ(g, -1);
-        continue;
+      if (k == 0) {
+        ASSERT_GE(g, 0) << "mesh " << k << " triangle " << i / 3;
       }
-      ASSERT_GE(g, 0) << "mesh " << k << " triangle " << i / 3;
+      if (k == 1 || k == 4) {
+        EXPECT_EQ(g, -1) << "mesh " << k << " triangle " << i / 3;
+      }
+      if (g < 0) continue;
       const GpuReceiverGroup& group = rg.groups[std::size_t(g)];
       const glm::dvec3 p[3] = {glm::dvec3(m.positions[m.indices[i]]),
                                glm::dvec3(m.positions[m.indices[i + 1]]),
@@ -542,9 +542,11 @@ TEST(Occluders, ReceiverGroupsHoldTheirPlanes) {
       EXPECT_GT(glm::dot(n, glm::dvec3(vec3(group.plane))), 1.0 - 1e-6);
       for (const glm::dvec3& c : p) EXPECT_NEAR(heightAbove(group, c), 0.0, 1e-4);
       if (k == 0) floorGroups.insert(g);
+      if (k == 3) tetrahedronGroups.insert(g);
     }
   }
   ASSERT_EQ(floorGroups.size(), 1u);
+  EXPECT_GE(tetrahedronGroups.size(), 4u);
   Scene floorOnly;
   floorOnly.meshes.push_back(scene.meshes[0]);
   EXPECT_EQ(rg.groups[std::size_t(*floorGroups.begin())].count,
@@ -556,7 +558,7 @@ TEST(Occluders, ReceiverGroupsChangeNoShadow) {
   std::uniform_real_distribution<float> U(0.0f, 1.0f);
   const ChebFit fit = fitSpecularLobe(20.0f, {});
   long compared = 0, shadowed = 0, skippedAway = 0, wrongSkips = 0;
-  long testedWith = 0, testedWithout = 0;
+  long testedWith = 0, testedWithout = 0, withGroup = 0;
   for (int trial = 0; trial < 4; ++trial) {
     Scene scene;
     scene.materials.push_back(Material{});
@@ -600,10 +602,10 @@ TEST(Occluders, ReceiverGroupsChangeNoShadow) {
       const vec3 P = p0 + u * (p1 - p0) + v * (p2 - p0);
       vec3 N = glm::normalize(glm::cross(p1 - p0, p2 - p0));
       if (f % 7 == 3) N = -N;
-      const int group = rg.ofTriangle[firstTriangle[k] + t];
-      ASSERT_GE(group, 0);
-      // Another mesh's group, forced to be skipped.
-      const int other = rg.ofTriangle[firstTriangle[(k + 1) % scene.meshes.size()]];
+      const int group = rg.ofTriangle[firstTriangle[k] + t];  // -1 off the floor and pyramids
+      withGroup += group >= 0;
+      // Another group, forced to be skipped.
+      const int other = int((std::size_t(group + 1) + std::size_t(f)) % rg.groups.size());
       for (std::size_t l = 0; l < 2; ++l) {
         const vec4 with = shading.linearOn(group, l, P, N, fit);
         const vec4 without = shading.linearOn(-1, l, P, N, fit);
@@ -623,11 +625,12 @@ TEST(Occluders, ReceiverGroupsChangeNoShadow) {
   }
   EXPECT_GT(compared, 20000);
   EXPECT_GT(shadowed, 3000);
-  // The groups spare tests (the floor's own quads, a box's own box)...
+  EXPECT_GT(withGroup, 7000);
+  // The groups spare tests (the floor's own quads, a pyramid's own plane)...
   EXPECT_LT(double(testedWith), 0.9 * double(testedWithout));
   // ... and skipping a group the light triangle does not clear shows in the shadows.
   EXPECT_GT(skippedAway, 1000);
-  EXPECT_GT(wrongSkips, 50);
+  EXPECT_GT(wrongSkips, 100);
   std::printf(
       "%ld fragments compared, %ld shadowed; tested %ld with groups, %ld without; a "
       "wrong skip changed %ld\n",
