@@ -47,6 +47,9 @@ struct StorageBuffer {
 struct Draw {
   GLsizei count = 0;
   std::size_t firstIndex = 0;
+  // The mesh's first triangle in the scene's numbering (the sum of the meshes' before it: as
+  // gatherOccluders numbers them for ReceiverGroups::ofTriangle).
+  std::size_t firstTriangle = 0;
   int material = 0;
 };
 
@@ -577,12 +580,15 @@ struct Renderer::Impl {
   void uploadGeometry() {
     std::vector<Vertex> vertices;
     std::vector<std::uint32_t> indices;
+    std::size_t triangles = 0;
     for (const Mesh& m : scene.meshes) {
       const auto base = static_cast<std::uint32_t>(vertices.size());
       for (std::size_t i = 0; i < m.positions.size(); ++i)
         vertices.push_back({m.positions[i], m.normals[i], m.uvs.empty() ? glm::vec2(0) : m.uvs[i]});
       Draw d;
       d.firstIndex = indices.size();
+      d.firstTriangle = triangles;
+      triangles += m.indices.size() / 3;
       d.count = static_cast<GLsizei>(m.indices.size());
       d.material = m.material;
       for (std::uint32_t idx : m.indices) indices.push_back(base + idx);
@@ -863,7 +869,7 @@ struct Renderer::Impl {
     gl::BindVertexArray(meshVao.get());
     for (const Draw& d : draws) {
       gl::ProgramUniform1i(prog, u.firstTriangle,
-                           receiverGroupsActive ? GLint(d.firstIndex / 3) : -1);
+                           receiverGroupsActive ? GLint(d.firstTriangle) : -1);
       const Material& m = scene.materials.at(static_cast<std::size_t>(d.material));
       gl::ProgramUniform3fv(prog, u.kd, 1, glm::value_ptr(m.kd));
       gl::ProgramUniform3fv(prog, u.ks, 1, glm::value_ptr(m.ks));

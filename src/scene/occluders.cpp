@@ -151,8 +151,8 @@ void appendMeshOccluders(const std::vector<std::array<glm::vec3, 3>>& triangles,
 }
 
 // The band [lo, hi] of heights n.x - d over `points`, computed in double from the float plane
-// and widened by what float rounding moves the shaders' corners (a quad's fourth, a box's
-// third edge) and a float's rounding of the band itself.
+// and widened by what float rounding moves the shaders' corners (a quad's fourth) and a float's
+// rounding of the band itself.
 void bandOver(const glm::vec4& plane, const glm::dvec3* points, int count, float& lo, float& hi) {
   const glm::dvec3 n = glm::dvec3(glm::vec3(plane));
   const double d = plane.w;
