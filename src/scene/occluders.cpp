@@ -235,7 +235,7 @@ void groupByPlane(std::vector<GpuOccluder>& out, std::size_t begin,
         const std::size_t f = keyed[k].index - begin;
         std::size_t s = 0;
         for (; s < leads.size(); ++s) {
-          const glm::dvec3 n(glm::vec3(planes[leads[s]]));
+          const glm::dvec3 n = glm::dvec3(glm::vec3(planes[leads[s]]));
           const double d = planes[leads[s]].w;
           bool within = true;
           for (int q = 0; q < cornerCount[f] && within; ++q)
