@@ -332,7 +332,8 @@ uvec2 receiverSkip(GpuReceiverGroup g, vec3 Q, vec3 offset, LightAxis ax, float 
 // fragment, normal N) through its cells; counts as subtractCell. What depends on the window
 // (the light plane's range) is found here, per walk, so that nothing of it is held while the
 // visible pieces are integrated. `receiver` names the group of the fragment's own surface
-// (receiverGroupAt; -1 for none), read here, per walk, so that no register holds it.
+// (receiverGroupAt; -1 for none): the group is read here, per walk, so that only its index is
+// held through the light loop.
 void subtractShadows(vec3 Q, vec3 N, GpuLinearLight light, float t0, float t1, int tileCells,
                      int receiver, INOUT(VisibleSet) vs, INOUT(int) budget, INOUT(int) tested,
                      INOUT(bool) truncated) {
