@@ -80,7 +80,8 @@ spirv() {  # STAGE FILE OUT DEFINES...
 # pixel's own cells), -aovs with --aov or linea view's diffuse, specular and heat views,
 # -fraction the visible-fraction view, -picture linea view's picture (beauty only). Those are
 # without receiver groups (scene/occluders.h); -groups is -quads with them (a room's meshes: the
-# hotel room's program) and -tiles-groups -tiles with them (the cafeteria's, the library's).
+# hotel room's program) and -tiles-groups -tiles with them (a tiled scene whose meshes have
+# faces sharing a plane; the cafeteria, the desk and the library have none).
 programs=(
   "gbuffer|gbuffer.vert|gbuffer.frag|5|3|"
   "lighting-shadowed|fullscreen.vert|lighting.frag|4|0|LINEA_SHADOWS=1 LINEA_AOV_OUTPUTS=0 LINEA_BOX_CELLS=0 LINEA_QUADS=0 LINEA_LINEAR_WALK=1 LINEA_TEXEL_BUFFERS=1 LINEA_RECEIVER_GROUPS=0"

@@ -304,8 +304,6 @@ void subtractCells(GpuLinearLight light, int sector, float tO, float reach, Ligh
 #endif
 }
 
-float maxAbsComponent(vec3 v) { return max(max(abs(v.x), abs(v.y)), abs(v.z)); }
-
 // The occluders a walk may pass by unread, as [x, x + y): the receiver's group g where the light
 // triangle O, X(t0), X(t1) (O = Q + offset) lies wholly above the group's band or wholly below
 // it (a triangle is convex: beyond the band at its corners, it is beyond it everywhere, and

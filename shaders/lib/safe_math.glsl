@@ -8,6 +8,9 @@ float safeSqrt(float x) { return sqrt(max(x, 0.0f)); }
 
 float safeAcos(float x) { return acos(clamp(x, -1.0f, 1.0f)); }
 
+// The largest |v_i|: a position's scale, for relative offsets and rounding margins.
+float maxAbsComponent(vec3 v) { return max(max(abs(v.x), abs(v.y)), abs(v.z)); }
+
 // a*b - c*d without the cancellation of the naive form (Kahan's algorithm).
 float differenceOfProducts(float a, float b, float c, float d) {
   float cd = c * d;

@@ -21,7 +21,7 @@ const float LINEA_SPHERE_SELF_MARGIN = 2e-4f;
 // float position, O would be off by half an ulp of P's coordinates, up to 6e-8 of their scale or
 // 0.6% of this offset, and the directions from O to an occluder touching P as much.
 vec3 shadowOffset(vec3 P, vec3 N, vec3 A, vec3 B) {
-  float scale = max(max(abs(P.x), abs(P.y)), abs(P.z)) + length(0.5f * (A + B) - P);
+  float scale = maxAbsComponent(P) + length(0.5f * (A + B) - P);
   return N * (LINEA_SHADOW_BIAS * scale);
 }
 

@@ -232,9 +232,8 @@ struct Renderer::Impl {
   // that grows is a new buffer.
   Texture occluderTexels, cellTexels, entryTexels;
   // The receiver groups (scene/occluders.h) and each triangle's, viewed as buffer textures by
-  // the lighting pass and the G-buffer pass; used where the scene has any and they fit the GL's
-  // buffer texture limit (receiverGroupsActive).
-  ReceiverGroups receivers;
+  // the lighting pass; used where the scene has any and they fit the GL's buffer texture limit
+  // (receiverGroupsActive).
   StorageBuffer receiverGroupBuffer, triangleGroupBuffer;
   Texture receiverGroupTexels, triangleGroupTexels;
   bool receiverGroupsActive = false;
@@ -413,7 +412,7 @@ struct Renderer::Impl {
 
   void gatherShadowOccluders() {
     shadowData = LightBuffers{};
-    receivers = ReceiverGroups{};
+    ReceiverGroups receivers;
     if (settings.shadows)
       shadowData.occluders = gatherOccluders(scene, &shadowData.solids, /*boxes=*/true,
                                              /*quads=*/true, &receivers);
@@ -424,10 +423,10 @@ struct Renderer::Impl {
                      " can cast shadows");
     shadowsActive = !shadowData.occluders.empty();
     uploadOccluders();
-    uploadReceiverGroups();
+    uploadReceiverGroups(receivers);
   }
 
-  void uploadReceiverGroups() {
+  void uploadReceiverGroups(const ReceiverGroups& receivers) {
     // The G-buffer names a triangle in a float (gbuffer.frag): exact below 2^24.
     receiverGroupsActive = shadowsActive && !receivers.groups.empty() &&
                            2 * receivers.groups.size() <= std::size_t(maxTexels) &&
