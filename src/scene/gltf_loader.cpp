@@ -160,9 +160,9 @@ std::optional<Mesh> bakePrimitive(const tinygltf::Model& m, int meshIndex, int p
   mesh.positions.reserve(used.size());
   for (std::uint32_t i : used) {
     const glm::dvec3 p = glm::dvec3(world * glm::dvec4(local[i], 1.0));
-    if (!isFinite(p) || !std::isfinite(float(p.x)) || !std::isfinite(float(p.y)) ||
-        !std::isfinite(float(p.z)))
-      fail(where + ": vertex " + str(std::size_t(i)) + " is not finite in world space");
+    if (!withinCoordinateRange(p))
+      fail(where + ": vertex " + str(std::size_t(i)) + " in world space " +
+           kOutsideCoordinateRange);
     mesh.positions.emplace_back(p);
   }
   if (!localUvs.empty())
@@ -719,8 +719,10 @@ class SceneBuilder {
     if (!occluderCastsShadows(jn, where)) return;
     const glm::dvec3 cw(world * glm::dvec4(center, 1.0));
     const double rw = r->get<double>() * smax;
-    if (!isFinite(cw) || !std::isfinite(rw) || !(float(rw) > 0.0f))
+    if (!std::isfinite(rw) || !(float(rw) > 0.0f))
       fail(w + " is not finite after the node's transform");
+    if (!withinCoordinateRange(glm::abs(cw) + rw))
+      fail(w + " after the node's transform " + kOutsideCoordinateRange);
     scene_.spheres.push_back({glm::vec3(cw), float(rw), index});
   }
 
@@ -748,7 +750,9 @@ class SceneBuilder {
         linearDefs_[std::size_t(indexIn(e, "light", linearDefs_.size(), w))];
     const glm::dvec3 a = glm::dvec3(world * glm::dvec4(-0.5 * def.length, 0.0, 0.0, 1.0));
     const glm::dvec3 b = glm::dvec3(world * glm::dvec4(0.5 * def.length, 0.0, 0.0, 1.0));
-    if (!isFinite(a) || !isFinite(b) || !(glm::length(glm::vec3(b) - glm::vec3(a)) > 0.0f))
+    if (!withinCoordinateRange(a) || !withinCoordinateRange(b))
+      fail(w + ": the light's segment after the node's transform " + kOutsideCoordinateRange);
+    if (!(glm::length(glm::vec3(b) - glm::vec3(a)) > 0.0f))
       fail(w + ": the light's segment is degenerate after the node's transform");
     // The radius lies across the light's local X axis: scaled as the node's Y and Z axes are.
     const double across =
@@ -756,8 +760,8 @@ class SceneBuilder {
     const float radius = float(def.radius * across);
     if (def.radius > 0.0 && !(radius > 0.0 && std::isfinite(radius)))
       fail(w + ": the light's radius is degenerate after the node's transform");
-    scene_.linearLights.push_back({def.name, glm::vec3(a), glm::vec3(b),
-                                   glm::vec3(def.intensity), def.emission, radius});
+    scene_.linearLights.push_back(
+        {def.name, glm::vec3(a), glm::vec3(b), glm::vec3(def.intensity), def.emission, radius});
   }
 
   void addPunctualLight(const json& e, const glm::dmat4& world, const std::string& where) {
@@ -769,7 +773,7 @@ class SceneBuilder {
       return;
     }
     const glm::dvec3 p(world[3]);
-    if (!isFinite(p)) fail(w + ": position is not finite");
+    if (!withinCoordinateRange(p)) fail(w + ": position " + kOutsideCoordinateRange);
     scene_.pointLights.push_back({def.name, glm::vec3(p), glm::vec3(def.intensity)});
   }
 

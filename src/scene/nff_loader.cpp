@@ -89,6 +89,7 @@ class Parser {
 struct PendingLight {
   glm::dvec3 position;
   glm::dvec3 color;
+  int line;
 };
 
 struct SphereDef {
@@ -154,6 +155,8 @@ Scene loadNff(const std::string& path, NffCounts* counts) {
       at = p.point("at");
       p.expectWord("up");
       up = p.point("up");
+      if (!withinCoordinateRange(from) || !withinCoordinateRange(at))
+        p.fail(t.line, std::string("the view's 'from' or 'at' ") + kOutsideCoordinateRange);
       p.expectWord("angle");
       angle = p.number("angle");
       if (!(angle > 0.0 && angle < 180.0)) p.fail(t.line, "angle must be in (0, 180) degrees");
@@ -168,7 +171,9 @@ Scene loadNff(const std::string& path, NffCounts* counts) {
     } else if (k == "b") {
       for (int i = 0; i < 3; ++i) p.number("background colour");
     } else if (k == "l") {
-      PendingLight l{p.point("light position"), glm::dvec3(1.0)};
+      PendingLight l{p.point("light position"), glm::dvec3(1.0), t.line};
+      if (!withinCoordinateRange(l.position))
+        p.fail(t.line, std::string("the light's position ") + kOutsideCoordinateRange);
       // The colour is optional: three more numbers on the same line.
       if (!p.done() && p.peek().line == t.line) {
         for (int i = 0; i < 3; ++i) l.color[i] = p.number("light colour");
@@ -189,6 +194,9 @@ Scene loadNff(const std::string& path, NffCounts* counts) {
         p.fail(t.line, "negative material value");
       m.name = "nff material " + std::to_string(scene.materials.size());
       m.kd = glm::vec3(rgb * kd);
+      if (!std::isfinite(m.kd.x) || !std::isfinite(m.kd.y) || !std::isfinite(m.kd.z) ||
+          !std::isfinite(float(ks)))
+        p.fail(t.line, "colour times Kd, or Ks, is beyond single precision");
       m.ks = glm::vec3(float(ks));
       m.shininess = ks > 0.0 ? float(std::min(shine, kMaxShininess)) : 1.0f;
       clampedShininess += ks > 0.0 && shine > kMaxShininess;
@@ -199,6 +207,8 @@ Scene loadNff(const std::string& path, NffCounts* counts) {
       const glm::dvec3 c = p.point("sphere centre");
       const double r = p.number("sphere radius");
       if (!(r > 0.0)) p.fail(t.line, "sphere radius must be positive");
+      if (!withinCoordinateRange(glm::abs(c) + r))
+        p.fail(t.line, std::string("the sphere ") + kOutsideCoordinateRange);
       spheres.push_back({c, r, currentMaterial()});
       ++found.spheres;
     } else if (k == "c") {
@@ -209,6 +219,10 @@ Scene loadNff(const std::string& path, NffCounts* counts) {
       const glm::dvec3 axis = apex - base;
       const double h = glm::length(axis);
       if (!(h > 0.0) || (r0 == 0.0 && r1 == 0.0)) p.fail(t.line, "degenerate cone");
+      // Every point of the cone lies within its larger radius of a point between its ends.
+      const double reach = std::max(std::abs(r0), std::abs(r1));
+      if (!withinCoordinateRange(glm::max(glm::abs(base), glm::abs(apex)) + reach))
+        p.fail(t.line, std::string("the cone ") + kOutsideCoordinateRange);
       // Negative radii: the inside is meant to be seen.
       if (r0 < 0.0 || r1 < 0.0) scene.materials[std::size_t(currentMaterial())].doubleSided = true;
       shapes::MeshData cone = shapes::cone(float(std::abs(r0)), float(std::abs(r1)), 1.0f, 32);
@@ -230,6 +244,8 @@ Scene loadNff(const std::string& path, NffCounts* counts) {
       std::vector<glm::dvec3> nv;
       for (int i = 0; i < n; ++i) {
         v[std::size_t(i)] = p.point("vertex");
+        if (!withinCoordinateRange(v[std::size_t(i)]))
+          p.fail(t.line, "vertex " + std::to_string(i) + " " + kOutsideCoordinateRange);
         if (patch) nv.push_back(p.point("vertex normal"));
       }
       // The first three vertices make a convex corner (NFF's promise): the face normal.
@@ -301,6 +317,9 @@ Scene loadNff(const std::string& path, NffCounts* counts) {
     l.name = "nff light " + std::to_string(i);
     l.position = glm::vec3(lights[i].position);
     l.intensity = glm::vec3(lights[i].color * (std::max(d2, 1e-12) / double(lights.size())));
+    if (!std::isfinite(l.intensity.x) || !std::isfinite(l.intensity.y) ||
+        !std::isfinite(l.intensity.z))
+      p.fail(lights[i].line, "the light's colour, scaled to the scene, is beyond single precision");
     scene.pointLights.push_back(l);
   }
   if (counts) *counts = found;

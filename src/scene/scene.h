@@ -2,6 +2,7 @@
 // Geometry is baked to world space at load time (scenes are static; lights may move).
 #pragma once
 
+#include <cmath>
 #include <cstdint>
 #include <stdexcept>
 #include <string>
@@ -26,6 +27,19 @@ class SceneError : public std::runtime_error {
   std::string file_;
   std::string message_;
 };
+
+// The largest |coordinate| (scene units, world space) the loaders accept. linea shades in single
+// precision, where products of up to four distances occur: a scene scaled until its coordinates
+// reach 5e9 shades as at scale 1, at 1e10 it does not (Renderer.ShadesAlikeUpToTheCoordinateRange).
+inline constexpr double kMaxCoordinate = 1e9;
+// Whether p is finite and within kMaxCoordinate of the origin on every axis.
+inline bool withinCoordinateRange(const glm::dvec3& p) {
+  return std::abs(p.x) <= kMaxCoordinate && std::abs(p.y) <= kMaxCoordinate &&
+         std::abs(p.z) <= kMaxCoordinate;
+}
+// What the loaders say of a point outside the range, after naming it.
+inline constexpr const char* kOutsideCoordinateRange =
+    "is not finite or lies beyond 1e9 of the origin (linea's coordinate range)";
 
 // An 8-bit RGBA texture, sRGB-encoded colour as stored in the file.
 struct Texture {

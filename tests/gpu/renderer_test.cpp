@@ -5,6 +5,7 @@
 #include <cmath>
 
 #include <gtest/gtest.h>
+#include <glm/gtx/component_wise.hpp>
 
 #include "gpu/context.h"
 #include "gpu/test_context.h"
@@ -151,6 +152,62 @@ TEST(Renderer, EachMixOfOccluderKindsMatchesTheReference) {
     }
     EXPECT_GT(shadowed, 50) << "the occluders shadow the floor, kinds " << kinds;
   }
+}
+
+// The scene of floorWithOccluders(true, true) scaled by s about the origin, framed anew.
+Scene scaledOccluderScene(float s) {
+  Scene scene = floorWithOccluders(true, true);
+  for (Mesh& m : scene.meshes)
+    for (glm::vec3& p : m.positions) p *= s;
+  for (SphereOccluder& o : scene.spheres) {
+    o.center *= s;
+    o.radius *= s;
+  }
+  for (LinearLight& l : scene.linearLights) {
+    l.a *= s;
+    l.b *= s;
+  }
+  scene.cameras.clear();
+  completeScene(scene);
+  return scene;
+}
+
+// Light per unit length falls as 1 / distance: the scene scaled by s, the same intensities,
+// shades s times darker, and otherwise alike, up to where its coordinates reach kMaxCoordinate
+// (scene.h), the loaders' bound. Not far beyond it single precision is not enough: with
+// coordinates at 20 times the bound the image is not the same (were it, the bound could grow).
+TEST(Renderer, ShadesAlikeUpToTheCoordinateRange) {
+  auto ctx = createTestContext();
+  RenderSettings rs;
+  rs.width = 96;
+  rs.height = 72;
+  rs.drawLights = false;
+  const Frame unit = Renderer(scaledOccluderScene(1.0f), rs).render();
+  float peak = 0.0f;
+  for (const auto& v : unit.diffuse) peak = std::max(peak, v.r);
+  ASSERT_GT(peak, 0.0f);
+  auto differing = [&](float s) {
+    const Scene scene = scaledOccluderScene(s);
+    float reach = 0.0f;  // the largest |coordinate|
+    for (const Mesh& m : scene.meshes)
+      for (const glm::vec3& p : m.positions) reach = std::max(reach, glm::compMax(glm::abs(p)));
+    EXPECT_LE(reach, float(20.0 * kMaxCoordinate));
+    const Frame f = Renderer(scene, rs).render();
+    int n = 0;
+    for (std::size_t i = 0; i < f.diffuse.size(); ++i) {
+      EXPECT_TRUE(std::isfinite(f.diffuse[i].r) && std::isfinite(f.specular[i].r)) << s;
+      n += !(std::abs(f.diffuse[i].r * s - unit.diffuse[i].r) <= peak / 256 &&
+             std::abs(f.specular[i].r * s - unit.specular[i].r) <= peak / 256);
+    }
+    return std::make_pair(n, reach);
+  };
+  // The floor's corners are the scene's farthest points, at 2 s.
+  for (float s : {1e-3f, 1e3f, float(0.5 * kMaxCoordinate)}) {
+    const auto [n, reach] = differing(s);
+    EXPECT_EQ(n, 0) << "scale " << s << ", coordinates up to " << reach;
+  }
+  // Coordinates up to 5e9 (measured) still give none, up to 1e10 17 pixels, up to 2e10 17.
+  EXPECT_GT(differing(float(10.0 * kMaxCoordinate)).first, 0);
 }
 
 // A small image at a fixed exposure: 70 x 45 is no multiple of a screen tile.

@@ -669,6 +669,36 @@ TEST(GltfBadInput, BadLinearLights) {
               {"'radius' must be a number"});
 }
 
+// Beyond kMaxCoordinate single-precision shading is not exact (scene.h): every kind of position
+// is held to it, after its node's transform; at the bound a scene loads.
+TEST(GltfBadInput, PositionsBeyondTheCoordinateRange) {
+  TempDir dir;
+  const std::string range = "is not finite or lies beyond 1e9 of the origin";
+  json doc = triangleJson();
+  doc["nodes"][0]["scale"] = {1e9, 1e9, 1e9};  // the triangle's corners reach 1
+  EXPECT_EQ(loadGltf(writeJson(dir, "at.gltf", doc)).meshes.size(), 1u);
+  doc["nodes"][0]["scale"] = {1e9, 2e9, 1e9};
+  expectError(writeJson(dir, "mesh.gltf", doc), {"vertex 2 in world space", range});
+  doc["nodes"][0]["scale"] = {1e30, 1e30, 1e30};  // beyond, yet finite in float
+  expectError(writeJson(dir, "far.gltf", doc), {"in world space", range});
+  doc = linearLightDoc({{"length", 1}});
+  doc["nodes"][1]["translation"] = {0, 0, -2e9};
+  expectError(writeJson(dir, "linear.gltf", doc), {"LINEA_lights_linear", "segment", range});
+  doc = triangleJson();
+  doc["extensionsUsed"] = {"KHR_lights_punctual"};
+  doc["extensions"]["KHR_lights_punctual"]["lights"] = json::array({{{"type", "point"}}});
+  doc["nodes"].push_back(
+      {{"translation", {3e9, 0, 0}}, {"extensions", {{"KHR_lights_punctual", {{"light", 0}}}}}});
+  doc["scenes"][0]["nodes"].push_back(1);
+  expectError(writeJson(dir, "point.gltf", doc), {"KHR_lights_punctual", "position", range});
+  GltfBuilder g;
+  g.doc["extensionsUsed"] = {"LINEA_occluder"};
+  g.addRoot({{"mesh", g.addMesh({{0, 0, 0}, {1, 0, 0}, {0, 1, 0}}, {}, {})},
+             {"translation", {9e8, 0, 0}},
+             {"extensions", {{"LINEA_occluder", {{"sphere", {{"radius", 2e8}}}}}}}});
+  expectError(g.writeGltf(dir, "sphere"), {"LINEA_occluder sphere", range});
+}
+
 TEST(GltfBadInput, ShininessOutOfRange) {
   TempDir dir;
   json doc = triangleJson();

@@ -271,6 +271,26 @@ TEST_F(NffFile, BrokenFilesNameTheFileAndLine) {
   expectError("v\nfrom 0 0 0\nat 1 0 0\nup 0 0 1\nangle 45\nresolution 1 1\n", "expected 'hither'");
   expectError("c\n0 0 0 1\n0 0 0 1\n", "degenerate cone");
   expectError("l 0 0 1\n", "no objects");
+  // Beyond kMaxCoordinate (scene.h), as far as the range of float, and beyond float.
+  const std::string range = "is not finite or lies beyond 1e9 of the origin";
+  for (const char* x : {"2e9", "1e38", "1e39", "1e300"})
+    expectError(std::string("p 3\n0 0 0\n") + x + " 0 0\n0 1 0\n", "line 1: vertex 1 " + range);
+  expectError("s 9e8 0 0 2e8\n", "line 1: the sphere " + range);
+  expectError("c\n0 0 9.9e8 0.5\n0 0 0 2e7\n", "line 1: the cone " + range);
+  expectError("l 0 2e9 0\n" + std::string(kTriangle), "line 1: the light's position " + range);
+  expectError("v\nfrom 0 0 -3e9\nat 0 0 0\nup 0 1 0\nangle 45\nhither 1\nresolution 1 1\n" +
+                  std::string(kTriangle),
+              "line 1: the view's 'from' or 'at' " + range);
+  expectError("f 1e300 1 1 1e300 0 0 0 1\n" + std::string(kTriangle), "beyond single precision");
+  expectError("l 0 0 1 1e300 1 1\n" + std::string(kTriangle),
+              "line 1: the light's colour, scaled to the scene, is beyond single precision");
+}
+
+TEST_F(NffFile, CoordinatesUpToTheRangeLoad) {
+  const Scene s = loadNff(write("s 9e8 0 0 1e8\np 3\n-1e9 0 0\n1e9 0 0\n0 1e9 0\n"));
+  EXPECT_EQ(s.spheres.size(), 1u);
+  EXPECT_EQ(s.bounds().lo.x, -1e9f);
+  EXPECT_EQ(s.bounds().hi.x, 1e9f);
 }
 
 TEST_F(NffFile, MissingFile) {
