@@ -67,13 +67,21 @@ void checkFramebuffer(const Framebuffer& fb, const char* what) {
     throw GpuError(std::string(what) + " framebuffer incomplete (" + std::to_string(status) + ")");
 }
 
-// Reads one colour attachment as RGBA floats, in GL's order (the first row at the bottom).
-std::vector<glm::vec4> readFloatRows(const Framebuffer& fb, int attachment, int w, int h) {
-  std::vector<glm::vec4> rows(static_cast<std::size_t>(w) * h);
+// Reads one colour attachment as RGBA floats into `rows`, in GL's order (the first row at the
+// bottom). A vector kept from one frame to the next is filled where it lies: fresh memory costs a
+// page fault per 4 KiB (a 320x240 image is 300 of them).
+void readFloatRowsInto(const Framebuffer& fb, int attachment, int w, int h,
+                       std::vector<glm::vec4>& rows) {
+  rows.resize(static_cast<std::size_t>(w) * h);
   gl::NamedFramebufferReadBuffer(fb.get(), GL_COLOR_ATTACHMENT0 + attachment);
   gl::BindFramebuffer(GL_READ_FRAMEBUFFER, fb.get());
   gl::PixelStorei(GL_PACK_ALIGNMENT, 1);
   gl::ReadPixels(0, 0, w, h, GL_RGBA, GL_FLOAT, rows.data());
+}
+
+std::vector<glm::vec4> readFloatRows(const Framebuffer& fb, int attachment, int w, int h) {
+  std::vector<glm::vec4> rows;
+  readFloatRowsInto(fb, attachment, w, h, rows);
   return rows;
 }
 
@@ -201,6 +209,7 @@ struct Renderer::Impl {
   GLint maxTexels = 0;
   std::vector<GpuLinearLight> linearRecords;  // as uploaded: the scene's, then point lights'
   TileLists tiles;                            // the last lighting pass's (tilesActive)
+  std::vector<glm::vec4> tilePositions, tileNormals;  // their G-buffer, read back (reused)
   double warmUpMs = 0.0;
   std::vector<float> shininessOfSlot;
   std::vector<int> slotOfMaterial;
@@ -390,14 +399,14 @@ struct Renderer::Impl {
     const auto t0 = Clock::now();
     const int w = settings.width, h = settings.height;
     // The normals too: with them a tile leaves out the occluder its pixels lie on (tile_lists.h).
-    const std::vector<glm::vec4> positions =
-        warmUpPass ? std::vector<glm::vec4>() : readFloatRows(gbufferFb, 0, w, h);
-    const std::vector<glm::vec4> normals =
-        warmUpPass ? std::vector<glm::vec4>() : readFloatRows(gbufferFb, 1, w, h);
-    buildTileLists(
-        shadowData, linearRecords, int(lights.linear.size()),
-        {warmUpPass ? nullptr : positions.data(), w, h, warmUpPass ? nullptr : normals.data()},
-        tileSize(), tiles);
+    if (!warmUpPass) {
+      readFloatRowsInto(gbufferFb, 0, w, h, tilePositions);
+      readFloatRowsInto(gbufferFb, 1, w, h, tileNormals);
+    }
+    buildTileLists(shadowData, linearRecords, int(lights.linear.size()),
+                   {warmUpPass ? nullptr : tilePositions.data(), w, h,
+                    warmUpPass ? nullptr : tileNormals.data()},
+                   tileSize(), tiles);
     const auto base = unsigned(shadowData.entries.size());
     for (GpuCell& c : tiles.cells) c.first += base;
     fillStorageAfter(cellBuffer, shadowData.cells, tiles.cells);
