@@ -6,6 +6,8 @@
 #include <cstdlib>
 #include <sstream>
 
+#include "scene/scene.h"
+
 #define GLFW_INCLUDE_NONE
 #include <GLFW/glfw3.h>
 
@@ -34,18 +36,21 @@ int parseInt(const std::string& option, const std::string& text, int lo, int hi)
 
 namespace {
 
+// A point in scene units, within the loaders' coordinate range (scene.h).
 glm::vec3 parsePoint(const std::string& option, const std::string& text) {
-  glm::vec3 p;
+  glm::dvec3 p;
   std::stringstream ss(text);
   std::string part;
   int i = 0;
   while (std::getline(ss, part, ',')) {
     if (i >= 3) break;
-    p[i++] = static_cast<float>(parseNumber(option, part));
+    p[i++] = parseNumber(option, part);
   }
   if (i != 3 || ss.rdbuf()->in_avail() > 0)
     throw UsageError(option + ": expected x,y,z, got '" + text + "'");
-  return p;
+  if (!withinCoordinateRange(p))
+    throw UsageError(option + ": " + text + " " + kOutsideCoordinateRange);
+  return glm::vec3(p);
 }
 
 AddedLight parseAddedLight(const std::string& text) {

@@ -101,6 +101,8 @@ CameraPath CameraPath::parse(const std::string& text, const std::string& file) {
       throw SceneError(file, where +
                                  "expected TIME FROM_X FROM_Y FROM_Z AT_X AT_Y AT_Z [FOV], got " +
                                  std::to_string(v.size()) + " numbers");
+    if (!withinCoordinateRange({v[1], v[2], v[3]}) || !withinCoordinateRange({v[4], v[5], v[6]}))
+      throw SceneError(file, where + "the camera's position or target " + kOutsideCoordinateRange);
     CameraKey k;
     k.time = v[0];
     k.from = glm::vec3(float(v[1]), float(v[2]), float(v[3]));
