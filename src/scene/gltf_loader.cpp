@@ -523,7 +523,8 @@ std::optional<Camera> convertCamera(const tinygltf::Camera& c, const glm::dmat4&
     fail(where + ": perspective yfov " + str(p.yfov) + " outside (0, pi)");
   if (!(p.aspectRatio >= 0.0) || !std::isfinite(p.aspectRatio))
     fail(where + ": invalid aspectRatio " + str(p.aspectRatio));
-  if (!(p.znear > 0.0) || !std::isfinite(p.znear)) fail(where + ": znear must be positive");
+  if (!(float(p.znear) > 0.0f) || !std::isfinite(float(p.znear)))
+    fail(where + ": znear must be positive (and within single precision)");
   if (!(p.zfar == 0.0 || (p.zfar > p.znear && std::isfinite(p.zfar))))
     fail(where + ": zfar must be greater than znear");
   // The view must be rigid: keep the viewing axis exact, then the up direction, drop scale.
@@ -531,6 +532,8 @@ std::optional<Camera> convertCamera(const tinygltf::Camera& c, const glm::dmat4&
   const auto y = z ? safeNormalize(glm::dvec3(world[1]) - glm::dot(glm::dvec3(world[1]), *z) * *z)
                    : std::nullopt;
   if (!z || !y) fail(where + ": camera node transform is degenerate");
+  if (!withinCoordinateRange(glm::dvec3(world[3])))
+    fail(where + ": the camera's position " + kOutsideCoordinateRange);
   const glm::dvec3 x = glm::cross(*y, *z);
   Camera out;
   out.name = c.name;
@@ -539,7 +542,8 @@ std::optional<Camera> convertCamera(const tinygltf::Camera& c, const glm::dmat4&
   out.yfov = float(p.yfov);
   out.aspectRatio = float(p.aspectRatio);
   out.znear = float(p.znear);
-  out.zfar = float(p.zfar);
+  // A zfar beyond float is glTF's infinite one: linea's 0, far enough for the scene's bounds.
+  out.zfar = std::isfinite(float(p.zfar)) ? float(p.zfar) : 0.0f;
   return out;
 }
 

@@ -162,6 +162,8 @@ Scene loadNff(const std::string& path, NffCounts* counts) {
       if (!(angle > 0.0 && angle < 180.0)) p.fail(t.line, "angle must be in (0, 180) degrees");
       p.expectWord("hither");
       hither = p.number("hither");
+      if (!(hither >= 0.0 && hither <= kMaxCoordinate))
+        p.fail(t.line, "hither must be in [0, 1e9] (linea's coordinate range)");
       p.expectWord("resolution");
       const int xres = p.count("resolution", 1, 1 << 16), yres = p.count("resolution", 1, 1 << 16);
       aspect = double(xres) / double(yres);

@@ -699,6 +699,27 @@ TEST(GltfBadInput, PositionsBeyondTheCoordinateRange) {
   expectError(g.writeGltf(dir, "sphere"), {"LINEA_occluder sphere", range});
 }
 
+// A camera's position is held to the coordinate range; znear to float; a zfar beyond float is
+// glTF's infinite one (0: from the scene's bounds).
+TEST(GltfBadInput, CamerasBeyondSinglePrecision) {
+  TempDir dir;
+  auto withCamera = [](const json& perspective, const json& translation) {
+    json doc = triangleJson();
+    doc["cameras"] = json::array({{{"type", "perspective"}, {"perspective", perspective}}});
+    doc["nodes"].push_back({{"camera", 0}, {"translation", translation}});
+    doc["scenes"][0]["nodes"].push_back(1);
+    return doc;
+  };
+  const json lens = {{"yfov", 0.8}, {"znear", 0.1}, {"zfar", 1e39}};
+  const Scene s = loadGltf(writeJson(dir, "far.gltf", withCamera(lens, {0, 0, 3})));
+  ASSERT_EQ(s.cameras.size(), 1u);
+  EXPECT_EQ(s.cameras[0].zfar, 0.0f);
+  expectError(writeJson(dir, "eye.gltf", withCamera(lens, {0, 0, 2e9})),
+              {"camera's position", "lies beyond 1e9"});
+  expectError(writeJson(dir, "near.gltf", withCamera({{"yfov", 0.8}, {"znear", 1e39}}, {0, 0, 3})),
+              {"znear"});
+}
+
 TEST(GltfBadInput, ShininessOutOfRange) {
   TempDir dir;
   json doc = triangleJson();

@@ -281,6 +281,9 @@ TEST_F(NffFile, BrokenFilesNameTheFileAndLine) {
   expectError("v\nfrom 0 0 -3e9\nat 0 0 0\nup 0 1 0\nangle 45\nhither 1\nresolution 1 1\n" +
                   std::string(kTriangle),
               "line 1: the view's 'from' or 'at' " + range);
+  expectError("v\nfrom 0 0 -3\nat 0 0 0\nup 0 1 0\nangle 45\nhither 1e39\nresolution 1 1\n" +
+                  std::string(kTriangle),
+              "line 1: hither must be in [0, 1e9]");
   expectError("f 1e300 1 1 1e300 0 0 0 1\n" + std::string(kTriangle), "beyond single precision");
   expectError("l 0 0 1 1e300 1 1\n" + std::string(kTriangle),
               "line 1: the light's colour, scaled to the scene, is beyond single precision");
