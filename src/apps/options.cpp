@@ -66,11 +66,13 @@ AddedLight parseAddedLight(const std::string& text) {
   l.b = parsePoint(opt, text.substr(c1 + 1, c2 - c1 - 1));
   l.intensity = static_cast<float>(
       parseNumber(opt, text.substr(c2 + 1, c3 == std::string::npos ? c3 : c3 - c2 - 1)));
-  if (l.intensity < 0.0f) throw UsageError(opt + ": intensity must not be negative");
+  if (!(l.intensity >= 0.0f) || !std::isfinite(l.intensity))
+    throw UsageError(opt + ": intensity must not be negative nor beyond single precision");
   if (c3 != std::string::npos) {
-    l.radius = static_cast<float>(parseNumber(opt, text.substr(c3 + 1)));
-    if (!(l.radius > 0.0f) || !std::isfinite(l.radius))
-      throw UsageError(opt + ": the radius must be positive");
+    const double radius = parseNumber(opt, text.substr(c3 + 1));
+    l.radius = static_cast<float>(radius);
+    if (!(l.radius > 0.0f) || !(radius <= kMaxCoordinate))
+      throw UsageError(opt + ": the radius must be positive and at most 1e9");
   }
   if (glm::length(l.b - l.a) <= 0.0f) throw UsageError(opt + ": the two end points coincide");
   return l;
@@ -191,7 +193,8 @@ RenderOptions parseRenderOptions(const std::vector<std::string>& rawArgs,
       o.aovDir = value(i);
     } else if (a == "--exposure") {
       const double e = parseNumber("--exposure", value(i));
-      if (!(e > 0.0)) throw UsageError("--exposure: must be positive");
+      if (!(float(e) > 0.0f) || !std::isfinite(float(e)))
+        throw UsageError("--exposure: must be positive and within single precision");
       o.exposure = static_cast<float>(e);
     } else if (a == "--method") {
       const std::string& v = value(i);

@@ -422,7 +422,10 @@ glm::dvec3 lightIntensity(const json& light, const std::string& where) {
   const double intensity = numberOr(light, "intensity", 1.0, where);
   if (glm::any(glm::lessThan(color, glm::dvec3(0.0)))) fail(where + ": negative color");
   if (intensity < 0.0) fail(where + ": negative intensity " + str(intensity));
-  return color * intensity;
+  const glm::dvec3 v = color * intensity;
+  if (!std::isfinite(float(v.x)) || !std::isfinite(float(v.y)) || !std::isfinite(float(v.z)))
+    fail(where + ": color times intensity is beyond single precision");
+  return v;
 }
 
 std::string nameOf(const json& object) {
@@ -519,14 +522,13 @@ std::optional<Camera> convertCamera(const tinygltf::Camera& c, const glm::dmat4&
                                     const std::string& where) {
   if (c.type != "perspective") return std::nullopt;
   const tinygltf::PerspectiveCamera& p = c.perspective;
-  if (!(p.yfov > 0.0) || !(p.yfov < glm::pi<double>()))
+  if (!(float(p.yfov) > 0.0f) || !(p.yfov < glm::pi<double>()))
     fail(where + ": perspective yfov " + str(p.yfov) + " outside (0, pi)");
   if (!(p.aspectRatio >= 0.0) || !std::isfinite(p.aspectRatio))
     fail(where + ": invalid aspectRatio " + str(p.aspectRatio));
-  if (!(float(p.znear) > 0.0f) || !std::isfinite(float(p.znear)))
-    fail(where + ": znear must be positive (and within single precision)");
-  if (!(p.zfar == 0.0 || (p.zfar > p.znear && std::isfinite(p.zfar))))
-    fail(where + ": zfar must be greater than znear");
+  if (!(float(p.znear) > 0.0f) || !(p.znear <= kMaxCoordinate))
+    fail(where + ": znear must be positive and at most 1e9 (linea's coordinate range)");
+  if (!(p.zfar == 0.0 || p.zfar > p.znear)) fail(where + ": zfar must be greater than znear");
   // The view must be rigid: keep the viewing axis exact, then the up direction, drop scale.
   const auto z = safeNormalize(glm::dvec3(world[2]));
   const auto y = z ? safeNormalize(glm::dvec3(world[1]) - glm::dot(glm::dvec3(world[1]), *z) * *z)
@@ -542,8 +544,9 @@ std::optional<Camera> convertCamera(const tinygltf::Camera& c, const glm::dmat4&
   out.yfov = float(p.yfov);
   out.aspectRatio = float(p.aspectRatio);
   out.znear = float(p.znear);
-  // A zfar beyond float is glTF's infinite one: linea's 0, far enough for the scene's bounds.
-  out.zfar = std::isfinite(float(p.zfar)) ? float(p.zfar) : 0.0f;
+  // A zfar beyond the coordinate range is as glTF's infinite one: linea's 0, far enough for the
+  // scene's bounds (the projection's 2 zfar znear stays within float).
+  out.zfar = p.zfar <= kMaxCoordinate ? float(p.zfar) : 0.0f;
   return out;
 }
 
@@ -762,8 +765,8 @@ class SceneBuilder {
     const double across =
         0.5 * (glm::length(glm::dvec3(world[1])) + glm::length(glm::dvec3(world[2])));
     const float radius = float(def.radius * across);
-    if (def.radius > 0.0 && !(radius > 0.0 && std::isfinite(radius)))
-      fail(w + ": the light's radius is degenerate after the node's transform");
+    if (def.radius > 0.0 && !(radius > 0.0 && radius <= kMaxCoordinate))
+      fail(w + ": the light's radius is degenerate or beyond 1e9 after the node's transform");
     scene_.linearLights.push_back(
         {def.name, glm::vec3(a), glm::vec3(b), glm::vec3(def.intensity), def.emission, radius});
   }

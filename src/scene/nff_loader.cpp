@@ -98,6 +98,10 @@ struct SphereDef {
   int material;
 };
 
+double maxAbsComponent(const glm::dvec3& v) {
+  return std::max(std::abs(v.x), std::max(std::abs(v.y), std::abs(v.z)));
+}
+
 // Whether a planar polygon turns against its front normal anywhere (a concave corner).
 bool hasReflexCorner(const std::vector<glm::dvec3>& v, const glm::dvec3& normal) {
   const std::size_t n = v.size();
@@ -155,11 +159,13 @@ Scene loadNff(const std::string& path, NffCounts* counts) {
       at = p.point("at");
       p.expectWord("up");
       up = p.point("up");
+      up /= std::max(maxAbsComponent(up), 1e-300);  // a direction: its length may overflow
       if (!withinCoordinateRange(from) || !withinCoordinateRange(at))
         p.fail(t.line, std::string("the view's 'from' or 'at' ") + kOutsideCoordinateRange);
       p.expectWord("angle");
       angle = p.number("angle");
-      if (!(angle > 0.0 && angle < 180.0)) p.fail(t.line, "angle must be in (0, 180) degrees");
+      if (!(float(angle) > 0.0f && angle < 180.0))
+        p.fail(t.line, "angle must be in (0, 180) degrees");
       p.expectWord("hither");
       hither = p.number("hither");
       if (!(hither >= 0.0 && hither <= kMaxCoordinate))
@@ -208,7 +214,7 @@ Scene loadNff(const std::string& path, NffCounts* counts) {
     } else if (k == "s") {
       const glm::dvec3 c = p.point("sphere centre");
       const double r = p.number("sphere radius");
-      if (!(r > 0.0)) p.fail(t.line, "sphere radius must be positive");
+      if (!(float(r) > 0.0f)) p.fail(t.line, "sphere radius must be positive");
       if (!withinCoordinateRange(glm::abs(c) + r))
         p.fail(t.line, std::string("the sphere ") + kOutsideCoordinateRange);
       spheres.push_back({c, r, currentMaterial()});
@@ -220,7 +226,8 @@ Scene loadNff(const std::string& path, NffCounts* counts) {
       const double r1 = p.number("cone apex radius");
       const glm::dvec3 axis = apex - base;
       const double h = glm::length(axis);
-      if (!(h > 0.0) || (r0 == 0.0 && r1 == 0.0)) p.fail(t.line, "degenerate cone");
+      if (!(h > 0.0) || (float(std::abs(r0)) == 0.0f && float(std::abs(r1)) == 0.0f))
+        p.fail(t.line, "degenerate cone");
       // Every point of the cone lies within its larger radius of a point between its ends.
       const double reach = std::max(std::abs(r0), std::abs(r1));
       if (!withinCoordinateRange(glm::max(glm::abs(base), glm::abs(apex)) + reach))
@@ -260,6 +267,7 @@ Scene loadNff(const std::string& path, NffCounts* counts) {
       for (int i = 0; i < n; ++i) {
         mesh.positions.push_back(glm::vec3(v[std::size_t(i)]));
         glm::dvec3 normal = patch ? nv[std::size_t(i)] : face;
+        normal /= std::max(maxAbsComponent(normal), 1e-300);  // its length may overflow
         if (!(glm::length(normal) > 0.0)) normal = face;
         mesh.normals.push_back(glm::vec3(glm::normalize(normal)));
       }

@@ -32,14 +32,14 @@ class SceneError : public std::runtime_error {
 // precision, where products of up to four distances occur: a scene scaled until its coordinates
 // reach 5e9 shades as at scale 1, at 1e10 it does not (Renderer.ShadesAlikeUpToTheCoordinateRange).
 inline constexpr double kMaxCoordinate = 1e9;
-// Whether p is finite and within kMaxCoordinate of the origin on every axis.
+// Whether p is finite and within kMaxCoordinate of the origin on every axis (a cube, not a ball).
 inline bool withinCoordinateRange(const glm::dvec3& p) {
   return std::abs(p.x) <= kMaxCoordinate && std::abs(p.y) <= kMaxCoordinate &&
          std::abs(p.z) <= kMaxCoordinate;
 }
 // What the loaders say of a point outside the range, after naming it.
 inline constexpr const char* kOutsideCoordinateRange =
-    "is not finite or lies beyond 1e9 of the origin (linea's coordinate range)";
+    "is not finite or has a coordinate beyond 1e9 in magnitude (linea's coordinate range)";
 
 // An 8-bit RGBA texture, sRGB-encoded colour as stored in the file.
 struct Texture {

@@ -568,6 +568,10 @@ TEST_F(RenderCli, BadInputFailsCleanly) {
       {"add-light beyond float",
        {good, "--add-light", "0,0,0:1e39,0,0:1"},
        {"--add-light", "1e39,0,0", "beyond 1e9"}},
+      {"add-light intensity beyond float",
+       {good, "--add-light", "0,0,0:1,0,0:1e39"},
+       {"--add-light", "intensity"}},
+      {"exposure beyond float", {good, "--exposure", "1e39"}, {"--exposure"}},
       {"look-from beyond the coordinate range",
        {good, "--look-from", "2e9,0,0", "--look-at", "0,0,0"},
        {"--look-from", "beyond 1e9"}},
@@ -976,8 +980,8 @@ TEST(RenderCliLamps, TubesAreDrawnAsEmissionOnly) {
 
 TEST(RenderCliLamps, BadRadiusIsAUsageError) {
   TempDir tmp;
-  for (const char* light :
-       {"0,0,0:1,0,0:1:0", "0,0,0:1,0,0:1:-2", "0,0,0:1,0,0:1:x", "0,0,0:1,0,0:1:1:2"}) {
+  for (const char* light : {"0,0,0:1,0,0:1:0", "0,0,0:1,0,0:1:-2", "0,0,0:1,0,0:1:x",
+                            "0,0,0:1,0,0:1:1:2", "0,0,0:1,0,0:1:2e9"}) {
     const RunResult r = runLinea({"render", kShared + "/gltf-samples/Box.gltf", "-o",
                                   (tmp / "out.png").string(), "--add-light", light},
                                  tmp.path(), tmp.path());

@@ -205,8 +205,12 @@ TEST(Renderer, ShadesAlikeUpToTheCoordinateRange) {
   for (float s : {1e-3f, 1e3f, float(0.5 * kMaxCoordinate)}) {
     const auto [n, reach] = differing(s);
     EXPECT_EQ(n, 0) << "scale " << s << ", coordinates up to " << reach;
+    if (s > 1e6f) {
+      EXPECT_GE(reach, float(0.99 * kMaxCoordinate));  // the bound is reached
+    }
   }
-  // Coordinates up to 5e9 (measured) still give none, up to 1e10 17 pixels, up to 2e10 17.
+  // Coordinates up to 5e9 (measured) still give none, up to 1e10 17 pixels, up to 2e10 17: where
+  // products of four distances pass float's largest value, on any IEEE single-precision device.
   EXPECT_GT(differing(float(10.0 * kMaxCoordinate)).first, 0);
 }
 

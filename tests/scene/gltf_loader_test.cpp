@@ -667,13 +667,17 @@ TEST(GltfBadInput, BadLinearLights) {
               {"radius -1 must be positive"});
   expectError(writeJson(dir, "radiusstr.gltf", linearLightDoc({{"length", 1}, {"radius", "x"}})),
               {"'radius' must be a number"});
+  expectError(writeJson(dir, "radiusfar.gltf", linearLightDoc({{"length", 1}, {"radius", 2e9}})),
+              {"radius", "beyond 1e9"});
+  expectError(writeJson(dir, "hot.gltf", linearLightDoc({{"length", 1}, {"intensity", 1e39}})),
+              {"light 0", "beyond single precision"});
 }
 
 // Beyond kMaxCoordinate single-precision shading is not exact (scene.h): every kind of position
 // is held to it, after its node's transform; at the bound a scene loads.
 TEST(GltfBadInput, PositionsBeyondTheCoordinateRange) {
   TempDir dir;
-  const std::string range = "is not finite or lies beyond 1e9 of the origin";
+  const std::string range = "is not finite or has a coordinate beyond 1e9 in magnitude";
   json doc = triangleJson();
   doc["nodes"][0]["scale"] = {1e9, 1e9, 1e9};  // the triangle's corners reach 1
   EXPECT_EQ(loadGltf(writeJson(dir, "at.gltf", doc)).meshes.size(), 1u);
@@ -715,9 +719,14 @@ TEST(GltfBadInput, CamerasBeyondSinglePrecision) {
   ASSERT_EQ(s.cameras.size(), 1u);
   EXPECT_EQ(s.cameras[0].zfar, 0.0f);
   expectError(writeJson(dir, "eye.gltf", withCamera(lens, {0, 0, 2e9})),
-              {"camera's position", "lies beyond 1e9"});
-  expectError(writeJson(dir, "near.gltf", withCamera({{"yfov", 0.8}, {"znear", 1e39}}, {0, 0, 3})),
-              {"znear"});
+              {"camera's position", "beyond 1e9 in magnitude"});
+  expectError(writeJson(dir, "near.gltf", withCamera({{"yfov", 0.8}, {"znear", 2e9}}, {0, 0, 3})),
+              {"znear", "at most 1e9"});
+  expectError(writeJson(dir, "fov.gltf", withCamera({{"yfov", 1e-50}, {"znear", 0.1}}, {0, 0, 3})),
+              {"yfov"});
+  const json near = {{"yfov", 0.8}, {"znear", 2.0}, {"zfar", 1e38}};  // 2 zfar znear: Inf in float
+  EXPECT_EQ(loadGltf(writeJson(dir, "far2.gltf", withCamera(near, {0, 0, 3}))).cameras[0].zfar,
+            0.0f);
 }
 
 TEST(GltfBadInput, ShininessOutOfRange) {

@@ -272,7 +272,7 @@ TEST_F(NffFile, BrokenFilesNameTheFileAndLine) {
   expectError("c\n0 0 0 1\n0 0 0 1\n", "degenerate cone");
   expectError("l 0 0 1\n", "no objects");
   // Beyond kMaxCoordinate (scene.h), as far as the range of float, and beyond float.
-  const std::string range = "is not finite or lies beyond 1e9 of the origin";
+  const std::string range = "is not finite or has a coordinate beyond 1e9 in magnitude";
   for (const char* x : {"2e9", "1e38", "1e39", "1e300"})
     expectError(std::string("p 3\n0 0 0\n") + x + " 0 0\n0 1 0\n", "line 1: vertex 1 " + range);
   expectError("s 9e8 0 0 2e8\n", "line 1: the sphere " + range);
@@ -285,8 +285,29 @@ TEST_F(NffFile, BrokenFilesNameTheFileAndLine) {
                   std::string(kTriangle),
               "line 1: hither must be in [0, 1e9]");
   expectError("f 1e300 1 1 1e300 0 0 0 1\n" + std::string(kTriangle), "beyond single precision");
+  expectError("s 0 0 0 1e-50\n", "line 1: sphere radius must be positive");  // 0 as a float
+  expectError("c\n0 0 0 1e-50\n0 0 1 1e-60\n", "line 1: degenerate cone");
+  expectError("v\nfrom 0 0 -3\nat 0 0 0\nup 0 1 0\nangle 1e-50\nhither 1\nresolution 1 1\n" +
+                  std::string(kTriangle),
+              "angle must be in (0, 180)");
   expectError("l 0 0 1 1e300 1 1\n" + std::string(kTriangle),
               "line 1: the light's colour, scaled to the scene, is beyond single precision");
+}
+
+// Directions of any finite length: 'up' and a patch's vertex normals whose length overflows.
+TEST_F(NffFile, HugeDirectionsAreDirections) {
+  const Scene s =
+      loadNff(write("v\nfrom 0 -5 0\nat 0 0 0\nup 0 0 1e300\nangle 30\nhither 0.1\n"
+                    "resolution 4 3\npp 3\n0 0 0 0 0 1e300\n1 0 0 0 0 1e300\n"
+                    "0 1 0 1e-300 0 1e-300\n"));
+  ASSERT_EQ(s.cameras.size(), 1u);
+  for (int c = 0; c < 4; ++c)
+    for (int r = 0; r < 4; ++r) EXPECT_TRUE(std::isfinite(s.cameras[0].worldFromView[c][r]));
+  EXPECT_NEAR(s.cameras[0].worldFromView[1].y, 1.0f, 1e-6f);  // NFF's z up is linea's y
+  ASSERT_EQ(s.meshes.size(), 1u);
+  for (const glm::vec3& n : s.meshes[0].normals) EXPECT_NEAR(glm::length(n), 1.0f, 1e-6f);
+  EXPECT_NEAR(s.meshes[0].normals[0].y, 1.0f, 1e-6f);
+  EXPECT_NEAR(s.meshes[0].normals[2].x, std::sqrt(0.5f), 1e-6f);
 }
 
 TEST_F(NffFile, CoordinatesUpToTheRangeLoad) {

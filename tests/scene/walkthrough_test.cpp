@@ -102,8 +102,7 @@ TEST(CameraPath, BadFilesNameTheLine) {
       {"0 0 0 0 0 0 -1 180\n", "field of view"},
       {"0 0 0 0 0 0 -1 nan\n", "not a finite number"},
       {"0 0 0 1e39 0 0 -1\n",
-       "line 1: the camera's position or target is not finite or lies "
-       "beyond 1e9"},
+       "line 1: the camera's position or target is not finite or has a coordinate beyond 1e9"},
       {"0 0 0 0 0 0 -2e9\n", "line 1: the camera's position or target"},
   };
   for (const Case& c : cases) {
