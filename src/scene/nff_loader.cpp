@@ -9,6 +9,8 @@
 #include <map>
 #include <sstream>
 
+#include <glm/gtx/component_wise.hpp>
+
 #include "scene/gltf_loader.h"
 #include "scene/scene_defaults.h"
 #include "scene/shapes.h"
@@ -98,10 +100,6 @@ struct SphereDef {
   int material;
 };
 
-double maxAbsComponent(const glm::dvec3& v) {
-  return std::max(std::abs(v.x), std::max(std::abs(v.y), std::abs(v.z)));
-}
-
 // Whether a planar polygon turns against its front normal anywhere (a concave corner).
 bool hasReflexCorner(const std::vector<glm::dvec3>& v, const glm::dvec3& normal) {
   const std::size_t n = v.size();
@@ -159,7 +157,7 @@ Scene loadNff(const std::string& path, NffCounts* counts) {
       at = p.point("at");
       p.expectWord("up");
       up = p.point("up");
-      up /= std::max(maxAbsComponent(up), 1e-300);  // a direction: its length may overflow
+      up /= std::max(glm::compMax(glm::abs(up)), 1e-300);  // a direction: its length may overflow
       if (!withinCoordinateRange(from) || !withinCoordinateRange(at))
         p.fail(t.line, std::string("the view's 'from' or 'at' ") + kOutsideCoordinateRange);
       p.expectWord("angle");
@@ -267,7 +265,7 @@ Scene loadNff(const std::string& path, NffCounts* counts) {
       for (int i = 0; i < n; ++i) {
         mesh.positions.push_back(glm::vec3(v[std::size_t(i)]));
         glm::dvec3 normal = patch ? nv[std::size_t(i)] : face;
-        normal /= std::max(maxAbsComponent(normal), 1e-300);  // its length may overflow
+        normal /= std::max(glm::compMax(glm::abs(normal)), 1e-300);  // its length may overflow
         if (!(glm::length(normal) > 0.0)) normal = face;
         mesh.normals.push_back(glm::vec3(glm::normalize(normal)));
       }
