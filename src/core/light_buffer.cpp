@@ -182,6 +182,16 @@ bool segmentMeetsBox(const dvec3& a, const dvec3& b, const glm::vec3& lo, const 
   return true;
 }
 
+}  // namespace
+
+bool cellsKeepOnlyLitFaces(const SolidBounds& solid, const dvec3& a, const dvec3& b) {
+  if (!solid.caps.empty()) return false;
+  const glm::vec3 pad = 1e-4f * (solid.hi - solid.lo) + 1e-6f;
+  return !segmentMeetsBox(a, b, solid.lo - pad, solid.hi + pad);
+}
+
+namespace {
+
 // Slab k's extent in t (types.glsl), padded so that a fragment near an edge finds what is just
 // across it; relatively too, since a point light's virtual segment has large t values.
 double padOf(double t) {
@@ -486,10 +496,8 @@ void buildLightCells(const LightBuffers& buffers, const glm::vec3& a, const glm:
   // whole light cannot shadow it (SolidBounds).
   const dvec3 A(a), B(b);
   std::vector<char> clear(buffers.solids.size());
-  for (std::size_t k = 0; k < buffers.solids.size(); ++k) {
-    const glm::vec3 pad = 1e-4f * (buffers.solids[k].hi - buffers.solids[k].lo) + 1e-6f;
-    clear[k] = !segmentMeetsBox(A, B, buffers.solids[k].lo - pad, buffers.solids[k].hi + pad);
-  }
+  for (std::size_t k = 0; k < buffers.solids.size(); ++k)
+    clear[k] = cellsKeepOnlyLitFaces(buffers.solids[k], A, B);
   // Scratch kept across rebuilds: a light that moves every frame allocates nothing (fresh pages
   // cost more than the work here).
   std::vector<Listing>& listings = out.listings;

@@ -94,13 +94,34 @@ void lightAxisFrame(const glm::vec3& a, const glm::vec3& b, glm::vec3& e1, glm::
 GpuLinearLight gpuLinearLight(const glm::vec3& a, const glm::vec3& b, const glm::vec3& intensity,
                               int firstCell, int sectors);
 
-// The bounds of a closed, outward-wound mesh (a solid). Its triangles and quads carry the solid's
-// index in p0.w (occluderSolid; types.glsl). A shadow ray that crosses a solid leaves it through a
-// face with the light in front; so for a light outside the solid's bounds, a face with the whole
-// light behind its plane can never be that face, and the light's cells leave it out.
+// An opening of a solid that is closed but for holes (an open tube, a lampshade, a box without
+// its lid): the planar polygon its boundary loop bounds, which closes the solid. The loop lies
+// within `thickness` of the plane through `centre` with unit outward `normal`, and within
+// `radius` of centre along that plane; the rest of the mesh lies behind the plane (solidOf,
+// scene/occluders.h), so the closed surface does not cross itself at the opening.
+struct SolidCap {
+  glm::vec3 centre{0.0f};
+  glm::vec3 normal{0.0f, 0.0f, 1.0f};
+  float radius = 0.0f, thickness = 0.0f;
+};
+
+// The bounds of a solid: a closed, outward-wound mesh, or one that is closed but for openings
+// (`caps`), wound outwards with them. Its triangles and quads carry the solid's index in p0.w
+// (occluderSolid; types.glsl). A shadow ray from outside that crosses a closed surface enters it
+// through a face with O in front and leaves it through a face with the light in front. So for a
+// closed solid whose bounds the light stays clear of, a face with the whole light behind its
+// plane can never be where a ray leaves, and the light's cells leave it out
+// (cellsKeepOnlyLitFaces); a solid with openings keeps its faces there (a ray may leave through
+// an opening), and the tile lists leave out the faces no fragment of a tile faces where no light
+// triangle of the tile reaches an opening (tile_lists.cpp).
 struct SolidBounds {
   glm::vec3 lo, hi;
+  std::vector<SolidCap> caps;  // none for a closed mesh
 };
+
+// Whether light a->b's cells keep only the solid's faces with some of the light in front of
+// their planes: a closed solid whose bounds (padded for rounding) the light stays clear of.
+bool cellsKeepOnlyLitFaces(const SolidBounds& solid, const glm::dvec3& a, const glm::dvec3& b);
 
 // Every light's cells and entries, over one shared occluder array.
 struct LightBuffers {

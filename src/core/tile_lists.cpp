@@ -46,6 +46,7 @@ struct TileCone {
   // plane, across A -> centre and centre -> B); none where the centre is on the axis.
   bool roof = false;
   glm::dvec3 roofA, roofB;
+  glm::dvec3 lightPlane;            // the unit normal of the light plane through the box's centre
   glm::dvec2 roofAHull, roofBHull;  // the hull's extents along them
 };
 
@@ -72,6 +73,7 @@ TileCone tileCone(const GpuLinearLight& light, glm::vec3 lo, glm::vec3 hi, bool 
     const glm::dvec3 n = glm::cross(B - A, M - A);
     if (glm::dot(n, n) > 0.0) {
       c.roof = true;
+      c.lightPlane = glm::normalize(n);
       // Unit, as extentAlong takes them; normal to A -> M and to M -> B in the light plane
       // (which way each points does not matter: apart tests both sides).
       c.roofA = glm::normalize(glm::cross(n, M - A));
@@ -151,6 +153,7 @@ struct Occluders {
     glm::dvec3 n;                  // (p1 - p0) x (p2 - p0)
     double d = 0.0, length = 0.0;  // n . p0, |n|
     glm::dvec3 fourth;             // a quad's fourth corner (polygonCorners), a triangle's p2
+    int solid = -1;                // occluderSolid
   };
   const std::vector<GpuOccluder>& all;
   std::vector<std::int32_t> slot;  // per occluder: its index in boxes or planes, -1 for spheres
@@ -170,6 +173,7 @@ struct Occluders {
         t.d = glm::dot(p0, t.n);
         t.length = glm::length(t.n);
         t.fourth = corners[n - 1];
+        t.solid = occluderSolid(o);
         planes.push_back(t);
       }
       if (shared::occluderKind(o) != shared::LINEA_OCCLUDER_BOX) continue;
@@ -376,15 +380,115 @@ bool belowTheTile(const Occluders& occluders, std::uint32_t index, const TilePix
   return false;
 }
 
+// The extent along unit u of a solid's opening: of the disk of its radius, as thick as its
+// loop is, that holds its polygon.
+glm::dvec2 capExtent(const SolidCap& cap, const glm::dvec3& u) {
+  const double along = glm::dot(glm::dvec3(cap.normal), u);
+  const double r = double(cap.radius) * std::sqrt(std::max(0.0, 1.0 - along * along)) +
+                   double(cap.thickness) * std::abs(along);
+  const double centre = glm::dot(glm::dvec3(cap.centre), u);
+  return {centre - r, centre + r};
+}
+
+// Whether a plane separates the opening from every light triangle of the tile (their hull):
+// one across a world axis, the opening's normal, the light plane through the tile's centre or
+// the light triangle's sloping sides there, the perpendicular from the light's axis through the
+// opening's centre, or a side of the tile's wedge.
+bool capApart(const SolidCap& cap, const TileCone& c) {
+  glm::dvec3 axes[8] = {{1, 0, 0}, {0, 1, 0}, {0, 0, 1}, glm::dvec3(cap.normal)};
+  int count = 4;
+  if (c.roof) {
+    axes[count++] = c.lightPlane;
+    axes[count++] = c.roofA;
+    axes[count++] = c.roofB;
+  }
+  const glm::dvec3 ab = c.lightB - c.lightA, to = glm::dvec3(cap.centre) - c.lightA;
+  const glm::dvec3 across = to - ab * (glm::dot(to, ab) / glm::dot(ab, ab));
+  if (glm::dot(across, across) > 0.0) axes[count++] = glm::normalize(across);
+  for (int k = 0; k < count; ++k) {
+    const glm::dvec2 e = capExtent(cap, axes[k]);
+    if (apart(e.x, e.y, hullExtent(c, axes[k]), c, 1.0)) return true;
+  }
+  // Outside the wedge of the apexes' half-planes around the axis, which holds the hull
+  // (outsideWedge): near the light, where openings beside it are, the hull is that thin.
+  if (!c.wedge) return false;
+  for (const glm::dvec3& n : {c.nLo, c.nHi})
+    if (capExtent(cap, n).y - glm::dot(c.a, n) < -c.slack) return true;
+  return false;
+}
+
+// Which solids' faces a tile's list may leave out where no apex of the tile faces them: a
+// shadow ray from O outside a solid (its bounds) first crosses the closed surface where it
+// enters, through a face with O in front; where no light triangle of the tile reaches an opening
+// (capApart), that face is one of the mesh's. Not where the light's cells kept only the faces
+// lit from it (cellsKeepOnlyLitFaces): those are the faces rays leave through, and each crossing
+// keeps one of its two faces by one rule alone. Decided once per solid and tile (a stamp per
+// tile), for the tile's cone.
+struct SolidFacing {
+  const std::vector<SolidBounds>& solids;
+  const std::vector<char>* litOnly = nullptr;  // per solid, for the tile's light
+  std::vector<std::uint32_t> stamp;
+  std::vector<char> verdict;
+  std::uint32_t now = 0;
+
+  explicit SolidFacing(const std::vector<SolidBounds>& s)
+      : solids(s), stamp(s.size(), 0), verdict(s.size(), 0) {}
+  // A new tile, or the same tile's next light.
+  void begin(const std::vector<char>& lit) {
+    litOnly = &lit;
+    if (++now == 0) {  // wrapped: no stamp may match
+      std::fill(stamp.begin(), stamp.end(), 0u);
+      now = 1;
+    }
+  }
+  bool frontFacesOnly(int solid, const TileCone& c) {
+    const auto k = std::size_t(solid);
+    if (stamp[k] == now) return verdict[k];
+    stamp[k] = now;
+    verdict[k] = 0;
+    if ((*litOnly)[k]) return false;
+    const SolidBounds& b = solids[k];
+    const glm::dvec3 pad = 1e-4 * (glm::dvec3(b.hi) - glm::dvec3(b.lo)) + 1e-5 * c.scale;
+    const glm::dvec3 lo = glm::dvec3(b.lo) - pad, hi = glm::dvec3(b.hi) + pad;
+    const bool outside = glm::any(glm::lessThan(c.hi, lo)) || glm::any(glm::greaterThan(c.lo, hi));
+    if (!outside) return false;
+    for (const SolidCap& cap : b.caps)
+      if (!capApart(cap, c)) return false;
+    verdict[k] = 1;
+    return true;
+  }
+};
+
+// Whether every apex of the tile (its box) lies behind the plane of face t, beyond rounding.
+bool tileBehindFace(const Occluders::Plane& t, const TileCone& c) {
+  const double centre = glm::dot(0.5 * (c.lo + c.hi), t.n);
+  const double half = glm::dot(0.5 * (c.hi - c.lo), glm::abs(t.n));
+  const double margin = 1e-5 * (c.scale * t.length + std::abs(t.d));
+  return centre + half < t.d - margin;
+}
+
+// Whether occluder i is a face of a solid that no apex of the tile faces, where that face can
+// be left out (SolidFacing).
+bool turnedAway(const Occluders& occluders, std::uint32_t i, const TileCone& c,
+                SolidFacing& facing) {
+  if (occluders.slot[i] < 0 || shared::occluderKind(occluders[i]) == shared::LINEA_OCCLUDER_BOX)
+    return false;
+  const Occluders::Plane& t = occluders.plane(i);
+  if (t.solid < 0 || std::size_t(t.solid) >= facing.solids.size()) return false;
+  return tileBehindFace(t, c) && facing.frontFacesOnly(t.solid, c);
+}
+
 // The entries of a larger tile's list (sorted, each occluder once) that the tile can reach;
-// with the tile's pixels (and their normals), less those its pixels lie on (belowTheTile).
+// with the tile's pixels (and their normals), less those its pixels lie on (belowTheTile); less
+// the faces of solids that no apex of the tile faces (turnedAway).
 void filterList(const Occluders& occluders, const TileCone& c,
                 const std::vector<GpuCellEntry>& from, std::vector<GpuCellEntry>& list,
-                const TilePixels* pixels = nullptr) {
+                SolidFacing& facing, const TilePixels* pixels = nullptr) {
   list.clear();
   for (const GpuCellEntry& e : from) {
     if (e.axisDistance > c.reach * (1.0f + LINEA_CONE_SLACK)) break;
     if (!withinCone(e, c)) continue;
+    if (turnedAway(occluders, e.occluder, c, facing)) continue;
     if (c.wedge && outsideWedge(occluders, e.occluder, c)) continue;
     if (separatedFromHull(occluders, e.occluder, c)) continue;
     if (pixels && belowTheTile(occluders, e.occluder, *pixels, c)) continue;
@@ -533,7 +637,17 @@ void buildTileLists(const LightBuffers& buffers, const std::vector<GpuLinearLigh
   for (Rows& r : rows) r.entries.clear();
   std::atomic<int> next{0};
   const Occluders occluders(buffers.occluders);
+  // Per light, the solids whose faces its cells hold only where lit (SolidFacing).
+  std::vector<std::vector<char>> litOnly(std::size_t(out.lights));
+  for (int l = 0; l < out.lights; ++l) {
+    const GpuLinearLight& light = lights[std::size_t(l)];
+    litOnly[std::size_t(l)].resize(buffers.solids.size());
+    for (std::size_t k = 0; k < buffers.solids.size(); ++k)
+      litOnly[std::size_t(l)][k] = cellsKeepOnlyLitFaces(
+          buffers.solids[k], glm::dvec3(glm::vec3(light.a)), glm::dvec3(glm::vec3(light.b)));
+  }
   auto work = [&] {
+    SolidFacing facing(buffers.solids);
     std::vector<int> slotOf(buffers.occluders.size(), -1);
     std::vector<GpuCellEntry> groupLists[2], tileLists[2], list;
     std::vector<unsigned> ruledOut;
@@ -560,10 +674,11 @@ void buildTileLists(const LightBuffers& buffers, const std::vector<GpuLinearLigh
               const Box& b = boundsOf(tx, ty);
               cones.push_back(G > 1 && !b.empty() ? tileCone(light, b.lo, b.hi, false) : gc);
             }
+          facing.begin(litOnly[std::size_t(l)]);
           for (int kind = 0; kind < 2; ++kind) {
             gatherKind(buffers, occluders, light, gc, kind, slotOf, list, ruledOut);
             // The group's separating planes first: each of its tiles then filters less.
-            filterList(occluders, gc, list, groupLists[kind]);
+            filterList(occluders, gc, list, groupLists[kind], facing);
           }
           const TileCone* cone = cones.data();
           for (int ty = ty0; ty < ty1; ++ty)
@@ -572,8 +687,9 @@ void buildTileLists(const LightBuffers& buffers, const std::vector<GpuLinearLigh
               const TilePixels pixels{&image, tx * out.tileSize, ty * out.tileSize,
                                       std::min(image.width, (tx + 1) * out.tileSize),
                                       std::min(image.height, (ty + 1) * out.tileSize)};
+              facing.begin(litOnly[std::size_t(l)]);
               for (int kind = 0; kind < 2; ++kind)
-                filterList(occluders, *cone, groupLists[kind], tileLists[kind],
+                filterList(occluders, *cone, groupLists[kind], tileLists[kind], facing,
                            image.normals ? &pixels : nullptr);
               markPieces(occluders, *cone, tileLists[0]);
               // One list of both kinds, by distance to the axis: the fragment walks it in one

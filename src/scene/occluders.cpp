@@ -6,6 +6,8 @@
 #include <cstring>
 #include <limits>
 
+#include <glm/gtx/component_wise.hpp>
+
 namespace linea {
 
 namespace {
@@ -334,8 +336,64 @@ std::optional<GpuOccluder> boxOf(const Mesh& m) {
   return std::nullopt;
 }
 
-bool isOutwardClosedSolid(const Mesh& m) {
-  if (m.indices.size() < 12) return false;  // a solid needs four faces
+namespace {
+
+// A position's bits, to sort and find points by (EdgeTable's identity of corners).
+using PointKey = std::array<std::uint32_t, 3>;
+PointKey keyOf(const glm::vec3& p) {
+  PointKey k;
+  std::memcpy(k.data(), &p, sizeof p);
+  return k;
+}
+
+// The opening a boundary loop bounds (its points in order; the mesh's edges run from each to the
+// next), with every point of the mesh that is not on the loop behind its plane; nothing
+// otherwise. `volume` gains the polygon's part of the closed surface's (six times the volume):
+// the fan from the centre, wound against the loop.
+std::optional<SolidCap> capOf(const std::vector<glm::dvec3>& loop, const Mesh& m,
+                              const std::vector<PointKey>& onLoop, double& volume) {
+  if (loop.size() < 3) return std::nullopt;
+  glm::dvec3 c(0.0);
+  for (const glm::dvec3& p : loop) c += p;
+  c /= double(loop.size());
+  glm::dvec3 area(0.0);
+  double fan = 0.0;
+  for (std::size_t i = 0; i < loop.size(); ++i) {
+    const glm::dvec3& a = loop[i];
+    const glm::dvec3& b = loop[(i + 1) % loop.size()];
+    area += glm::cross(b - c, a - c);
+    fan += glm::dot(c, glm::cross(b, a));
+  }
+  const double length = glm::length(area);
+  if (!(length > 0.0)) return std::nullopt;
+  const glm::dvec3 n = area / length;
+  double radius = 0.0, thickness = 0.0, scale = 0.0;
+  for (const glm::dvec3& p : loop) {
+    const double h = glm::dot(p - c, n);
+    thickness = std::max(thickness, std::abs(h));
+    radius = std::max(radius, glm::length(p - c - h * n));
+    scale = std::max(scale, glm::compMax(glm::abs(p)));
+  }
+  if (!(thickness <= 1e-3 * radius)) return std::nullopt;
+  // The rest of the mesh behind the plane, clear of the loop's slab and of rounding.
+  const double behind = thickness + 1e-6 * (scale + radius);
+  for (std::uint32_t i : m.indices) {
+    const glm::dvec3 p(m.positions[i]);
+    if (glm::dot(p - c, n) < -behind) continue;
+    if (!std::binary_search(onLoop.begin(), onLoop.end(), keyOf(m.positions[i])))
+      return std::nullopt;
+  }
+  volume += fan;
+  // Widened by float's rounding of what they are stored in.
+  const float grow = 1.0f + 1e-6f;
+  return SolidCap{glm::vec3(c), glm::vec3(n), float(radius) * grow + 1e-7f * float(scale),
+                  float(thickness) * grow + 1e-7f * float(scale)};
+}
+
+}  // namespace
+
+std::optional<SolidBounds> solidOf(const Mesh& m) {
+  if (m.indices.size() < 12) return std::nullopt;  // a solid needs four faces
   const std::size_t triangles = m.indices.size() / 3;
   EdgeTable edges(triangles, [&](std::uint32_t t) {
     return std::array<glm::vec3, 3>{m.positions[m.indices[3 * t]],
@@ -345,16 +403,65 @@ bool isOutwardClosedSolid(const Mesh& m) {
   double volume = 0.0;
   for (std::uint32_t t = 0; t < triangles; ++t) {
     for (std::uint32_t e = 0; e < 3; ++e)
-      if (edges.insert(3 * t + e) != 3 * t + e) return false;  // a directed edge twice
+      if (edges.insert(3 * t + e) != 3 * t + e) return std::nullopt;  // a directed edge twice
     const auto [a, b] = edges.ends(3 * t);
     const glm::vec3 c = edges.ends(3 * t + 2).first;
     volume += glm::dot(glm::dvec3(a), glm::cross(glm::dvec3(b), glm::dvec3(c)));
   }
+  // The edges with no neighbour across them, by their start.
+  std::vector<std::pair<PointKey, std::uint32_t>> boundary;
   for (std::uint32_t edge = 0; edge < 3 * triangles; ++edge) {
     const auto [a, b] = edges.ends(edge);
-    if (edges.find(b, a) == edges.kNone) return false;  // no neighbour across it
+    if (edges.find(b, a) == edges.kNone) boundary.emplace_back(keyOf(a), edge);
   }
-  return volume > 0.0;
+  SolidBounds solid{glm::vec3(std::numeric_limits<float>::max()),
+                    glm::vec3(-std::numeric_limits<float>::max()),
+                    {}};
+  for (std::uint32_t i : m.indices) {
+    solid.lo = glm::min(solid.lo, m.positions[i]);
+    solid.hi = glm::max(solid.hi, m.positions[i]);
+  }
+  if (!boundary.empty()) {
+    std::sort(boundary.begin(), boundary.end());
+    for (std::size_t i = 1; i < boundary.size(); ++i)
+      if (boundary[i].first == boundary[i - 1].first) return std::nullopt;  // loops that touch
+    // The loops: from each edge not yet taken, the edge that starts where it ends, until the
+    // first again.
+    std::vector<char> taken(boundary.size(), 0);
+    std::vector<glm::dvec3> loop;
+    std::vector<PointKey> onLoop;
+    for (std::size_t first = 0; first < boundary.size(); ++first) {
+      if (taken[first]) continue;
+      if (solid.caps.size() == std::size_t(kMaxSolidCaps)) return std::nullopt;
+      loop.clear();
+      onLoop.clear();
+      for (std::size_t e = first;;) {
+        taken[e] = 1;
+        const auto [a, b] = edges.ends(boundary[e].second);
+        loop.emplace_back(a);
+        onLoop.push_back(boundary[e].first);
+        const PointKey end = keyOf(b);
+        const auto next = std::lower_bound(boundary.begin(), boundary.end(), end,
+                                           [](const std::pair<PointKey, std::uint32_t>& x,
+                                              const PointKey& k) { return x.first < k; });
+        if (next == boundary.end() || next->first != end) return std::nullopt;  // no way on
+        e = std::size_t(next - boundary.begin());
+        if (e == first) break;
+        if (taken[e]) return std::nullopt;  // into another loop: not simple
+      }
+      std::sort(onLoop.begin(), onLoop.end());
+      const std::optional<SolidCap> cap = capOf(loop, m, onLoop, volume);
+      if (!cap) return std::nullopt;
+      solid.caps.push_back(*cap);
+    }
+  }
+  if (!(volume > 0.0)) return std::nullopt;
+  return solid;
+}
+
+bool isOutwardClosedSolid(const Mesh& m) {
+  const std::optional<SolidBounds> solid = solidOf(m);
+  return solid && solid->caps.empty();
 }
 
 std::vector<GpuOccluder> gatherOccluders(const Scene& scene, std::vector<SolidBounds>* solids,
@@ -398,15 +505,11 @@ std::vector<GpuOccluder> gatherOccluders(const Scene& scene, std::vector<SolidBo
           }
         }
         // Past kMaxSolids a closed mesh keeps all its faces (as an open one does).
-        if (!solids || solids->size() >= std::size_t(kMaxSolids) || !isOutwardClosedSolid(m))
-          return false;
-        SolidBounds b{glm::vec3(1e30f), glm::vec3(-1e30f)};
-        for (const glm::vec3& p : m.positions) {
-          b.lo = glm::min(b.lo, p);
-          b.hi = glm::max(b.hi, p);
-        }
+        if (!solids || solids->size() >= std::size_t(kMaxSolids)) return false;
+        std::optional<SolidBounds> b = solidOf(m);
+        if (!b) return false;
         solid = int(solids->size());
-        solids->push_back(b);
+        solids->push_back(std::move(*b));
         return false;
       },
       [&](const glm::vec3& a, const glm::vec3& b, const glm::vec3& c, std::uint32_t i) {

@@ -16,10 +16,10 @@ namespace linea {
 // `boxes`, a mesh that is a box (boxOf) is one box occluder instead of its 12 triangles; with
 // `quads`, two triangles of a mesh that share an edge and make a planar convex quadrilateral are
 // one quad occluder (types.glsl), found greedily in the mesh's order. When
-// `solids` is given, the other meshes that are closed and wound outwards (every edge, by
-// position, shared by exactly two triangles in opposite directions; positive volume) are
-// recorded there and their triangles and quads marked with the solid's index (light_buffer.h,
-// SolidBounds), so that each light's cells can leave out the faces that turn their back on it.
+// `solids` is given, the other meshes that are solids (solidOf: closed and wound outwards, or so
+// but for planar openings) are recorded there and their triangles and quads marked with the
+// solid's index (light_buffer.h, SolidBounds), so that each light's cells and each screen tile's
+// list can leave out the faces that turn their back on it.
 // With `receivers`, the receiver groups (GpuReceiverGroup, types.glsl) are made too: each mesh's
 // triangles and quads ordered by plane, each plane's run of two or more one group; see
 // ReceiverGroups.
@@ -46,7 +46,15 @@ struct ReceiverGroups {
 // convex solid (visibility.glsl, hiddenByBox) rather than as its faces.
 std::optional<GpuOccluder> boxOf(const Mesh& mesh);
 
-// Whether the mesh is a closed surface wound outwards (as gatherOccluders decides).
+// The solid a mesh is (SolidBounds), as gatherOccluders decides: a surface wound outwards (the
+// volume it closes positive) whose every edge, by position, two triangles share in opposite
+// directions, but for edges of one triangle only that form at most kMaxSolidCaps simple loops,
+// each planar (within a thousandth of its radius) with every other point of the mesh behind its
+// plane: an opening, which its planar polygon closes. Nothing for any other mesh.
+inline constexpr int kMaxSolidCaps = 8;
+std::optional<SolidBounds> solidOf(const Mesh& mesh);
+
+// Whether the mesh is a closed surface wound outwards: a solid with no openings.
 bool isOutwardClosedSolid(const Mesh& mesh);
 
 // How many occluders the GPU's light buffers hold for the scene (gatherOccluders with boxes and

@@ -111,7 +111,9 @@ MeshData cone(float r0, float r1, float h, int segments) {
   const float slope = (r0 - r1) / h;
   for (int j = 0; j < 2; ++j)
     for (int i = 0; i <= segments; ++i) {
-      const float ph = 2.0f * kPi * float(i) / float(segments);
+      // The seam's two columns at the same angle, bit for bit (sin 2 pi is not 0 in float):
+      // an edge there is then one edge of two triangles, as a closed surface needs.
+      const float ph = i == segments ? 0.0f : 2.0f * kPi * float(i) / float(segments);
       const glm::vec3 dir(std::cos(ph), 0.0f, -std::sin(ph));
       m.positions.push_back((j ? r1 : r0) * dir + glm::vec3(0, j ? h : 0.0f, 0));
       m.normals.push_back(glm::normalize(dir + glm::vec3(0, slope, 0)));

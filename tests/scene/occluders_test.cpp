@@ -16,6 +16,7 @@
 
 #include "core/chebyshev.h"
 #include "core/shared_math.h"
+#include "core/tile_lists.h"
 #include "scene/shapes.h"
 
 namespace linea {
@@ -129,6 +130,124 @@ TEST(Occluders, ClosedSolidsAreRecognised) {
                            doubled.positions.end());
   for (std::uint32_t i : indices) doubled.indices.push_back(i + n);
   EXPECT_FALSE(isOutwardClosedSolid(doubled));
+}
+
+// The mesh less its triangles whose normal points along `n` (a box's face, an opening).
+Mesh without(Mesh m, const vec3& n) {
+  std::vector<std::uint32_t> kept;
+  for (std::size_t i = 0; i < m.indices.size(); i += 3) {
+    const vec3 p0 = m.positions[m.indices[i]], p1 = m.positions[m.indices[i + 1]],
+               p2 = m.positions[m.indices[i + 2]];
+    if (glm::dot(glm::normalize(glm::cross(p1 - p0, p2 - p0)), n) > 0.99f) continue;
+    kept.insert(kept.end(), m.indices.begin() + long(i), m.indices.begin() + long(i) + 3);
+  }
+  m.indices = kept;
+  return m;
+}
+
+// Meshes closed but for planar openings are solids with a cap for each opening: its plane
+// (outward normal), centre and radius hold the opening's loop. Not where an opening is not
+// planar, where the mesh reaches past an opening's plane, where the mesh is wound inwards,
+// where openings touch, or past kMaxSolidCaps of them.
+TEST(Occluders, OpenSolidsAreRecognisedWithTheirOpenings) {
+  auto near = [](const vec3& x, const vec3& y) { return glm::length(x - y) < 1e-5f; };
+  {
+    const std::optional<SolidBounds> tube = solidOf(meshOf(shapes::cone(0.5f, 0.25f, 2.0f, 32)));
+    ASSERT_TRUE(tube);
+    ASSERT_EQ(tube->caps.size(), 2u);
+    const SolidCap& bottom = tube->caps[0].centre.y < 1.0f ? tube->caps[0] : tube->caps[1];
+    const SolidCap& top = &bottom == &tube->caps[0] ? tube->caps[1] : tube->caps[0];
+    EXPECT_TRUE(near(bottom.centre, vec3(0))) << bottom.centre.y;
+    EXPECT_TRUE(near(bottom.normal, vec3(0, -1, 0)));
+    EXPECT_NEAR(bottom.radius, 0.5f, 1e-5f);
+    EXPECT_TRUE(near(top.centre, vec3(0, 2, 0)));
+    EXPECT_TRUE(near(top.normal, vec3(0, 1, 0)));
+    EXPECT_NEAR(top.radius, 0.25f, 1e-5f);
+    EXPECT_LT(top.thickness, 1e-6f);
+    EXPECT_TRUE(near(tube->lo, vec3(-0.5f, 0, -0.5f)));
+    EXPECT_TRUE(near(tube->hi, vec3(0.5f, 2, 0.5f)));
+    EXPECT_FALSE(isOutwardClosedSolid(meshOf(shapes::cone(0.5f, 0.25f, 2.0f, 32))));
+  }
+  {
+    // A box without its lid: one opening, facing up, the lid's square in it.
+    const std::optional<SolidBounds> tray =
+        solidOf(without(meshOf(shapes::box(vec3(1, 0.5f, 2))), vec3(0, 1, 0)));
+    ASSERT_TRUE(tray);
+    ASSERT_EQ(tray->caps.size(), 1u);
+    EXPECT_TRUE(near(tray->caps[0].centre, vec3(0, 0.5f, 0)));
+    EXPECT_TRUE(near(tray->caps[0].normal, vec3(0, 1, 0)));
+    EXPECT_NEAR(tray->caps[0].radius, std::sqrt(5.0f), 1e-5f);
+    // A box with its lid is closed: no caps.
+    const std::optional<SolidBounds> closed = solidOf(meshOf(shapes::box(vec3(1, 0.5f, 2))));
+    ASSERT_TRUE(closed);
+    EXPECT_TRUE(closed->caps.empty());
+    // Without two opposite faces (a square tube) two openings; without two faces that share an
+    // edge, one opening that is not planar.
+    EXPECT_EQ(solidOf(without(without(meshOf(shapes::box(vec3(1))), vec3(0, 1, 0)), vec3(0, -1, 0)))
+                  ->caps.size(),
+              2u);
+    EXPECT_FALSE(
+        solidOf(without(without(meshOf(shapes::box(vec3(1))), vec3(0, 1, 0)), vec3(1, 0, 0))));
+  }
+  // Wound inwards (a room seen from inside, without its ceiling): no solid.
+  Mesh inverted = without(meshOf(shapes::box(vec3(1))), vec3(0, 1, 0));
+  for (std::size_t i = 0; i < inverted.indices.size(); i += 3)
+    std::swap(inverted.indices[i + 1], inverted.indices[i + 2]);
+  EXPECT_FALSE(solidOf(inverted));
+  // A rim point lifted off its opening's plane, or the far rim reaching past the near rim's
+  // plane (a tube folded back on itself): no solid.
+  {
+    Mesh bent = meshOf(shapes::cone(0.5f, 0.5f, 1.0f, 16));
+    for (vec3& p : bent.positions)
+      if (p.y > 0.5f && p.x > 0.45f) p.y += 0.05f;
+    EXPECT_FALSE(solidOf(bent));
+    Mesh folded = meshOf(shapes::cone(0.5f, 0.2f, 1.0f, 16));
+    for (vec3& p : folded.positions)
+      if (p.y > 0.5f) p.y = -0.5f;  // the narrow rim below the wide one
+    EXPECT_FALSE(solidOf(folded));
+  }
+  // A tube whose seam does not close (its two columns a float step apart): its seam is open, and
+  // the loop around the openings and the seam is not planar.
+  {
+    Mesh seam = meshOf(shapes::cone(0.5f, 0.5f, 1.0f, 16));
+    for (std::size_t i = 0; i < seam.positions.size(); ++i)
+      if (i % 17 == 16) seam.positions[i].z = std::nextafter(seam.positions[i].z, 1.0f);
+    EXPECT_FALSE(solidOf(seam));
+  }
+  // Many openings: a closed 32-sided prism (a tube with its ends) less every other side, one
+  // opening each: up to kMaxSolidCaps a solid. Less two sides that meet: no solid (the
+  // openings touch).
+  auto prismLess = [](const std::vector<int>& sides) {
+    Mesh m = meshOf(shapes::cone(1.0f, 1.0f, 1.0f, 32));
+    const auto bottom = std::uint32_t(m.positions.size()), row = 33u;
+    m.positions.push_back(vec3(0, 0, 0));
+    m.positions.push_back(vec3(0, 1, 0));
+    for (std::uint32_t i = 0; i < 32; ++i) {
+      m.indices.insert(m.indices.end(), {bottom, i + 1, i});
+      m.indices.insert(m.indices.end(), {bottom + 1, row + i, row + i + 1});
+    }
+    std::vector<std::uint32_t> kept;
+    for (std::size_t t = 0; t < m.indices.size() / 3; ++t)
+      if (t >= 64 || std::find(sides.begin(), sides.end(), int(t / 2)) == sides.end())
+        kept.insert(kept.end(), m.indices.begin() + long(3 * t),
+                    m.indices.begin() + long(3 * t + 3));
+    m.indices = kept;
+    return m;
+  };
+  {
+    const std::optional<SolidBounds> closed = solidOf(prismLess({}));
+    ASSERT_TRUE(closed);
+    EXPECT_TRUE(closed->caps.empty());
+  }
+  std::vector<int> sides;
+  for (int k = 0; k < kMaxSolidCaps; ++k) sides.push_back(2 * k);
+  const std::optional<SolidBounds> most = solidOf(prismLess(sides));
+  ASSERT_TRUE(most);
+  EXPECT_EQ(most->caps.size(), std::size_t(kMaxSolidCaps));
+  for (const SolidCap& cap : most->caps) EXPECT_NEAR(glm::length(cap.normal), 1.0f, 1e-6f);
+  sides.push_back(2 * kMaxSolidCaps);
+  EXPECT_FALSE(solidOf(prismLess(sides)));
+  EXPECT_FALSE(solidOf(prismLess({0, 1})));
 }
 
 // A box mesh, turned any way, is recognised with its centre and edges; other solids are not.
@@ -403,7 +522,11 @@ TEST(Occluders, QuadsShadowAsTheirTriangles) {
     LightBuffers tris, paired;
     tris.occluders = gatherOccluders(scene);
     paired.occluders = gatherOccluders(scene, &paired.solids, false, true);
-    ASSERT_EQ(paired.solids.size(), 12u);  // the box meshes and the pyramids
+    // The box meshes and the pyramids, closed; the tubes and cones, open at both ends.
+    ASSERT_EQ(paired.solids.size(), 24u);
+    EXPECT_EQ(std::count_if(paired.solids.begin(), paired.solids.end(),
+                            [](const SolidBounds& solid) { return solid.caps.size() == 2; }),
+              12);
     for (const GpuOccluder& o : paired.occluders)
       quads += shared::occluderKind(o) == shared::LINEA_OCCLUDER_QUAD;
     const std::vector<GpuLinearLight> lt = lightsOf(tris, a, b, a2, b2, X);
@@ -686,6 +809,125 @@ TEST(Occluders, BackFacesOfSolidsChangeNoShadow) {
   EXPECT_GT(compared, 20000);
   EXPECT_GT(shadowed, 2000);
   EXPECT_LT(double(kept), 0.8 * double(all));  // the back faces were left out
+}
+
+// The screen tiles' lists leave out the faces of solids that no point of a tile faces, where
+// no light triangle of the tile reaches an opening (tile_lists.cpp, SolidFacing): the shading
+// through them is each fragment's own walk over every face, on random scenes of open tubes and
+// cones (some beside the light, as a desk lamp's arm; one around a light), trays (boxes without
+// their lids) and closed boxes, with receivers on their surfaces from either side (inside the
+// tubes too) and on a floor.
+TEST(Occluders, FacesNoPointOfATileFacesChangeNoShadow) {
+  std::mt19937 rng(59);
+  std::uniform_real_distribution<float> U(0.0f, 1.0f);
+  const ChebFit fit = fitSpecularLobe(20.0f, {});
+  long compared = 0, shadowed = 0, beyond = 0;
+  double worst = 0.0;
+  std::size_t listed = 0, listedAll = 0;
+  for (int trial = 0; trial < 4; ++trial) {
+    Scene scene;
+    scene.materials.push_back(Material{});
+    const vec3 a(-2.0f, 2.5f + U(rng), -0.5f + U(rng)), b(2.0f, 2.5f + U(rng), U(rng));
+    const vec3 a2(-2.0f, 0.8f, 0.0f), b2(2.0f, 1.0f, 0.3f);
+    for (int k = 0; k < 24; ++k) {
+      const glm::mat3 turn(glm::rotate(glm::mat4(1.0f), 6.0f * U(rng),
+                                       glm::normalize(vec3(U(rng), U(rng), U(rng)) + 0.01f)));
+      const float r = 0.03f + 0.15f * U(rng);
+      Mesh m = k % 4 == 3   ? meshOf(shapes::box(vec3(r, 0.5f * r + 0.02f, 1.5f * r)))
+               : k % 4 == 2 ? without(meshOf(shapes::box(vec3(1.5f * r, r, r))), vec3(0, 1, 0))
+                            : meshOf(shapes::cone(r, k % 4 ? r : 0.5f * r, 0.3f + U(rng), 16));
+      // Beside the upper light (a lamp's arm), or anywhere between the lights and the floor.
+      const vec3 c = k < 4 ? glm::mix(a, b, U(rng)) + vec3(0.0f, 0.05f + 0.1f * U(rng), 0.1f)
+                           : vec3(4.0f * U(rng) - 2.0f, 2.0f * U(rng), 4.0f * U(rng) - 2.0f);
+      for (vec3& p : m.positions) p = c + turn * p;
+      scene.meshes.push_back(m);
+    }
+    // A tube around the lower light's middle: the light runs through it.
+    {
+      Mesh m = meshOf(shapes::cone(0.15f, 0.15f, 0.8f, 16));
+      const vec3 axis = glm::normalize(b2 - a2), mid = 0.5f * (a2 + b2) - 0.4f * axis;
+      const vec3 side = glm::normalize(glm::cross(axis, vec3(0, 0, 1))),
+                 front = glm::cross(side, axis);
+      for (vec3& p : m.positions) p = mid + p.x * side + p.y * axis + p.z * front;
+      scene.meshes.push_back(m);
+    }
+    scene.meshes.push_back(meshOf(shapes::square(), vec3(0, -0.5f, 0), 6.0f));  // the floor
+    LightBuffers full, culled;
+    full.occluders = gatherOccluders(scene, nullptr, false, true);
+    culled.occluders = gatherOccluders(scene, &culled.solids, false, true);
+    ASSERT_EQ(culled.solids.size(), scene.meshes.size() - 1);
+    std::vector<GpuLinearLight> lf, lc;
+    for (const auto& [p, q] : {std::pair{a, b}, std::pair{a2, b2}}) {
+      lf.push_back(gpuLinearLight(p, q, vec3(1), appendLinearLightCells(full, p, q, 36), 36));
+      lc.push_back(gpuLinearLight(p, q, vec3(1), appendLinearLightCells(culled, p, q, 36), 36));
+    }
+    // The G-buffer: in each block of 4 x 4 pixels a small patch on a receiver (from either
+    // side of a mesh's surface, or on the floor), or scattered points (tiles across depths).
+    const int w = 48, h = 36;
+    std::vector<vec4> positions(std::size_t(w * h), vec4(0.0f)), normals(positions.size());
+    for (int by = 0; by < h; by += 4)
+      for (int bx = 0; bx < w; bx += 4) {
+        vec3 P, N;
+        randomReceiver(scene, int(U(rng) * 1000.0f), rng, P, N);
+        if (U(rng) < 0.3f) N = -N;
+        const bool scattered = U(rng) < 0.15f;
+        const vec3 du = 0.004f * glm::normalize(glm::cross(N, vec3(0.3f, 0.5f, 0.8f))),
+                   dv = glm::cross(N, du);
+        for (int y = by; y < by + 4; ++y)
+          for (int x = bx; x < bx + 4; ++x) {
+            vec3 p = P + float(x - bx) * du + float(y - by) * dv, n = N;
+            if (scattered) randomReceiver(scene, int(U(rng) * 1000.0f), rng, p, n);
+            positions[std::size_t(y * w + x)] = vec4(p, 1.0f);
+            normals[std::size_t(y * w + x)] = vec4(n, 0.0f);
+          }
+      }
+    const PositionImage image{positions.data(), w, h, normals.data()};
+    const TileLists tiles = buildTileLists(culled, lc, 2, image, 4);
+    LightBuffers noSolids = culled;
+    noSolids.solids.clear();  // the same cells, no face left out by the tiles
+    const TileLists allFaces = buildTileLists(noSolids, lc, 2, image, 4);
+    listed += tiles.entries.size();
+    listedAll += allFaces.entries.size();
+    std::vector<GpuCell> cells = culled.cells;
+    std::vector<GpuCellEntry> entries = culled.entries;
+    for (GpuCell c : tiles.cells) {
+      c.first += unsigned(culled.entries.size());
+      cells.push_back(c);
+    }
+    entries.insert(entries.end(), tiles.entries.begin(), tiles.entries.end());
+    for (int y = 0; y < h; ++y)
+      for (int x = 0; x < w; ++x) {
+        const vec3 P(positions[std::size_t(y * w + x)]), N(normals[std::size_t(y * w + x)]);
+        for (std::size_t l = 0; l < 2; ++l) {
+          const vec4 own = Shading{full, lf}.linear(l, P, N, fit);
+          const vec4 open = shared::linearLightShadowed(P, N, N, lf[l], fit, false);
+          vec4 got;
+          {
+            const shared::ShadowBufferBinding bind(
+                {lc.data(), culled.occluders.data(), cells.data(), entries.data()});
+            got = shared::linearLightShadowedIn(
+                P, N, N, lc[l], fit, true,
+                int(culled.cells.size() + tiles.cellOf(x / 4, y / 4, int(l))), -1);
+          }
+          if (own.w != 0.0f || got.w != 0.0f) continue;  // past the walks' bound
+          ++compared;
+          shadowed += own.x < 0.999f * open.x;
+          const double d = std::max(std::abs(got.x - own.x) / (1.0f + open.x),
+                                    std::abs(got.y - own.y) / (1.0f + open.y));
+          worst = std::max(worst, d);
+          beyond += d > 1e-5;
+          ASSERT_LT(d, 1e-3) << "trial " << trial << " pixel " << x << "," << y << " light " << l;
+        }
+      }
+  }
+  std::printf(
+      "%ld fragment-lights compared, %ld shadowed, %ld beyond 1e-5 (worst %.2g); tile "
+      "lists %zu entries, %zu with every face\n",
+      compared, shadowed, beyond, worst, listed, listedAll);
+  EXPECT_GT(compared, 10000);
+  EXPECT_GT(shadowed, compared / 5);
+  EXPECT_LT(beyond, compared / 1000);
+  EXPECT_LT(double(listed), 0.95 * double(listedAll));  // faces were left out
 }
 
 }  // namespace
