@@ -5,6 +5,7 @@
 
 #include <map>
 #include <optional>
+#include <set>
 #include <string>
 #include <vector>
 
@@ -100,6 +101,7 @@ struct BenchRun {
   std::string sceneDir;
   BenchResults results;
   Scene generated(const std::string& name, int level = 0);  // linea scene NAME, loaded
+  std::set<std::string> written;                            // the scenes generated this run
   gpu::RenderSettings settings() const;                     // the run's size, defaults
   void progress(const std::string& line) const;
 };

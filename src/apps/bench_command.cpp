@@ -117,7 +117,9 @@ ImageError256 errorAgainst(const gpu::Frame& frame, const gpu::Frame& reference)
 Scene BenchRun::generated(const std::string& name, int level) {
   const std::string path =
       (fs::path(sceneDir) / (name + (level ? "-" + std::to_string(level) : "") + ".gltf")).string();
-  if (!fs::exists(path)) generateScene(name, level)->write(path);
+  // Written afresh once in every run: a file left by an earlier run holds what the generator
+  // made then (a scene generated before a change was measured as if after it).
+  if (written.insert(path).second) generateScene(name, level)->write(path);
   return loadGltf(path);
 }
 

@@ -9,10 +9,18 @@ namespace {
 TEST(BenchCli, WritesResultsReportAndPlotData) {
   TempDir dir;
   const fs::path out = dir.path() / "bench";
+  // A scene left by an earlier run (of another generator) is made afresh, not measured.
+  fs::create_directories(out / "scenes");
+  writeText(out / "scenes" / "cafeteria.gltf",
+            readText(fs::path(LINEA_SOURCE_DIR) / "models" / "default.gltf"));
   const RunResult r = runLinea({"bench", "--suites", "table2,table3,cafeteria", "--size", "48x36",
                                 "--frames", "1", "-o", out.string()},
                                dir.path());
   ASSERT_EQ(r.status, 0) << describe(r);
+  const RunResult fresh =
+      runLinea({"scene", "cafeteria", "-o", (dir.path() / "fresh.gltf").string()}, dir.path());
+  ASSERT_EQ(fresh.status, 0) << describe(fresh);
+  EXPECT_EQ(readText(out / "scenes" / "cafeteria.gltf"), readText(dir.path() / "fresh.gltf"));
   const json j = json::parse(readText(out / "results.json"));
   EXPECT_TRUE(j.contains("machine"));
   EXPECT_FALSE(j["machine"]["gl_renderer"].get<std::string>().empty());
