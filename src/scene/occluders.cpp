@@ -400,19 +400,36 @@ std::optional<SolidBounds> solidOf(const Mesh& m) {
                                     m.positions[m.indices[3 * t + 1]],
                                     m.positions[m.indices[3 * t + 2]]};
   });
-  double volume = 0.0;
-  for (std::uint32_t t = 0; t < triangles; ++t) {
+  for (std::uint32_t t = 0; t < triangles; ++t)
     for (std::uint32_t e = 0; e < 3; ++e)
       if (edges.insert(3 * t + e) != 3 * t + e) return std::nullopt;  // a directed edge twice
-    const auto [a, b] = edges.ends(3 * t);
-    const glm::vec3 c = edges.ends(3 * t + 2).first;
-    volume += glm::dot(glm::dvec3(a), glm::cross(glm::dvec3(b), glm::dvec3(c)));
-  }
+  // The mesh's parts: triangles joined across the edges they share (union-find with path
+  // halving). Each part must close a positive volume of its own: a part wound inwards inside
+  // another's bounds (an inside-out box in a mesh whose total volume is positive) would have
+  // rays cross its faces in the other order than the rules assume (SolidBounds).
+  std::vector<std::uint32_t> part(triangles);
+  for (std::uint32_t t = 0; t < triangles; ++t) part[t] = t;
+  auto root = [&](std::uint32_t t) {
+    while (part[t] != t) t = part[t] = part[part[t]];
+    return t;
+  };
   // The edges with no neighbour across them, by their start.
   std::vector<std::pair<PointKey, std::uint32_t>> boundary;
   for (std::uint32_t edge = 0; edge < 3 * triangles; ++edge) {
     const auto [a, b] = edges.ends(edge);
-    if (edges.find(b, a) == edges.kNone) boundary.emplace_back(keyOf(a), edge);
+    const std::uint32_t reverse = edges.find(b, a);
+    if (reverse == edges.kNone) {
+      boundary.emplace_back(keyOf(a), edge);
+      continue;
+    }
+    const std::uint32_t x = root(edge / 3), y = root(reverse / 3);
+    if (x != y) part[x] = y;
+  }
+  std::vector<double> volume(triangles, 0.0);  // six times each part's, at its root
+  for (std::uint32_t t = 0; t < triangles; ++t) {
+    const auto [a, b] = edges.ends(3 * t);
+    const glm::vec3 c = edges.ends(3 * t + 2).first;
+    volume[root(t)] += glm::dot(glm::dvec3(a), glm::cross(glm::dvec3(b), glm::dvec3(c)));
   }
   SolidBounds solid{glm::vec3(std::numeric_limits<float>::max()),
                     glm::vec3(-std::numeric_limits<float>::max()),
@@ -426,7 +443,7 @@ std::optional<SolidBounds> solidOf(const Mesh& m) {
     for (std::size_t i = 1; i < boundary.size(); ++i)
       if (boundary[i].first == boundary[i - 1].first) return std::nullopt;  // loops that touch
     // The loops: from each edge not yet taken, the edge that starts where it ends, until the
-    // first again.
+    // first again; each within one part.
     std::vector<char> taken(boundary.size(), 0);
     std::vector<glm::dvec3> loop;
     std::vector<PointKey> onLoop;
@@ -435,8 +452,10 @@ std::optional<SolidBounds> solidOf(const Mesh& m) {
       if (solid.caps.size() == std::size_t(kMaxSolidCaps)) return std::nullopt;
       loop.clear();
       onLoop.clear();
+      const std::uint32_t loopPart = root(boundary[first].second / 3);
       for (std::size_t e = first;;) {
         taken[e] = 1;
+        if (root(boundary[e].second / 3) != loopPart) return std::nullopt;
         const auto [a, b] = edges.ends(boundary[e].second);
         loop.emplace_back(a);
         onLoop.push_back(boundary[e].first);
@@ -450,12 +469,13 @@ std::optional<SolidBounds> solidOf(const Mesh& m) {
         if (taken[e]) return std::nullopt;  // into another loop: not simple
       }
       std::sort(onLoop.begin(), onLoop.end());
-      const std::optional<SolidCap> cap = capOf(loop, m, onLoop, volume);
+      const std::optional<SolidCap> cap = capOf(loop, m, onLoop, volume[loopPart]);
       if (!cap) return std::nullopt;
       solid.caps.push_back(*cap);
     }
   }
-  if (!(volume > 0.0)) return std::nullopt;
+  for (std::uint32_t t = 0; t < triangles; ++t)
+    if (part[t] == t && !(volume[t] > 0.0)) return std::nullopt;
   return solid;
 }
 

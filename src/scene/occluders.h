@@ -46,11 +46,13 @@ struct ReceiverGroups {
 // convex solid (visibility.glsl, hiddenByBox) rather than as its faces.
 std::optional<GpuOccluder> boxOf(const Mesh& mesh);
 
-// The solid a mesh is (SolidBounds), as gatherOccluders decides: a surface wound outwards (the
-// volume it closes positive) whose every edge, by position, two triangles share in opposite
-// directions, but for edges of one triangle only that form at most kMaxSolidCaps simple loops,
-// each planar (within a thousandth of its radius) with every other point of the mesh behind its
-// plane: an opening, which its planar polygon closes. Nothing for any other mesh.
+// The solid a mesh is (SolidBounds), as gatherOccluders decides: a surface whose every edge, by
+// position, two triangles share in opposite directions, but for edges of one triangle only that
+// form at most kMaxSolidCaps simple loops, each planar (within a thousandth of its radius) with
+// every other point of the mesh behind its plane: an opening, which its planar polygon closes;
+// and wound outwards, each of its parts (triangles joined across the edges they share, with
+// their openings' polygons) closing a positive volume. Nothing for any other mesh (a hollow
+// shell, whose cavity is wound inwards, included).
 inline constexpr int kMaxSolidCaps = 8;
 std::optional<SolidBounds> solidOf(const Mesh& mesh);
 

@@ -183,9 +183,10 @@ TEST(Occluders, OpenSolidsAreRecognisedWithTheirOpenings) {
     EXPECT_TRUE(closed->caps.empty());
     // Without two opposite faces (a square tube) two openings; without two faces that share an
     // edge, one opening that is not planar.
-    EXPECT_EQ(solidOf(without(without(meshOf(shapes::box(vec3(1))), vec3(0, 1, 0)), vec3(0, -1, 0)))
-                  ->caps.size(),
-              2u);
+    const std::optional<SolidBounds> squareTube =
+        solidOf(without(without(meshOf(shapes::box(vec3(1))), vec3(0, 1, 0)), vec3(0, -1, 0)));
+    ASSERT_TRUE(squareTube);
+    EXPECT_EQ(squareTube->caps.size(), 2u);
     EXPECT_FALSE(
         solidOf(without(without(meshOf(shapes::box(vec3(1))), vec3(0, 1, 0)), vec3(1, 0, 0))));
   }
@@ -213,6 +214,68 @@ TEST(Occluders, OpenSolidsAreRecognisedWithTheirOpenings) {
     for (std::size_t i = 0; i < seam.positions.size(); ++i)
       if (i % 17 == 16) seam.positions[i].z = std::nextafter(seam.positions[i].z, 1.0f);
     EXPECT_FALSE(solidOf(seam));
+  }
+  // A tray whose floor is a pyramid: below the rim a solid; its apex above the rim (in front of
+  // the opening's plane, the volume still positive) none.
+  auto tray = [](float apex) {
+    Mesh m;
+    m.positions = {{-1, -0.5f, -1}, {1, -0.5f, -1}, {1, -0.5f, 1}, {-1, -0.5f, 1}, {-1, 0.5f, -1},
+                   {1, 0.5f, -1},   {1, 0.5f, 1},   {-1, 0.5f, 1}, {0, apex, 0}};
+    for (std::uint32_t i = 0; i < 4; ++i) {
+      const std::uint32_t j = (i + 1) % 4;
+      m.indices.insert(m.indices.end(), {i, 4 + j, j, i, 4 + i, 4 + j, 8, i, j});
+    }
+    return m;
+  };
+  {
+    const std::optional<SolidBounds> low = solidOf(tray(0.3f));
+    ASSERT_TRUE(low);
+    ASSERT_EQ(low->caps.size(), 1u);
+    EXPECT_TRUE(near(low->caps[0].normal, vec3(0, 1, 0)));
+    EXPECT_FALSE(solidOf(tray(0.7f)));
+  }
+  // Openings that touch: an octahedron less two faces that share a corner; less one, a solid.
+  auto octahedronLess = [](const std::vector<int>& faces) {
+    Mesh m;
+    m.positions = {{1, 0, 0}, {-1, 0, 0}, {0, 1, 0}, {0, -1, 0}, {0, 0, 1}, {0, 0, -1}};
+    int f = 0;
+    for (std::uint32_t x : {0u, 1u})
+      for (std::uint32_t y : {2u, 3u})
+        for (std::uint32_t z : {4u, 5u}) {
+          // Wound outwards: (x, y, z) when the octant's signs multiply to +1.
+          const bool even = (x == 0) == (y == 2) ? z == 4 : z == 5;
+          if (std::find(faces.begin(), faces.end(), f++) != faces.end()) continue;
+          if (even)
+            m.indices.insert(m.indices.end(), {x, y, z});
+          else
+            m.indices.insert(m.indices.end(), {x, z, y});
+        }
+    return m;
+  };
+  {
+    ASSERT_TRUE(solidOf(octahedronLess({})));
+    EXPECT_TRUE(solidOf(octahedronLess({}))->caps.empty());
+    const std::optional<SolidBounds> one = solidOf(octahedronLess({0}));
+    ASSERT_TRUE(one);
+    EXPECT_EQ(one->caps.size(), 1u);
+    EXPECT_FALSE(solidOf(octahedronLess({0, 3})));  // (+x, +y, +z) and (+x, -y, -z): corner +x
+  }
+  // A part wound inwards makes no solid, though the mesh's volume is positive: an outward box
+  // with an inside-out box apart from it (rays would cross the small one's faces in the other
+  // order). Two outward boxes are one solid.
+  {
+    auto twoBoxes = [](bool inward) {
+      Mesh m = meshOf(shapes::box(vec3(1)), vec3(3, 0, 0));
+      const Mesh small = meshOf(shapes::box(vec3(0.2f)));
+      const auto base = std::uint32_t(m.positions.size());
+      m.positions.insert(m.positions.end(), small.positions.begin(), small.positions.end());
+      for (std::size_t i = 0; i < small.indices.size(); i += 3)
+        for (int k : {0, inward ? 2 : 1, inward ? 1 : 2})
+          m.indices.push_back(base + small.indices[i + std::size_t(k)]);
+      return m;
+    };
+    EXPECT_TRUE(isOutwardClosedSolid(twoBoxes(false)));
+    EXPECT_FALSE(solidOf(twoBoxes(true)));
   }
   // Many openings: a closed 32-sided prism (a tube with its ends) less every other side, one
   // opening each: up to kMaxSolidCaps a solid. Less two sides that meet: no solid (the
@@ -815,8 +878,8 @@ TEST(Occluders, BackFacesOfSolidsChangeNoShadow) {
 // no light triangle of the tile reaches an opening (tile_lists.cpp, SolidFacing): the shading
 // through them is each fragment's own walk over every face, on random scenes of open tubes and
 // cones (some beside the light, as a desk lamp's arm; one around a light), trays (boxes without
-// their lids) and closed boxes, with receivers on their surfaces from either side (inside the
-// tubes too) and on a floor.
+// their lids) and closed boxes (one around a light), with receivers on their surfaces from either
+// side (inside the tubes too) and on a floor.
 TEST(Occluders, FacesNoPointOfATileFacesChangeNoShadow) {
   std::mt19937 rng(59);
   std::uniform_real_distribution<float> U(0.0f, 1.0f);
@@ -851,6 +914,9 @@ TEST(Occluders, FacesNoPointOfATileFacesChangeNoShadow) {
       for (vec3& p : m.positions) p = mid + p.x * side + p.y * axis + p.z * front;
       scene.meshes.push_back(m);
     }
+    // A closed box the lower light runs through (its cells keep all its faces; the tiles
+    // outside it leave out those turned away).
+    scene.meshes.push_back(meshOf(shapes::box(vec3(0.2f, 0.1f, 0.15f)), glm::mix(a2, b2, 0.85f)));
     scene.meshes.push_back(meshOf(shapes::square(), vec3(0, -0.5f, 0), 6.0f));  // the floor
     LightBuffers full, culled;
     full.occluders = gatherOccluders(scene, nullptr, false, true);
