@@ -165,6 +165,18 @@ TEST_F(Generated, DeskHasItsObjects) {
   // The lamp's arm stands below the tube: it is an occluder above the desk.
   const Bounds lamp = boundsOfMaterial(s, "lamp");
   EXPECT_LT(lamp.lo.y, s.linearLights[0].a.y);
+  // Its cylinders (the lamp's base and arms, the pen holder and pens) are solids open at both
+  // ends, so that the tile lists can leave out their faces turned away (a seam open by a float
+  // step made one of the arms none); the boxes are boxes.
+  int tubes = 0;
+  for (const Mesh& m : s.meshes) {
+    if (m.name != "cylinder") continue;
+    const std::optional<SolidBounds> solid = solidOf(m);
+    ASSERT_TRUE(solid) << "a cylinder of the desk is no solid";
+    EXPECT_EQ(solid->caps.size(), 2u);
+    ++tubes;
+  }
+  EXPECT_EQ(tubes, 7);
 }
 
 TEST_F(Generated, SphereflakeAndTetrahedronCounts) {
