@@ -423,19 +423,27 @@ bool capApart(const SolidCap& cap, const TileCone& c) {
 // (capApart), that face is one of the mesh's. Not where the light's cells kept only the faces
 // lit from it (cellsKeepOnlyLitFaces): those are the faces rays leave through, and each crossing
 // keeps one of its two faces by one rule alone. Decided once per solid and tile (a stamp per
-// tile), for the tile's cone.
+// tile), for the tile's cone; the cells' rule once per solid and light, where the lists first
+// meet the solid's faces (most solids are in no list of most lights).
 struct SolidFacing {
   const std::vector<SolidBounds>& solids;
-  const std::vector<char>* litOnly = nullptr;  // per solid, for the tile's light
+  std::vector<signed char> litOnly;  // per light and solid: 1, 0, -1 not yet known
   std::vector<std::uint32_t> stamp;
   std::vector<char> verdict;
   std::uint32_t now = 0;
+  std::size_t light = 0;      // the tile's light
+  glm::dvec3 lightA, lightB;  // its ends
 
-  explicit SolidFacing(const std::vector<SolidBounds>& s)
-      : solids(s), stamp(s.size(), 0), verdict(s.size(), 0) {}
-  // A new tile, or the same tile's next light.
-  void begin(const std::vector<char>& lit) {
-    litOnly = &lit;
+  SolidFacing(const std::vector<SolidBounds>& s, int lights)
+      : solids(s),
+        litOnly(std::size_t(std::max(lights, 0)) * s.size(), -1),
+        stamp(s.size(), 0),
+        verdict(s.size(), 0) {}
+  // A new tile, or the same tile's next light: light l, a -> b.
+  void begin(int l, const GpuLinearLight& record) {
+    light = std::size_t(l);
+    lightA = glm::dvec3(glm::vec3(record.a));
+    lightB = glm::dvec3(glm::vec3(record.b));
     if (++now == 0) {  // wrapped: no stamp may match
       std::fill(stamp.begin(), stamp.end(), 0u);
       now = 1;
@@ -446,7 +454,9 @@ struct SolidFacing {
     if (stamp[k] == now) return verdict[k];
     stamp[k] = now;
     verdict[k] = 0;
-    if ((*litOnly)[k]) return false;
+    signed char& lit = litOnly[light * solids.size() + k];
+    if (lit < 0) lit = cellsKeepOnlyLitFaces(solids[k], lightA, lightB) ? 1 : 0;
+    if (lit) return false;
     const SolidBounds& b = solids[k];
     const glm::dvec3 pad = 1e-4 * (glm::dvec3(b.hi) - glm::dvec3(b.lo)) + 1e-5 * c.scale;
     const glm::dvec3 lo = glm::dvec3(b.lo) - pad, hi = glm::dvec3(b.hi) + pad;
@@ -637,17 +647,8 @@ void buildTileLists(const LightBuffers& buffers, const std::vector<GpuLinearLigh
   for (Rows& r : rows) r.entries.clear();
   std::atomic<int> next{0};
   const Occluders occluders(buffers.occluders);
-  // Per light, the solids whose faces its cells hold only where lit (SolidFacing).
-  std::vector<std::vector<char>> litOnly(std::size_t(out.lights));
-  for (int l = 0; l < out.lights; ++l) {
-    const GpuLinearLight& light = lights[std::size_t(l)];
-    litOnly[std::size_t(l)].resize(buffers.solids.size());
-    for (std::size_t k = 0; k < buffers.solids.size(); ++k)
-      litOnly[std::size_t(l)][k] = cellsKeepOnlyLitFaces(
-          buffers.solids[k], glm::dvec3(glm::vec3(light.a)), glm::dvec3(glm::vec3(light.b)));
-  }
   auto work = [&] {
-    SolidFacing facing(buffers.solids);
+    SolidFacing facing(buffers.solids, out.lights);
     std::vector<int> slotOf(buffers.occluders.size(), -1);
     std::vector<GpuCellEntry> groupLists[2], tileLists[2], list;
     std::vector<unsigned> ruledOut;
@@ -674,7 +675,7 @@ void buildTileLists(const LightBuffers& buffers, const std::vector<GpuLinearLigh
               const Box& b = boundsOf(tx, ty);
               cones.push_back(G > 1 && !b.empty() ? tileCone(light, b.lo, b.hi, false) : gc);
             }
-          facing.begin(litOnly[std::size_t(l)]);
+          facing.begin(l, light);
           for (int kind = 0; kind < 2; ++kind) {
             gatherKind(buffers, occluders, light, gc, kind, slotOf, list, ruledOut);
             // The group's separating planes first: each of its tiles then filters less.
@@ -687,7 +688,7 @@ void buildTileLists(const LightBuffers& buffers, const std::vector<GpuLinearLigh
               const TilePixels pixels{&image, tx * out.tileSize, ty * out.tileSize,
                                       std::min(image.width, (tx + 1) * out.tileSize),
                                       std::min(image.height, (ty + 1) * out.tileSize)};
-              facing.begin(litOnly[std::size_t(l)]);
+              facing.begin(l, light);
               for (int kind = 0; kind < 2; ++kind)
                 filterList(occluders, *cone, groupLists[kind], tileLists[kind], facing,
                            image.normals ? &pixels : nullptr);

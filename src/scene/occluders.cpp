@@ -31,6 +31,14 @@ void forEachShadowTriangle(const Scene& scene, const M& onMesh, const F& f) {
   }
 }
 
+// A position's bits: points are the same where these are (a mesh's edges, its openings' loops).
+using PointKey = std::array<std::uint32_t, 3>;
+PointKey keyOf(const glm::vec3& p) {
+  PointKey k;
+  std::memcpy(k.data(), &p, sizeof p);
+  return k;
+}
+
 // A mesh's directed edges by the bits of their end points' positions: edge 3 t + e of triangle t
 // runs from its corner e to corner e + 1 (corners(t) gives the three). An open-addressed table
 // of edge numbers, probed linearly, whose keys are read back from the corners: a
@@ -66,10 +74,8 @@ class EdgeTable {
 
  private:
   static std::array<std::uint32_t, 6> bits(const glm::vec3& a, const glm::vec3& b) {
-    std::array<std::uint32_t, 6> k;
-    std::memcpy(k.data(), &a, sizeof a);
-    std::memcpy(k.data() + 3, &b, sizeof b);
-    return k;
+    const PointKey x = keyOf(a), y = keyOf(b);
+    return {x[0], x[1], x[2], y[0], y[1], y[2]};
   }
   std::size_t slotOf(const glm::vec3& a, const glm::vec3& b) const {
     // FNV-1a over the words, then MurmurHash3's finaliser: the low bits index the table, and
@@ -337,14 +343,6 @@ std::optional<GpuOccluder> boxOf(const Mesh& m) {
 }
 
 namespace {
-
-// A position's bits, to sort and find points by (EdgeTable's identity of corners).
-using PointKey = std::array<std::uint32_t, 3>;
-PointKey keyOf(const glm::vec3& p) {
-  PointKey k;
-  std::memcpy(k.data(), &p, sizeof p);
-  return k;
-}
 
 // The opening a boundary loop bounds (its points in order; the mesh's edges run from each to the
 // next), with every point of the mesh that is not on the loop behind its plane; nothing
