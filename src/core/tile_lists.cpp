@@ -141,8 +141,9 @@ TileCone tileCone(const GpuLinearLight& light, glm::vec3 lo, glm::vec3 hi, bool 
 struct Occluders {
   struct Box {
     glm::dvec3 edge[3];
-    glm::dvec3 axis[3];    // edge[i] normalised
-    glm::dvec2 extent[3];  // the box's along axis[i] (extentAlong from the origin)
+    glm::dvec3 axis[3];                    // edge[i] normalised
+    double edgeLength2[3], edgeLength[3];  // |edge[i]|^2, |edge[i]|
+    glm::dvec2 extent[3];                  // the box's along axis[i] (extentAlong from the origin)
     // Half the box's extent along n: the sum of its half-edges' projections.
     double radiusAlong(const glm::dvec3& n) const {
       return std::abs(glm::dot(edge[0], n)) + std::abs(glm::dot(edge[1], n)) +
@@ -182,7 +183,11 @@ struct Occluders {
       b.edge[0] = glm::dvec3(o.p1);
       b.edge[1] = glm::dvec3(o.p2);
       b.edge[2] = glm::dvec3(shared::boxThirdEdge(o));
-      for (int k = 0; k < 3; ++k) b.axis[k] = glm::normalize(b.edge[k]);
+      for (int k = 0; k < 3; ++k) {
+        b.edgeLength2[k] = glm::dot(b.edge[k], b.edge[k]);
+        b.edgeLength[k] = std::sqrt(b.edgeLength2[k]);
+        b.axis[k] = glm::normalize(b.edge[k]);
+      }
       for (int k = 0; k < 3; ++k) {
         const double c = glm::dot(p0, b.axis[k]), r = b.radiusAlong(b.axis[k]);
         b.extent[k] = {c - r, c + r};
@@ -195,9 +200,11 @@ struct Occluders {
   const Plane& plane(std::uint32_t i) const { return planes[std::size_t(slot[i])]; }
 };
 
-// The extent of occluder i along unit n, from the point o.
-void extentAlong(const Occluders& occluders, std::uint32_t i, const glm::dvec3& o,
-                 const glm::dvec3& n, double& lo, double& hi) {
+// The extent of occluder i along unit n, from the point o. Inlined, as withinCone: the wedge and
+// roof tests call it for most entries of every tile (out of line, 9% of the library's lists).
+[[gnu::always_inline]] inline void extentAlong(const Occluders& occluders, std::uint32_t i,
+                                               const glm::dvec3& o, const glm::dvec3& n, double& lo,
+                                               double& hi) {
   const GpuOccluder& oc = occluders[i];
   const int kind = shared::occluderKind(oc);
   const double c = glm::dot(glm::dvec3(oc.p0) - o, n);
@@ -247,13 +254,13 @@ unsigned boxPieces(const Occluders& occluders, std::uint32_t index, const TileCo
   const glm::dvec3 centre = 0.5 * (c.lo + c.hi) - glm::dvec3(occluders[index].p0);
   const glm::dvec3 half = 0.5 * (c.hi - c.lo);
   const Occluders::Box& box = occluders.box(index);
+  const double size = glm::length(centre) + glm::length(half);
   unsigned pieces = 0;
   for (unsigned i = 0; i < 3; ++i) {
     const glm::dvec3& f = box.edge[i];
-    const double ff = glm::dot(f, f);
+    const double ff = box.edgeLength2[i];
     const double side = glm::dot(centre, f), spread = glm::dot(half, glm::abs(f));
-    const double margin =
-        1e-4 * ff + 1e-5 * (glm::length(centre) + glm::length(half)) * std::sqrt(ff);
+    const double margin = 1e-4 * ff + 1e-5 * size * box.edgeLength[i];
     if (std::abs(side) + spread > ff - margin) pieces |= 1u << i;
   }
   return pieces;
