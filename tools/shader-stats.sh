@@ -79,14 +79,17 @@ spirv() {  # STAGE FILE OUT DEFINES...
 # occluder lists (core/tile_lists.h; linea render's default at 72 sectors; the others walk each
 # pixel's own cells), -aovs with --aov or linea view's diffuse, specular and heat views,
 # -fraction the visible-fraction view, -picture linea view's picture (beauty only). Those are
-# without receiver groups (scene/occluders.h); -groups is -quads with them (a room's meshes: the
-# hotel room's program) and -tiles-groups -tiles with them (a tiled scene whose meshes have
-# faces sharing a plane; the cafeteria, the desk and the library have none).
+# without receiver groups (scene/occluders.h); -groups is -quads with them (a room's meshes) and
+# -tiles-groups -tiles with them (a tiled scene whose meshes have faces sharing a plane; the
+# cafeteria, the desk and the library have none); -groups-first is
+# -groups with the cells walked first (boxes or polygons long along a light's axis:
+# light_buffer.h, kLongAlongTheAxis; the hotel room's walls make it the hotel room's program).
 programs=(
   "gbuffer|gbuffer.vert|gbuffer.frag|5|3|"
-  "lighting-shadowed|fullscreen.vert|lighting.frag|4|0|LINEA_SHADOWS=1 LINEA_AOV_OUTPUTS=0 LINEA_BOX_CELLS=0 LINEA_QUADS=0 LINEA_LINEAR_WALK=1 LINEA_TEXEL_BUFFERS=1 LINEA_RECEIVER_GROUPS=0"
-  "lighting-shadowed-quads|fullscreen.vert|lighting.frag|4|0|LINEA_SHADOWS=1 LINEA_AOV_OUTPUTS=0 LINEA_BOX_CELLS=0 LINEA_LINEAR_WALK=1 LINEA_TEXEL_BUFFERS=1 LINEA_RECEIVER_GROUPS=0"
-  "lighting-shadowed-groups|fullscreen.vert|lighting.frag|4|0|LINEA_SHADOWS=1 LINEA_AOV_OUTPUTS=0 LINEA_BOX_CELLS=0 LINEA_LINEAR_WALK=1 LINEA_TEXEL_BUFFERS=1"
+  "lighting-shadowed|fullscreen.vert|lighting.frag|4|0|LINEA_SHADOWS=1 LINEA_AOV_OUTPUTS=0 LINEA_BOX_CELLS=0 LINEA_FIRST_CELLS=0 LINEA_QUADS=0 LINEA_LINEAR_WALK=1 LINEA_TEXEL_BUFFERS=1 LINEA_RECEIVER_GROUPS=0"
+  "lighting-shadowed-quads|fullscreen.vert|lighting.frag|4|0|LINEA_SHADOWS=1 LINEA_AOV_OUTPUTS=0 LINEA_BOX_CELLS=0 LINEA_FIRST_CELLS=0 LINEA_LINEAR_WALK=1 LINEA_TEXEL_BUFFERS=1 LINEA_RECEIVER_GROUPS=0"
+  "lighting-shadowed-groups|fullscreen.vert|lighting.frag|4|0|LINEA_SHADOWS=1 LINEA_AOV_OUTPUTS=0 LINEA_BOX_CELLS=0 LINEA_FIRST_CELLS=0 LINEA_LINEAR_WALK=1 LINEA_TEXEL_BUFFERS=1"
+  "lighting-shadowed-groups-first|fullscreen.vert|lighting.frag|4|0|LINEA_SHADOWS=1 LINEA_AOV_OUTPUTS=0 LINEA_BOX_CELLS=0 LINEA_FIRST_CELLS=1 LINEA_LINEAR_WALK=1 LINEA_TEXEL_BUFFERS=1"
   "lighting-shadowed-boxes|fullscreen.vert|lighting.frag|4|0|LINEA_SHADOWS=1 LINEA_AOV_OUTPUTS=0 LINEA_QUADS=0 LINEA_LINEAR_WALK=1 LINEA_TEXEL_BUFFERS=1 LINEA_RECEIVER_GROUPS=0"
   "lighting-shadowed-tiles|fullscreen.vert|lighting.frag|4|0|LINEA_SHADOWS=1 LINEA_AOV_OUTPUTS=0 LINEA_LINEAR_WALK=2 LINEA_TEXEL_BUFFERS=1 LINEA_RECEIVER_GROUPS=0"
   "lighting-shadowed-tiles-groups|fullscreen.vert|lighting.frag|4|0|LINEA_SHADOWS=1 LINEA_AOV_OUTPUTS=0 LINEA_LINEAR_WALK=2 LINEA_TEXEL_BUFFERS=1"

@@ -208,7 +208,7 @@ void subtractCell(int cell, float ta, float tb, LightPlane lp, float tO, float r
 
 // The sector's slabs that list anything, as bits (the mask cells after the slab cells,
 // types.glsl).
-// x: triangles and spheres, y: boxes.
+// x: the cells of triangles and spheres, y: those walked first (boxes, long polygons).
 uvec2 sectorSlabMasks(GpuLinearLight light, int sector) {
   GpuCell m = cellAt(light.cells.x + 2 * LINEA_SLABS * light.cells.y + sector);
   return uvec2(m.first, m.count);
@@ -265,11 +265,11 @@ void subtractCells(GpuLinearLight light, int sector, float tO, float reach, Ligh
   int base = light.cells.x + LINEA_SLABS * sector;
 #if (LINEA_LINEAR_WALK & 1) == 0
   // This program walks tile lists only.
-#elif LINEA_BOX_CELLS
+#elif LINEA_FIRST_CELLS
   // The slabs the light triangle spans that list anything, from O's towards the light's far
-  // end, as bits (LINEA_SLABS <= 32); the span shrinks with the visible set. The box cells
-  // first (large, they hide the most and shrink the span soonest), then the others, in one
-  // loop: the walk is compiled once.
+  // end, as bits (LINEA_SLABS <= 32); the span shrinks with the visible set. The cells of boxes
+  // and long polygons first (large, they hide the most and shrink the span soonest), then the
+  // others, in one loop: the walk is compiled once.
   uint span = slabsFrom(slabOf(min(tO, lp.t0))) & slabsThrough(slabOf(max(tO, spanHi)));
   uvec2 masks = sectorSlabMasks(light, sector);
   uint slabs = masks.y & span;
@@ -431,11 +431,11 @@ bool pointLightVisible(vec3 O, GpuPointLight light, INOUT(int) tested, INOUT(boo
   float tO = axialPosition(source, O);
   float tX = axialPosition(source, X);
   int budget = LINEA_MAX_LIGHT_ENTRIES;
-#if LINEA_BOX_CELLS
+#if LINEA_FIRST_CELLS
   uint span = slabsFrom(slabOf(min(tO, tX))) & slabsThrough(slabOf(max(tO, tX)));
   uvec2 masks = sectorSlabMasks(source, sector);
-  // Boxes (y, in the cells after the others) first, as linearLightShadowed: large, they end the
-  // ray soonest. Then triangles and spheres (x).
+  // Boxes and long polygons (y, in the cells after the others) first, as linearLightShadowed:
+  // large, they end the ray soonest. Then the rest (x).
   for (int kind = 0; kind < 2; ++kind) {
     uint slabs = (kind == 0 ? masks.y : masks.x) & span;
     int cells = base + (kind == 0 ? LINEA_SLABS * source.cells.y : 0);

@@ -57,9 +57,10 @@ const int LINEA_OCCLUDER_SOLID_STEP = 8;
 // The kinds a program tests ("model only what a scene requires"): the lighting pass is built for
 // those its scene has (src/gpu/renderer.cpp), so that it neither runs nor holds registers for
 // the tests of the others (a SIMD rasteriser such as llvmpipe runs every branch of a loop body
-// that any lane takes). LINEA_BOX_CELLS also has the walk visit the box cells and skip empty
-// slabs (the sector masks below); without boxes the cells are visited in the same order and the
-// result is the same. The C++ build tests every kind.
+// that any lane takes). LINEA_FIRST_CELLS has the walk visit the cells listed first (boxes, and
+// polygons long along the axis) and skip empty slabs (the sector masks below); where those
+// cells list nothing, the other cells are visited in the same order and the result is the same.
+// The C++ build tests every kind.
 #ifndef LINEA_SPHERES
 #define LINEA_SPHERES 1
 #endif
@@ -68,6 +69,9 @@ const int LINEA_OCCLUDER_SOLID_STEP = 8;
 #endif
 #ifndef LINEA_QUADS
 #define LINEA_QUADS 1
+#endif
+#ifndef LINEA_FIRST_CELLS
+#define LINEA_FIRST_CELLS 1
 #endif
 // How linear lights find their occluders, as bits: 1, the cells of their own light buffer; 2,
 // the lists of the fragment's screen tile (src/core/tile_lists.h); 3, either, as the caller
@@ -88,10 +92,12 @@ struct GpuOccluder {
 // In t (0 at A, 1 at B) the slabs' edges are -inf, -16, -8, -4, -2, -1, -0.5, -0.25 | 0, 0.25,
 // 0.5, 0.75 | 1, 1.25, 1.5, 2, 3, 5, 9, 17, +inf (slabEdge); cell = first + 20 sector + slab,
 // each a run of entries sorted by axisDistance, listing triangles and spheres. The next 20 S
-// cells (cell + 20 S) list the boxes, which a walk visits first (large, they hide the most and
-// shrink the light triangle soonest). Then come S mask cells, one per sector (first + 40 S +
-// sector): bit k of `first` (of `count`) is set when the sector's slab k lists any triangle or
-// sphere (any box), so that a walk visits only those (most of a room's cells are empty).
+// cells (cell + 20 S) list the boxes and the triangles and quads at least kLongAlongTheAxis of
+// the light long along its axis (light_buffer.h), which a walk visits first (large, they hide
+// the most and shrink the light triangle soonest). Then come S mask cells, one per sector
+// (first + 40 S + sector): bit k of `first` (of `count`) is set when the sector's slab k lists
+// any triangle or sphere (anything walked first), so that a walk visits only those (most of a
+// room's cells are empty).
 const int LINEA_REGION_BEFORE = 0;  // t < 0, before A
 const int LINEA_REGION_CENTRE = 1;  // 0 <= t <= 1
 const int LINEA_REGION_AFTER = 2;   // t > 1, after B

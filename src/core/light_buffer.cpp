@@ -233,7 +233,8 @@ struct Listing {
 };
 
 // Lists an occluder whose part in `slab` has angular extent e and axial extent [tLo, tHi], in
-// the cells from `cellBase` on (0: triangles and spheres; 20 S: boxes, types.glsl).
+// the cells from `cellBase` on (0: triangles and spheres; 20 S: those walked first, boxes and the
+// polygons long along the axis: types.glsl).
 void listInSectors(std::vector<Listing>& out, const AngularExtent& e, int sectors, int slab,
                    std::uint32_t occluder, double tLo, double tHi, int cellBase = 0) {
   // The bounds are stored in float: the lower rounded down, the upper up, the axial extent
@@ -304,8 +305,8 @@ int appendLightCells(LightBuffers& buffers, const LightCells& light) {
   return firstCell;
 }
 
-void buildLightCells(const LightBuffers& buffers, const glm::vec3& a, const glm::vec3& b,
-                     int sectors, LightCells& out);
+void buildLightCells(const LightBuffers& buffers, const LightSegment& light, int sectors,
+                     LightCells& out);
 
 }  // namespace
 
@@ -411,7 +412,7 @@ GpuLinearLight gpuLinearLight(const glm::vec3& a, const glm::vec3& b, const glm:
 int appendLinearLightCells(LightBuffers& buffers, const glm::vec3& a, const glm::vec3& b,
                            int sectors) {
   LightCells cells;
-  buildLightCells(buffers, a, b, sectors, cells);
+  buildLightCells(buffers, {a, b}, sectors, cells);
   return appendLightCells(buffers, cells);
 }
 
@@ -427,7 +428,7 @@ std::vector<int> appendLinearLightCells(LightBuffers& buffers,
   std::atomic<std::size_t> next{0};
   auto work = [&] {
     for (std::size_t i; (i = next++) < lights.size();)
-      buildLightCells(buffers, lights[i].a, lights[i].b, sectors, built[i]);
+      buildLightCells(buffers, lights[i], sectors, built[i]);
   };
   for (unsigned w = 1; w < workers; ++w) threads.emplace_back(work);
   work();
@@ -484,8 +485,9 @@ void listBox(std::vector<Listing>& listings, const Frame& f, const GpuOccluder& 
   }
 }
 
-void buildLightCells(const LightBuffers& buffers, const glm::vec3& a, const glm::vec3& b,
-                     int sectors, LightCells& out) {
+void buildLightCells(const LightBuffers& buffers, const LightSegment& light, int sectors,
+                     LightCells& out) {
+  const glm::vec3 a = light.a, b = light.b;
   sectors = std::max(1, sectors);
   glm::vec3 e1, e2;
   lightAxisFrame(a, b, e1, e2);
@@ -502,6 +504,7 @@ void buildLightCells(const LightBuffers& buffers, const glm::vec3& a, const glm:
   // cost more than the work here).
   std::vector<Listing>& listings = out.listings;
   listings.clear();
+  const int slabCells = shared::LINEA_SLABS * sectors;  // then the cells walked first
   for (std::size_t i = 0; i < buffers.occluders.size(); ++i) {
     const GpuOccluder& o = buffers.occluders[i];
     const auto index = std::uint32_t(i);
@@ -553,6 +556,7 @@ void buildLightCells(const LightBuffers& buffers, const glm::vec3& a, const glm:
     }
     int k0, k1;
     slabRange(tMin, tMax, k0, k1);
+    const int cellBase = !light.point && tMax - tMin >= kLongAlongTheAxis ? slabCells : 0;
     for (int k = k0; k <= k1; ++k) {
       // A polygon within one slab needs no clipping.
       const Polygon part = k0 == k1 ? tri : clipToSlab(tri, slabLo(k), slabHi(k));
@@ -562,12 +566,12 @@ void buildLightCells(const LightBuffers& buffers, const glm::vec3& a, const glm:
         lo = std::min(lo, part.v[q].t);
         hi = std::max(hi, part.v[q].t);
       }
-      listInSectors(listings, extentOfPolygon(part), sectors, k, index, lo, hi);
+      listInSectors(listings, extentOfPolygon(part), sectors, k, index, lo, hi, cellBase);
     }
   }
-  const int slabCells = shared::LINEA_SLABS * sectors;
   sortIntoCells(listings, 2 * slabCells, out.cells, out.entries);
-  // Each sector's masks of the slabs that list anything: triangles and spheres, boxes.
+  // Each sector's masks of the slabs that list anything: triangles and spheres, then what is
+  // walked first.
   out.slabCells = out.cells.size();
   for (int sector = 0; sector < sectors; ++sector) {
     std::uint32_t mask = 0u, boxMask = 0u;
@@ -589,13 +593,15 @@ int defaultSectors(std::size_t occluders) {
 
 LightSegment pointLightSegment(const glm::vec3& x, const glm::vec3& axis, float halfLength) {
   const glm::vec3 u = glm::normalize(axis);
-  return {x - halfLength * u, x + halfLength * u};
+  return {x - halfLength * u, x + halfLength * u, true};
 }
 
 GpuLinearLight appendPointLightCells(LightBuffers& buffers, const glm::vec3& x,
                                      const glm::vec3& axis, float halfLength, int sectors) {
   const LightSegment s = pointLightSegment(x, axis, halfLength);
-  const int first = appendLinearLightCells(buffers, s.a, s.b, sectors);
+  LightCells cells;
+  buildLightCells(buffers, s, sectors, cells);
+  const int first = appendLightCells(buffers, cells);
   return gpuLinearLight(s.a, s.b, glm::vec3(0.0f), first, sectors);
 }
 

@@ -142,10 +142,20 @@ struct LightBuffers {
 int appendLinearLightCells(LightBuffers& buffers, const glm::vec3& a, const glm::vec3& b,
                            int sectors);
 
+// A triangle or quad whose extent along a linear light's axis is at least this fraction of the
+// light's length is listed with the boxes, in the cells a walk visits first (types.glsl): such
+// a polygon hides much of the light from wherever it is seen, so the light triangle shrinks
+// soonest and an umbra ends the walk soonest, as the boxes do (the hotel room's walls beside its
+// tubes: measured in the commit that brought it in).
+inline constexpr double kLongAlongTheAxis = 0.1;
+
 // Several lights' cells at once, built in parallel (one light per thread); the same cells as
-// appending them one by one, in order. Returns each light's first cell.
+// appending them one by one, in order. Returns each light's first cell. A point light's virtual
+// segment (pointLightSegment) lists no polygon with the boxes for its length along the axis
+// (kLongAlongTheAxis): its t measures the segment, not the occluders.
 struct LightSegment {
   glm::vec3 a, b;
+  bool point = false;
 };
 std::vector<int> appendLinearLightCells(LightBuffers& buffers,
                                         const std::vector<LightSegment>& lights, int sectors);

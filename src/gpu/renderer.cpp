@@ -246,6 +246,9 @@ struct Renderer::Impl {
   StorageBuffer receiverGroupBuffer, triangleGroupBuffer;
   Texture receiverGroupTexels, triangleGroupTexels;
   bool receiverGroupsActive = false;
+  // Whether any light's first-walked cells (boxes, polygons long along the axis: types.glsl)
+  // list anything, so that the lighting pass must visit them (LINEA_FIRST_CELLS).
+  bool firstCellsListed = false;
   // The linear lights' tubes (scene/lamps.h): emission only, moved with the lights.
   struct LampDraw {
     std::size_t firstIndex = 0;
@@ -342,6 +345,7 @@ struct Renderer::Impl {
     // a program that holds 24 fewer registers; without spheres, one that does not run their test
     // beside every triangle's on llvmpipe.
     const bool boxes = shadowsActive && bufferInfo.boxes > 0;
+    const bool firstCells = shadowsActive && firstCellsListed;
     const bool spheres = shadowsActive && bufferInfo.spheres > 0;
     const bool quads = shadowsActive && bufferInfo.quads > 0;
     const bool groups = shadowsActive && receiverGroupsActive;
@@ -349,7 +353,7 @@ struct Renderer::Impl {
     const int key = (shadowsActive ? 1 : 0) | (fraction ? 2 : 0) | (outputs.aovs ? 4 : 0) |
                     (outputs.stats ? 8 : 0) | (boxes ? 16 : 0) | (spheres ? 32 : 0) |
                     (tiled ? 64 : 0) | (texelBuffers ? 128 : 0) | (quads ? 256 : 0) |
-                    (groups ? 512 : 0);
+                    (groups ? 512 : 0) | (firstCells ? 1024 : 0);
     auto it = lightingVariants.find(key);
     if (it != lightingVariants.end()) return it->second;
     LightingVariant v;
@@ -364,6 +368,7 @@ struct Renderer::Impl {
                       {"LINEA_QUADS", quads ? "1" : "0"},
                       {"LINEA_RECEIVER_GROUPS", groups ? "1" : "0"},
                       {"LINEA_LINEAR_WALK", tiled ? "2" : "1"},
+                      {"LINEA_FIRST_CELLS", firstCells ? "1" : "0"},
                       {"LINEA_TEXEL_BUFFERS", texelBuffers ? "1" : "0"}});
     const GLuint prog = v.program.get();
     v.eyeWorld = gl::GetUniformLocation(prog, "eyeWorld");
@@ -775,6 +780,15 @@ struct Renderer::Impl {
                      glm::vec4(lights.points[k].intensity, emission),
                      glm::ivec4(std::max(source[k], 0), 0, 0, 0)});
     }
+    firstCellsListed = false;
+    for (std::size_t i = 0; i < segments.size() && shadowsActive; ++i)
+      for (int sector = 0; sector < settings.sectors; ++sector)
+        firstCellsListed =
+            firstCellsListed ||
+            shadowData
+                    .cells[std::size_t(first[i] + 2 * shared::LINEA_SLABS * settings.sectors +
+                                       sector)]
+                    .count != 0u;
     bufferInfo.buildMs = msSince(t0);
     bufferInfo.cells = shadowData.cells.size();
     bufferInfo.entries = shadowData.entries.size();

@@ -23,7 +23,8 @@ TEST(ShaderStats, LightingPassOnRdna2) {
       "bash " + shellQuote(std::string(LINEA_SOURCE_DIR) + "/tools/shader-stats.sh") +
       " --family navi21 --program lighting-shadowed --program lighting-shadowed-boxes "
       "--program lighting-shadowed-tiles --program lighting-shadowed-quads "
-      "--program lighting-shadowed-groups --program lighting-shadowed-tiles-groups "
+      "--program lighting-shadowed-groups --program lighting-shadowed-groups-first "
+      "--program lighting-shadowed-tiles-groups "
       "--program gbuffer >" +
       shellQuote(out.string()) + " 2>" + shellQuote(err.string());
   const int raw = std::system(cmd.c_str());
@@ -86,6 +87,9 @@ TEST(ShaderStats, LightingPassOnRdna2) {
   // either way (docs/bench/shader-stats.md).
   within("lighting-shadowed-groups", 88, 10);
   within("lighting-shadowed-tiles-groups", 96, 10);
+  // With the cells walked first (polygons long along the axis: the hotel room's walls), the
+  // walk over two kinds of cells and the slabs' masks: 96 VGPRs, still 10 waves.
+  within("lighting-shadowed-groups-first", 96, 10);
 }
 
 }  // namespace

@@ -120,6 +120,24 @@ TEST(LightBuffer, CellsListEveryOccluderThatHidesAndShadingIsIdenticalToBruteFor
   EXPECT_LT(tested[3], tested[0]) << "more sectors must test fewer occluders";
 }
 
+// Whether the light a->b's cells list o with those walked first: a box, or a triangle or quad at
+// least kLongAlongTheAxis of the light long along its axis (of a linear light, not a point
+// light's virtual segment).
+bool walkedFirst(const GpuOccluder& o, const vec3& a, const vec3& b, bool pointLight = false) {
+  if (shared::occluderKind(o) == shared::LINEA_OCCLUDER_BOX) return true;
+  glm::dvec3 corners[4];
+  const int n = polygonCorners(o, corners);
+  if (n == 0 || pointLight) return false;
+  const glm::dvec3 A(a), ab = glm::dvec3(b) - A;
+  double lo = INFINITY, hi = -INFINITY;
+  for (int k = 0; k < n; ++k) {
+    const double t = glm::dot(corners[k] - A, ab) / glm::dot(ab, ab);
+    lo = std::min(lo, t);
+    hi = std::max(hi, t);
+  }
+  return hi - lo >= kLongAlongTheAxis;
+}
+
 TEST(LightBuffer, SortedByDistanceAndSizedAsListed) {
   std::mt19937 rng(9);
   const RandomScene s = randomScene(rng);
@@ -127,6 +145,7 @@ TEST(LightBuffer, SortedByDistanceAndSizedAsListed) {
   buffers.occluders = s.occluders;
   const int first = appendLinearLightCells(buffers, s.a, s.b, 36);
   EXPECT_EQ(first, 0);
+  int longPolygons = 0;
   // Per sector 20 slab cells of triangles and spheres, 20 of boxes, and a mask cell.
   ASSERT_EQ(buffers.cells.size(), 36u * 41u);
   std::size_t total = 0;
@@ -134,14 +153,14 @@ TEST(LightBuffer, SortedByDistanceAndSizedAsListed) {
     const GpuCell& c = buffers.cells[i];
     EXPECT_EQ(c.first, total);
     total += c.count;
-    const bool boxes = i >= 36u * 20u;
+    const bool boxes = i >= 36u * 20u;  // and long polygons: the cells walked first
     for (unsigned e = c.first; e < c.first + c.count; ++e) {
       if (e > c.first) {
         EXPECT_LE(buffers.entries[e - 1].axisDistance, buffers.entries[e].axisDistance);
       }
-      EXPECT_EQ(
-          int(buffers.occluders[buffers.entries[e].occluder].p0.w) == shared::LINEA_OCCLUDER_BOX,
-          boxes);
+      const GpuOccluder& o = buffers.occluders[buffers.entries[e].occluder];
+      EXPECT_EQ(walkedFirst(o, s.a, s.b), boxes) << "cell " << i << ", entry " << e;
+      longPolygons += boxes && shared::occluderKind(o) != shared::LINEA_OCCLUDER_BOX;
     }
     // The sector's masks say whether the slab lists anything.
     const std::size_t j = i % (36u * 20u);
@@ -150,6 +169,7 @@ TEST(LightBuffer, SortedByDistanceAndSizedAsListed) {
         << "cell " << i;
   }
   EXPECT_EQ(total, buffers.entries.size());
+  EXPECT_GT(longPolygons, 0) << "the scene must have polygons long along the axis";
   EXPECT_EQ(buffers.bytes(),
             buffers.occluders.size() * 48 + buffers.cells.size() * 8 + buffers.entries.size() * 16);
   // A point light's virtual segment appends its own cells after the linear light's.
@@ -157,6 +177,13 @@ TEST(LightBuffer, SortedByDistanceAndSizedAsListed) {
   EXPECT_EQ(virtualLight.cells.x, 36 * 41);
   EXPECT_EQ(virtualLight.cells.y, 24);
   EXPECT_EQ(buffers.cells.size(), 36u * 41u + 24u * 41u);
+  // Its t measures the short segment: every polygon is listed with the others.
+  for (std::size_t i = 36u * 41u + 24u * 20u; i < 36u * 41u + 2u * 24u * 20u; ++i) {
+    const GpuCell& c = buffers.cells[i];
+    for (unsigned e = c.first; e < c.first + c.count; ++e)
+      EXPECT_EQ(shared::occluderKind(buffers.occluders[buffers.entries[e].occluder]),
+                shared::LINEA_OCCLUDER_BOX);
+  }
 }
 
 // Shadow rays of point lights against their cells agree with testing every occluder.
