@@ -7,8 +7,10 @@
 #include <gtest/gtest.h>
 #include <glm/gtx/component_wise.hpp>
 
+#include "core/light_buffer.h"
 #include "gpu/context.h"
 #include "gpu/test_context.h"
+#include "scene/occluders.h"
 #include "scene/scene_defaults.h"
 #include "scene/shapes.h"
 
@@ -124,11 +126,33 @@ Scene floorWithOccluders(bool spheres, bool boxes) {
   return s;
 }
 
+// Whether any cell of the scene's lights that a walk visits first lists anything (boxes,
+// polygons long along the axis: core/light_buffer.h), so that the lighting pass walks them.
+bool listsAnythingFirst(const Scene& s, int sectors) {
+  LightBuffers buffers;
+  buffers.occluders = gatherOccluders(s, &buffers.solids, /*boxes=*/true, /*quads=*/true);
+  for (const LinearLight& l : s.linearLights) {
+    const int first = appendLinearLightCells(buffers, l.a, l.b, sectors);
+    for (int sector = 0; sector < sectors; ++sector)
+      if (buffers.cells[std::size_t(first + 2 * shared::LINEA_SLABS * sectors + sector)].count)
+        return true;
+  }
+  return false;
+}
+
 TEST(Renderer, EachMixOfOccluderKindsMatchesTheReference) {
   auto ctx = createTestContext();
-  for (int kinds = 0; kinds < 4; ++kinds) {
+  // 0-3: a card long along the tube, with spheres (bit 0) and a box (bit 1); 4: a card short
+  // along it and a floor that casts no shadow, so that no cell a walk visits first lists
+  // anything and the program walks the others alone.
+  for (int kinds = 0; kinds < 5; ++kinds) {
     const bool spheres = kinds & 1, boxes = kinds & 2;
-    const Scene s = floorWithOccluders(spheres, boxes);
+    Scene s = floorWithOccluders(spheres, boxes);
+    if (kinds == 4) {
+      s.meshes[0].castsShadows = false;
+      for (glm::vec3& p : s.meshes[1].positions) p.x = p.x < 0.0f ? 0.0f : 0.15f;
+    }
+    EXPECT_EQ(listsAnythingFirst(s, 72), kinds < 4) << kinds;
     RenderSettings rs;
     rs.width = 96;
     rs.height = 72;
@@ -150,7 +174,8 @@ TEST(Renderer, EachMixOfOccluderKindsMatchesTheReference) {
       EXPECT_LT(std::abs(gpu.diffuse[i].r - ref.diffuse[i].r), peak / 256) << kinds << " " << i;
       shadowed += open.diffuse[i].r - gpu.diffuse[i].r > peak / 20;
     }
-    EXPECT_GT(shadowed, 50) << "the occluders shadow the floor, kinds " << kinds;
+    // The short card's shadow is the smaller (41 pixels when it came in).
+    EXPECT_GT(shadowed, kinds < 4 ? 50 : 25) << "the occluders shadow the floor, kinds " << kinds;
   }
 }
 
