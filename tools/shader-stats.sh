@@ -84,6 +84,8 @@ spirv() {  # STAGE FILE OUT DEFINES...
 # cafeteria, the desk and the library have none); -groups-first is
 # -groups with the cells walked first (boxes or polygons long along a light's axis:
 # light_buffer.h, kLongAlongTheAxis; the hotel room's walls make it the hotel room's program).
+# A tiled program walks a light's own cells for point lights only, so the rooms' (none) walk no
+# cells first (LINEA_FIRST_CELLS=0).
 programs=(
   "gbuffer|gbuffer.vert|gbuffer.frag|5|3|"
   "lighting-shadowed|fullscreen.vert|lighting.frag|4|0|LINEA_SHADOWS=1 LINEA_AOV_OUTPUTS=0 LINEA_BOX_CELLS=0 LINEA_FIRST_CELLS=0 LINEA_QUADS=0 LINEA_LINEAR_WALK=1 LINEA_TEXEL_BUFFERS=1 LINEA_RECEIVER_GROUPS=0"
@@ -91,8 +93,8 @@ programs=(
   "lighting-shadowed-groups|fullscreen.vert|lighting.frag|4|0|LINEA_SHADOWS=1 LINEA_AOV_OUTPUTS=0 LINEA_BOX_CELLS=0 LINEA_FIRST_CELLS=0 LINEA_LINEAR_WALK=1 LINEA_TEXEL_BUFFERS=1"
   "lighting-shadowed-groups-first|fullscreen.vert|lighting.frag|4|0|LINEA_SHADOWS=1 LINEA_AOV_OUTPUTS=0 LINEA_BOX_CELLS=0 LINEA_FIRST_CELLS=1 LINEA_LINEAR_WALK=1 LINEA_TEXEL_BUFFERS=1"
   "lighting-shadowed-boxes|fullscreen.vert|lighting.frag|4|0|LINEA_SHADOWS=1 LINEA_AOV_OUTPUTS=0 LINEA_QUADS=0 LINEA_LINEAR_WALK=1 LINEA_TEXEL_BUFFERS=1 LINEA_RECEIVER_GROUPS=0"
-  "lighting-shadowed-tiles|fullscreen.vert|lighting.frag|4|0|LINEA_SHADOWS=1 LINEA_AOV_OUTPUTS=0 LINEA_LINEAR_WALK=2 LINEA_TEXEL_BUFFERS=1 LINEA_RECEIVER_GROUPS=0"
-  "lighting-shadowed-tiles-groups|fullscreen.vert|lighting.frag|4|0|LINEA_SHADOWS=1 LINEA_AOV_OUTPUTS=0 LINEA_LINEAR_WALK=2 LINEA_TEXEL_BUFFERS=1"
+  "lighting-shadowed-tiles|fullscreen.vert|lighting.frag|4|0|LINEA_SHADOWS=1 LINEA_AOV_OUTPUTS=0 LINEA_LINEAR_WALK=2 LINEA_FIRST_CELLS=0 LINEA_TEXEL_BUFFERS=1 LINEA_RECEIVER_GROUPS=0"
+  "lighting-shadowed-tiles-groups|fullscreen.vert|lighting.frag|4|0|LINEA_SHADOWS=1 LINEA_AOV_OUTPUTS=0 LINEA_LINEAR_WALK=2 LINEA_FIRST_CELLS=0 LINEA_TEXEL_BUFFERS=1"
   "lighting-shadowed-nospheres|fullscreen.vert|lighting.frag|4|0|LINEA_SHADOWS=1 LINEA_AOV_OUTPUTS=0 LINEA_SPHERES=0 LINEA_LINEAR_WALK=1 LINEA_TEXEL_BUFFERS=1 LINEA_RECEIVER_GROUPS=0"
   "lighting-shadowed-aovs|fullscreen.vert|lighting.frag|4|0|LINEA_SHADOWS=1 LINEA_AOV_OUTPUTS=1 LINEA_LINEAR_WALK=1 LINEA_TEXEL_BUFFERS=1 LINEA_RECEIVER_GROUPS=0"
   "lighting-shadowed-fraction|fullscreen.vert|lighting.frag|4|0|LINEA_SHADOWS=1 LINEA_AOV_OUTPUTS=1 LINEA_VISIBLE_FRACTION=1 LINEA_LINEAR_WALK=1 LINEA_TEXEL_BUFFERS=1 LINEA_RECEIVER_GROUPS=0"

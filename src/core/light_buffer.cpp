@@ -574,13 +574,13 @@ void buildLightCells(const LightBuffers& buffers, const LightSegment& light, int
   // walked first.
   out.slabCells = out.cells.size();
   for (int sector = 0; sector < sectors; ++sector) {
-    std::uint32_t mask = 0u, boxMask = 0u;
+    std::uint32_t mask = 0u, firstMask = 0u;
     for (int k = 0; k < shared::LINEA_SLABS; ++k) {
       const std::size_t c = std::size_t(shared::LINEA_SLABS * sector + k);
       if (out.cells[c].count > 0) mask |= 1u << k;
-      if (out.cells[c + std::size_t(slabCells)].count > 0) boxMask |= 1u << k;
+      if (out.cells[c + std::size_t(slabCells)].count > 0) firstMask |= 1u << k;
     }
-    out.cells.push_back({mask, boxMask});
+    out.cells.push_back({mask, firstMask});
   }
 }
 

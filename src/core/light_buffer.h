@@ -150,11 +150,12 @@ int appendLinearLightCells(LightBuffers& buffers, const glm::vec3& a, const glm:
 inline constexpr double kLongAlongTheAxis = 0.1;
 
 // Several lights' cells at once, built in parallel (one light per thread); the same cells as
-// appending them one by one, in order. Returns each light's first cell. A point light's virtual
-// segment (pointLightSegment) lists no polygon with the boxes for its length along the axis
-// (kLongAlongTheAxis): its t measures the segment, not the occluders.
+// appending them one by one, in order. Returns each light's first cell.
 struct LightSegment {
   glm::vec3 a, b;
+  // A point light's virtual segment (pointLightSegment): it lists no polygon with the boxes for
+  // its length along the axis (kLongAlongTheAxis), since its t measures the segment, not the
+  // occluders.
   bool point = false;
 };
 std::vector<int> appendLinearLightCells(LightBuffers& buffers,

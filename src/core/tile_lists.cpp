@@ -521,7 +521,8 @@ bool nearerToTheAxis(const GpuCellEntry& x, const GpuCellEntry& y) {
   return x.axisDistance < y.axisDistance || (x.axisDistance == y.axisDistance && a < b);
 }
 
-// Gathers one kind's entries (kind 0: the box cells, 1: the others) of the cells the tile's
+// Gathers one kind's entries (kind 0: the cells walked first, boxes and long polygons; 1: the
+// others) of the cells the tile's
 // light triangles can reach into `list`, each occluder once (the least distance and the widest
 // extent of its entries), sorted by distance to the axis.
 void gatherKind(const LightBuffers& buffers, const Occluders& occluders,

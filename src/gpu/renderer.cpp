@@ -345,11 +345,13 @@ struct Renderer::Impl {
     // a program that holds 24 fewer registers; without spheres, one that does not run their test
     // beside every triangle's on llvmpipe.
     const bool boxes = shadowsActive && bufferInfo.boxes > 0;
-    const bool firstCells = shadowsActive && firstCellsListed;
     const bool spheres = shadowsActive && bufferInfo.spheres > 0;
     const bool quads = shadowsActive && bufferInfo.quads > 0;
     const bool groups = shadowsActive && receiverGroupsActive;
     const bool tiled = tilesActive();
+    // The cells walked first, where any lists anything: a tiled program walks a light's own
+    // cells for point lights alone (linear lights walk their tiles' lists).
+    const bool firstCells = shadowsActive && firstCellsListed && (!tiled || !lights.points.empty());
     const int key = (shadowsActive ? 1 : 0) | (fraction ? 2 : 0) | (outputs.aovs ? 4 : 0) |
                     (outputs.stats ? 8 : 0) | (boxes ? 16 : 0) | (spheres ? 32 : 0) |
                     (tiled ? 64 : 0) | (texelBuffers ? 128 : 0) | (quads ? 256 : 0) |
@@ -782,7 +784,7 @@ struct Renderer::Impl {
     }
     firstCellsListed = false;
     for (std::size_t i = 0; i < segments.size() && shadowsActive; ++i)
-      for (int sector = 0; sector < settings.sectors; ++sector)
+      for (int sector = 0; sector < settings.sectors && !firstCellsListed; ++sector)
         firstCellsListed =
             firstCellsListed ||
             shadowData

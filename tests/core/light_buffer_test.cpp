@@ -59,22 +59,12 @@ TEST(LightBuffer, CellsListEveryOccluderThatHidesAndShadingIsIdenticalToBruteFor
       ++fragments;
       // With no bound on the pieces: the walks that take a light in windows when its visible
       // set fills give exactly these (VisibleSet.WalkedInWindowsItIsTheUnboundedSubtraction).
-      std::set<unsigned> hides;
-      std::vector<vec2> hidden;
-      for (std::size_t i = 0; i < s.occluders.size(); ++i) {
-        const vec2 h = shared::hiddenByOccluder(lp, s.occluders[i]);
-        if (h.x < h.y) {
-          hides.insert(unsigned(i));
-          hidden.push_back(h);
-        }
-      }
-      const std::vector<vec2> pieces = test::subtractUnbounded(t0, t1, hidden);
+      const test::BruteForceShading bf =
+          test::shadeByBruteForce(P, N, R, s.a, s.b, s.occluders, fit, t0, t1, lp);
+      const std::vector<unsigned>& hides = bf.hides;
+      const vec2 brute = bf.terms;
       hiding += !hides.empty();
-      manyPieces += pieces.size() >= std::size_t(shared::LINEA_MAX_VISIBLE);
-      vec2 brute(0.0f);
-      for (const vec2& p : pieces)
-        brute += shared::linearLightSegment(P, N, R, s.a, s.b, p.x, p.y, p.x == t0 && t0 > 0.0f,
-                                            p.y == t1 && t1 < 1.0f, fit);
+      manyPieces += bf.pieces >= std::size_t(shared::LINEA_MAX_VISIBLE);
 
       for (std::size_t k = 0; k < lights.size(); ++k) {
         const GpuLinearLight& light = lights[k];
@@ -88,7 +78,7 @@ TEST(LightBuffer, CellsListEveryOccluderThatHidesAndShadingIsIdenticalToBruteFor
         std::set<unsigned> reached;
         for (int slab = shared::slabOf(std::min(tO, t0)); slab <= shared::slabOf(std::max(tO, t1));
              ++slab) {
-          for (int kind = 0; kind < 2; ++kind) {  // triangles and spheres, boxes
+          for (int kind = 0; kind < 2; ++kind) {  // the others, those walked first
             const GpuCell c = buffers.cells[std::size_t(
                 light.cells.x + shared::LINEA_SLABS * (kind * light.cells.y + sector) + slab)];
             for (unsigned e = c.first; e < c.first + c.count; ++e) {
@@ -120,22 +110,11 @@ TEST(LightBuffer, CellsListEveryOccluderThatHidesAndShadingIsIdenticalToBruteFor
   EXPECT_LT(tested[3], tested[0]) << "more sectors must test fewer occluders";
 }
 
-// Whether the light a->b's cells list o with those walked first: a box, or a triangle or quad at
-// least kLongAlongTheAxis of the light long along its axis (of a linear light, not a point
-// light's virtual segment).
-bool walkedFirst(const GpuOccluder& o, const vec3& a, const vec3& b, bool pointLight = false) {
+// Whether the linear light a->b's cells list o with those walked first: a box, or a triangle or
+// quad at least kLongAlongTheAxis of the light long along its axis.
+bool walkedFirst(const GpuOccluder& o, const vec3& a, const vec3& b) {
   if (shared::occluderKind(o) == shared::LINEA_OCCLUDER_BOX) return true;
-  glm::dvec3 corners[4];
-  const int n = polygonCorners(o, corners);
-  if (n == 0 || pointLight) return false;
-  const glm::dvec3 A(a), ab = glm::dvec3(b) - A;
-  double lo = INFINITY, hi = -INFINITY;
-  for (int k = 0; k < n; ++k) {
-    const double t = glm::dot(corners[k] - A, ab) / glm::dot(ab, ab);
-    lo = std::min(lo, t);
-    hi = std::max(hi, t);
-  }
-  return hi - lo >= kLongAlongTheAxis;
+  return test::axialLength(o, a, b) >= kLongAlongTheAxis;
 }
 
 TEST(LightBuffer, SortedByDistanceAndSizedAsListed) {
@@ -146,7 +125,8 @@ TEST(LightBuffer, SortedByDistanceAndSizedAsListed) {
   const int first = appendLinearLightCells(buffers, s.a, s.b, 36);
   EXPECT_EQ(first, 0);
   int longPolygons = 0;
-  // Per sector 20 slab cells of triangles and spheres, 20 of boxes, and a mask cell.
+  // Per sector 20 slab cells of triangles and spheres, 20 of boxes and long polygons (walked
+  // first), and a mask cell.
   ASSERT_EQ(buffers.cells.size(), 36u * 41u);
   std::size_t total = 0;
   for (std::size_t i = 0; i < 2u * 36u * 20u; ++i) {
@@ -177,13 +157,24 @@ TEST(LightBuffer, SortedByDistanceAndSizedAsListed) {
   EXPECT_EQ(virtualLight.cells.x, 36 * 41);
   EXPECT_EQ(virtualLight.cells.y, 24);
   EXPECT_EQ(buffers.cells.size(), 36u * 41u + 24u * 41u);
-  // Its t measures the short segment: every polygon is listed with the others.
+  // Its t measures the short segment: every polygon is listed with the others, those long along
+  // the linear light's axis too.
   for (std::size_t i = 36u * 41u + 24u * 20u; i < 36u * 41u + 2u * 24u * 20u; ++i) {
     const GpuCell& c = buffers.cells[i];
     for (unsigned e = c.first; e < c.first + c.count; ++e)
       EXPECT_EQ(shared::occluderKind(buffers.occluders[buffers.entries[e].occluder]),
                 shared::LINEA_OCCLUDER_BOX);
   }
+  int longThere = 0;
+  for (std::size_t i = 36u * 41u; i < 36u * 41u + 24u * 20u; ++i) {
+    const GpuCell& c = buffers.cells[i];
+    for (unsigned e = c.first; e < c.first + c.count; ++e) {
+      const GpuOccluder& o = buffers.occluders[buffers.entries[e].occluder];
+      longThere +=
+          shared::occluderKind(o) != shared::LINEA_OCCLUDER_BOX && walkedFirst(o, s.a, s.b);
+    }
+  }
+  EXPECT_GT(longThere, 0);
 }
 
 // Shadow rays of point lights against their cells agree with testing every occluder.

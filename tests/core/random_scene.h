@@ -1,6 +1,8 @@
 // Random occluder scenes around a linear light, for the light buffer and grid tests.
 #pragma once
 
+#include <algorithm>
+#include <cmath>
 #include <random>
 #include <vector>
 
@@ -52,6 +54,21 @@ inline RandomScene randomScene(std::mt19937& rng) {
                                       glm::cross(x, y) * (size * (0.05f + U(rng)))));
   }
   return s;
+}
+
+// A triangle's or quad's extent along a->b (t: 0 at A, 1 at B), as the cells measure it to list
+// it first (kLongAlongTheAxis); 0 for a sphere or a box.
+inline double axialLength(const GpuOccluder& o, const glm::vec3& a, const glm::vec3& b) {
+  glm::dvec3 corners[4];
+  const int n = polygonCorners(o, corners);
+  const glm::dvec3 A(a), ab = glm::dvec3(b) - A;
+  double lo = INFINITY, hi = -INFINITY;
+  for (int k = 0; k < n; ++k) {
+    const double t = glm::dot(corners[k] - A, ab) / glm::dot(ab, ab);
+    lo = std::min(lo, t);
+    hi = std::max(hi, t);
+  }
+  return n > 0 ? hi - lo : 0.0;
 }
 
 // A fragment's light plane as linearLightShadowed makes it (its shadow origin O, the tangent

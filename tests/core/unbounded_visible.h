@@ -41,4 +41,35 @@ inline std::vector<glm::vec2> piecesOf(const shared::VisibleSet& vs) {
   return out;
 }
 
+// A fragment shaded by brute force: every occluder's hidden interval from its light plane lp
+// subtracted in turn from its window [t0, t1] (subtractUnbounded), the pieces integrated
+// (linearLightSegment). `hides` gets the occluders that hide anything, `pieces` the count.
+struct BruteForceShading {
+  glm::vec2 terms{0.0f};
+  std::vector<unsigned> hides;
+  std::size_t pieces = 0;
+};
+inline BruteForceShading shadeByBruteForce(const glm::vec3& P, const glm::vec3& N,
+                                           const glm::vec3& R, const glm::vec3& a,
+                                           const glm::vec3& b,
+                                           const std::vector<GpuOccluder>& occluders,
+                                           const shared::ChebFit& fit, float t0, float t1,
+                                           const shared::LightPlane& lp) {
+  BruteForceShading out;
+  std::vector<glm::vec2> hidden;
+  for (std::size_t i = 0; i < occluders.size(); ++i) {
+    const glm::vec2 h = shared::hiddenByOccluder(lp, occluders[i]);
+    if (h.x < h.y) {
+      out.hides.push_back(unsigned(i));
+      hidden.push_back(h);
+    }
+  }
+  const std::vector<glm::vec2> pieces = subtractUnbounded(t0, t1, hidden);
+  out.pieces = pieces.size();
+  for (const glm::vec2& p : pieces)
+    out.terms += shared::linearLightSegment(P, N, R, a, b, p.x, p.y, p.x == t0 && t0 > 0.0f,
+                                            p.y == t1 && t1 < 1.0f, fit);
+  return out;
+}
+
 }  // namespace linea::test
