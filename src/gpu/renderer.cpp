@@ -399,10 +399,14 @@ struct Renderer::Impl {
   }
 
   // Reads the positions back, builds the tile lists and puts them after the light buffers'
-  // cells and entries (only they are uploaded: the light buffers stay). Returns the CPU time.
+  // cells and entries (only they are uploaded: the light buffers stay). Returns the CPU time,
+  // from when the G-buffer is drawn.
   // For a warm-up pass (one pixel of a G-buffer drawn for it alone) the lists are empty: no
   // read-back, nothing built.
   double prepareTileLists(bool warmUpPass) {
+    // The read-back waits for the G-buffer pass to be drawn; that wait is the pass's own time
+    // (its timer counts it), not the lists': on llvmpipe it was 2.3-3.5 ms of theirs.
+    if (!warmUpPass) gl::Finish();
     const auto t0 = Clock::now();
     const int w = settings.width, h = settings.height;
     // The normals too: with them a tile leaves out the occluder its pixels lie on (tile_lists.h).
