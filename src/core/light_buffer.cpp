@@ -409,11 +409,26 @@ GpuLinearLight gpuLinearLight(const glm::vec3& a, const glm::vec3& b, const glm:
           glm::ivec4(firstCell, sectors, 0, 0)};
 }
 
+namespace {
+int appendSegmentCells(LightBuffers& buffers, const LightSegment& light, int sectors) {
+  LightCells cells;
+  buildLightCells(buffers, light, sectors, cells);
+  return appendLightCells(buffers, cells);
+}
+}  // namespace
+
 int appendLinearLightCells(LightBuffers& buffers, const glm::vec3& a, const glm::vec3& b,
                            int sectors) {
-  LightCells cells;
-  buildLightCells(buffers, {a, b}, sectors, cells);
-  return appendLightCells(buffers, cells);
+  return appendSegmentCells(buffers, {a, b}, sectors);
+}
+
+bool listsAnythingFirst(const LightBuffers& buffers, int firstCell, int sectors) {
+  sectors = std::max(1, sectors);
+  const std::size_t masks =
+      std::size_t(firstCell) + 2u * shared::LINEA_SLABS * std::size_t(sectors);
+  for (std::size_t k = 0; k < std::size_t(sectors); ++k)
+    if (buffers.cells[masks + k].count != 0u) return true;
+  return false;
 }
 
 std::vector<int> appendLinearLightCells(LightBuffers& buffers,
@@ -599,9 +614,7 @@ LightSegment pointLightSegment(const glm::vec3& x, const glm::vec3& axis, float 
 GpuLinearLight appendPointLightCells(LightBuffers& buffers, const glm::vec3& x,
                                      const glm::vec3& axis, float halfLength, int sectors) {
   const LightSegment s = pointLightSegment(x, axis, halfLength);
-  LightCells cells;
-  buildLightCells(buffers, s, sectors, cells);
-  const int first = appendLightCells(buffers, cells);
+  const int first = appendSegmentCells(buffers, s, sectors);
   return gpuLinearLight(s.a, s.b, glm::vec3(0.0f), first, sectors);
 }
 

@@ -161,6 +161,11 @@ struct LightSegment {
 std::vector<int> appendLinearLightCells(LightBuffers& buffers,
                                         const std::vector<LightSegment>& lights, int sectors);
 
+// Whether the light whose cells start at firstCell (appendLinearLightCells, with `sectors`)
+// lists anything in the cells walked first (its sectors' masks, types.glsl): a lighting pass
+// must then walk them (LINEA_FIRST_CELLS).
+bool listsAnythingFirst(const LightBuffers& buffers, int firstCell, int sectors);
+
 // A point light's shadow cells: those of a short virtual segment through x along `axis`
 // (2 * halfLength long; halfLength > 0). A shadow ray from O ends at x, on the axis, so every
 // point of it lies in O's sector and no farther from the axis than O: the linear light's

@@ -522,9 +522,8 @@ bool nearerToTheAxis(const GpuCellEntry& x, const GpuCellEntry& y) {
 }
 
 // Gathers one kind's entries (kind 0: the cells walked first, boxes and long polygons; 1: the
-// others) of the cells the tile's
-// light triangles can reach into `list`, each occluder once (the least distance and the widest
-// extent of its entries), sorted by distance to the axis.
+// others) of the cells the tile's light triangles can reach into `list`, each occluder once (the
+// least distance and the widest extent of its entries), sorted by distance to the axis.
 void gatherKind(const LightBuffers& buffers, const Occluders& occluders,
                 const GpuLinearLight& light, const TileCone& c, int kind, std::vector<int>& slotOf,
                 std::vector<GpuCellEntry>& list, std::vector<unsigned>& ruledOut) {

@@ -787,14 +787,8 @@ struct Renderer::Impl {
                      glm::ivec4(std::max(source[k], 0), 0, 0, 0)});
     }
     firstCellsListed = false;
-    for (std::size_t i = 0; i < segments.size() && shadowsActive; ++i)
-      for (int sector = 0; sector < settings.sectors && !firstCellsListed; ++sector)
-        firstCellsListed =
-            firstCellsListed ||
-            shadowData
-                    .cells[std::size_t(first[i] + 2 * shared::LINEA_SLABS * settings.sectors +
-                                       sector)]
-                    .count != 0u;
+    for (std::size_t i = 0; i < segments.size() && shadowsActive && !firstCellsListed; ++i)
+      firstCellsListed = listsAnythingFirst(shadowData, first[i], settings.sectors);
     bufferInfo.buildMs = msSince(t0);
     bufferInfo.cells = shadowData.cells.size();
     bufferInfo.entries = shadowData.entries.size();

@@ -49,10 +49,7 @@ TEST(LightBufferPrograms, LongPolygonsWalkedFirstWithoutBoxesMatchBruteForce) {
     const int S = 24;
     const GpuLinearLight light =
         gpuLinearLight(s.a, s.b, vec3(1), appendLinearLightCells(buffers, s.a, s.b, S), S);
-    for (int sector = 0; sector < S; ++sector)
-      listedFirst +=
-          buffers.cells[std::size_t(light.cells.x + 2 * shared::LINEA_SLABS * S + sector)].count !=
-          0u;
+    listedFirst += listsAnythingFirst(buffers, light.cells.x, S);
     const shared::ShadowBufferBinding bind(
         {&light, buffers.occluders.data(), buffers.cells.data(), buffers.entries.data()});
     for (int f = 0; f < 1000; ++f) {
@@ -77,7 +74,7 @@ TEST(LightBufferPrograms, LongPolygonsWalkedFirstWithoutBoxesMatchBruteForce) {
   }
   EXPECT_GT(shadowed, fragments / 4);
   EXPECT_GT(longPolygons, 24) << "the scenes must have polygons long along the axis";
-  EXPECT_GT(listedFirst, 0) << "and their cells list them first";
+  EXPECT_EQ(listedFirst, 4) << "and every scene's cells list them first";
 }
 
 }  // namespace

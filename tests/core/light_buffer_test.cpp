@@ -150,6 +150,7 @@ TEST(LightBuffer, SortedByDistanceAndSizedAsListed) {
   }
   EXPECT_EQ(total, buffers.entries.size());
   EXPECT_GT(longPolygons, 0) << "the scene must have polygons long along the axis";
+  EXPECT_TRUE(listsAnythingFirst(buffers, first, 36));
   EXPECT_EQ(buffers.bytes(),
             buffers.occluders.size() * 48 + buffers.cells.size() * 8 + buffers.entries.size() * 16);
   // A point light's virtual segment appends its own cells after the linear light's.

@@ -132,10 +132,8 @@ bool listsAnythingFirst(const Scene& s, int sectors) {
   LightBuffers buffers;
   buffers.occluders = gatherOccluders(s, &buffers.solids, /*boxes=*/true, /*quads=*/true);
   for (const LinearLight& l : s.linearLights) {
-    const int first = appendLinearLightCells(buffers, l.a, l.b, sectors);
-    for (int sector = 0; sector < sectors; ++sector)
-      if (buffers.cells[std::size_t(first + 2 * shared::LINEA_SLABS * sectors + sector)].count)
-        return true;
+    if (listsAnythingFirst(buffers, appendLinearLightCells(buffers, l.a, l.b, sectors), sectors))
+      return true;
   }
   return false;
 }
