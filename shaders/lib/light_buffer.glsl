@@ -61,19 +61,48 @@ int slabOf(float t) {
   return t < 0.0f ? k : LINEA_SLABS - 1 - k;
 }
 
-// The light triangle's cone test (the shaded fragment's light triangle is O, A', B' with A', B'
-// at t = lo, hi on the axis): a point of it at axial position t is at most alpha(t) times O's
-// distance from the axis, with alpha the largest weight of O among the triangle's points there
-// (distance to the axis is convex, and zero at A' and B'). alpha is 1 at t = tO and falls
-// linearly to each end, so over an occluder's axial extent [ta, tb] it peaks at clamp(tO, ta,
-// tb). Returns that peak; an occluder farther from the axis than peak * reach cannot meet the
-// triangle.
-float lightTriangleReach(float tO, float lo, float hi, float ta, float tb) {
-  float t = clamp(tO, ta, tb);
+// The light triangle O, A', B' of a shaded fragment (A', B' at t = lo, hi on the axis, O at tO)
+// as the cone tests read it, with the reciprocals of O's run from each end along the axis made
+// once for a run of entries, so that the test of each entry multiplies rather than divides. A
+// run shorter than LINEA_CONE_RUN_MIN has no reciprocal (0): that side then rules nothing out
+// (always finite, and on the safe side). perLo's sign says which side of lo O lies on (> 0:
+// tO > lo), perHi's which side of hi (> 0: hi > tO).
+struct LightCone {
+  float tO;
+  float lo;
+  float hi;
+  float perLo;  // 1 / (tO - lo)
+  float perHi;  // 1 / (hi - tO)
+};
+
+const float LINEA_CONE_RUN_MIN = 1e-30f;
+
+LightCone lightConeOf(float tO, float lo, float hi) {
+  LightCone c;
+  c.tO = tO;
+  c.lo = lo;
+  c.hi = hi;
+  c.perLo = abs(tO - lo) >= LINEA_CONE_RUN_MIN ? 1.0f / (tO - lo) : 0.0f;
+  c.perHi = abs(hi - tO) >= LINEA_CONE_RUN_MIN ? 1.0f / (hi - tO) : 0.0f;
+  return c;
+}
+
+// The light triangle's cone test: a point of the triangle at axial position t is at most
+// alpha(t) times O's distance from the axis, with alpha the largest weight of O among the
+// triangle's points there (distance to the axis is convex, and zero at A' and B'). alpha is 1 at
+// t = tO and falls linearly to each end, so over an occluder's axial extent [ta, tb] it peaks at
+// clamp(tO, ta, tb). Returns that peak; an occluder farther from the axis than peak * reach
+// cannot meet the triangle.
+float lightTriangleReach(LightCone c, float ta, float tb) {
+  float t = clamp(c.tO, ta, tb);
   float alpha = 1.0f;
-  if (tO > lo) alpha = min(alpha, (t - lo) / (tO - lo));
-  if (hi > tO) alpha = min(alpha, (hi - t) / (hi - tO));
+  if (c.perLo > 0.0f) alpha = min(alpha, (t - c.lo) * c.perLo);
+  if (c.perHi > 0.0f) alpha = min(alpha, (c.hi - t) * c.perHi);
   return max(alpha, 0.0f);
+}
+
+float lightTriangleReach(float tO, float lo, float hi, float ta, float tb) {
+  return lightTriangleReach(lightConeOf(tO, lo, hi), ta, tb);
 }
 
 // The pieces of an entry's occluder to test (hiddenByPiece), as bits: those its entry names (a
@@ -91,11 +120,10 @@ const float LINEA_CONE_SLACK = 1e-4f;
 // the triangle's points at axial position t (hi <= t <= tO) are at least (t - hi) / (tO - hi)
 // times O's distance from the axis (the edge from X(hi) to O), and none lies past tO; mirrored
 // before lo. Returns that least weight at the occluder's end nearest O (over 1: the occluder
-// lies wholly past O), 0 where O lies within [lo, hi] (no near side). Written with the
-// denominators of lightTriangleReach, whose reciprocals a compiler then shares.
-float lightTriangleFloor(float tO, float lo, float hi, float ta, float tb) {
-  if (tO > hi) return (hi - ta) / (hi - tO);
-  if (tO < lo) return (tb - lo) / (tO - lo);
+// lies wholly past O), 0 where O lies within [lo, hi] (no near side).
+float lightTriangleFloor(LightCone c, float ta, float tb) {
+  if (c.perHi < 0.0f) return (c.hi - ta) * c.perHi;  // tO > hi
+  if (c.perLo < 0.0f) return (tb - c.lo) * c.perLo;  // tO < lo
   return 0.0f;
 }
 
@@ -107,13 +135,17 @@ vec2 entryAxialExtent(GpuCellEntry e) {
 // The cone test, and the near side's (lightTriangleFloor): the entry's bounds of distance
 // [axisDistance, axisDistanceMax] over its axial extent against the light triangle's, with
 // reach O's distance from the axis (with margin) and slack for rounding on either side.
-bool outsideLightTriangle(GpuCellEntry e, float tO, float lo, float hi, float reach) {
+bool outsideLightTriangle(GpuCellEntry e, LightCone c, float reach) {
   vec2 t = entryAxialExtent(e);
-  float floorWeight = lightTriangleFloor(tO, lo, hi, t.x, t.y);
-  return e.axisDistance > reach * (lightTriangleReach(tO, lo, hi, t.x, t.y) + LINEA_CONE_SLACK) ||
-         floorWeight > 1.0f ||
+  float floorWeight = lightTriangleFloor(c, t.x, t.y);
+  return e.axisDistance > reach * (lightTriangleReach(c, t.x, t.y) + LINEA_CONE_SLACK) ||
+         floorWeight > 1.0f + LINEA_CONE_SLACK ||
          e.axisDistanceMax * (1.0f + 2.0f * LINEA_REACH_MARGIN) <
              reach * (floorWeight - LINEA_CONE_SLACK);
+}
+
+bool outsideLightTriangle(GpuCellEntry e, float tO, float lo, float hi, float reach) {
+  return outsideLightTriangle(e, lightConeOf(tO, lo, hi), reach);
 }
 
 // lightTriangleReach for a group of fragments (a screen tile: tile_lists.cpp) whose apexes lie
@@ -162,13 +194,16 @@ void subtractCell(int cell, float ta, float tb, LightPlane lp, float tO, float r
       // run a loop's body while any lane needs it, so a lane that skips an entry would
       // otherwise wait through another lane's test of it.
       bool found = false;
+      // Made for each run of entries, not held through the test below (held, it cost 8 VGPRs
+      // on RDNA2: docs/bench/shader-stats.md).
+      LightCone cone = lightConeOf(tO, vs.lo[0], spanHi);
       for (; i < last; ++i) {
         GpuCellEntry e = cellEntryAt(int(i));
         if (e.axisDistance > slabReach) break;
 #if LINEA_RECEIVER_GROUPS
         if ((e.occluder & LINEA_ENTRY_INDEX) - skip.x < skip.y) continue;
 #endif
-        if (outsideLightTriangle(e, tO, vs.lo[0], spanHi, reach)) continue;
+        if (outsideLightTriangle(e, cone, reach)) continue;
         ++tested;
 #if LINEA_BOX_CELLS && (LINEA_LINEAR_WALK & 2) != 0
         // A box takes up to three steps of the walk (its faces): where the light plane passes
@@ -223,9 +258,9 @@ uint slabsThrough(int kLast) { return 0xFFFFFFFFu >> uint(31 - kLast); }
 bool cellBlocksSegment(int cell, int slab, vec3 O, vec3 X, float tO, float tX, float reach,
                        INOUT(int) budget, INOUT(int) tested, INOUT(bool) truncated) {
   GpuCell c = cellAt(cell);
+  LightCone cone = lightConeOf(tO, tX, tX);
   float slabReach =
-      reach * (lightTriangleReach(tO, tX, tX, slabEdge(slab), slabEdge(slab + 1)) +
-               LINEA_CONE_SLACK);
+      reach * (lightTriangleReach(cone, slabEdge(slab), slabEdge(slab + 1)) + LINEA_CONE_SLACK);
   // Bounded as subtractCell is: what lies beyond the bound is not tested (the ray passes).
   uint count = min(c.count, uint(max(budget, 0)));
   uint k = 0u;
@@ -233,7 +268,7 @@ bool cellBlocksSegment(int cell, int slab, vec3 O, vec3 X, float tO, float tX, f
   for (; k < count; ++k) {
     GpuCellEntry e = cellEntryAt(int(c.first + k));
     if (e.axisDistance > slabReach) break;
-    if (outsideLightTriangle(e, tO, tX, tX, reach)) continue;
+    if (outsideLightTriangle(e, cone, reach)) continue;
     ++tested;
     if (segmentHitsOccluder(O, X, occluderAt(int(e.occluder & LINEA_ENTRY_INDEX)))) {
       blocked = true;

@@ -382,6 +382,44 @@ TEST(LightBuffer, LightTriangleTestRulesOutOnlyWhatMissesTheTriangle) {
   EXPECT_GT(byNearSide, outside / 10) << "the near side must rule out what the cone keeps";
 }
 
+// The cone made once per run of entries (LightCone) rules out what the divisions it replaces
+// rule out, up to their rounding, and where O's run from an end is too short for a reciprocal,
+// nothing on that side: never a NaN, whatever the extent (all of the axis included).
+TEST(LightBuffer, LightConeMatchesTheDivisionsAndStaysFinite) {
+  std::mt19937 rng(9);
+  std::uniform_real_distribution<float> U(0.0f, 1.0f);
+  for (int i = 0; i < 100000; ++i) {
+    const float lo = -0.5f + U(rng), hi = lo + 1.5f * U(rng);
+    const float tO = -3.0f + 7.0f * U(rng);
+    const float ta = -4.0f + 9.0f * U(rng), tb = ta + 2.0f * U(rng);
+    const shared::LightCone c = shared::lightConeOf(tO, lo, hi);
+    // The peak as the division form writes it.
+    const float t = std::clamp(tO, ta, tb);
+    float alpha = 1.0f;
+    if (tO > lo) alpha = std::min(alpha, (t - lo) / (tO - lo));
+    if (hi > tO) alpha = std::min(alpha, (hi - t) / (hi - tO));
+    alpha = std::max(alpha, 0.0f);
+    ASSERT_NEAR(shared::lightTriangleReach(c, ta, tb), alpha, 1e-6f * (1.0f + alpha));
+    const float floorWeight =
+        tO > hi ? (hi - ta) / (hi - tO) : (tO < lo ? (tb - lo) / (tO - lo) : 0.0f);
+    ASSERT_NEAR(shared::lightTriangleFloor(c, ta, tb), floorWeight,
+                1e-6f * (1.0f + std::abs(floorWeight)));
+  }
+  const float inf = std::numeric_limits<float>::infinity();
+  for (const float run : {0.0f, 1e-38f, -1e-38f, 1e-31f, 1e-20f, -0.25f, 0.25f}) {
+    const shared::LightCone c = shared::lightConeOf(0.5f + run, 0.5f, 0.5f);
+    for (const vec2 t : {vec2(0.5f, 0.5f), vec2(-inf, inf), vec2(0.0f, 1.0f), vec2(0.6f, inf)}) {
+      const float peak = shared::lightTriangleReach(c, t.x, t.y);
+      const float near = shared::lightTriangleFloor(c, t.x, t.y);
+      EXPECT_FALSE(std::isnan(peak) || std::isnan(near)) << run << " " << t.x << " " << t.y;
+      EXPECT_GE(peak, 0.0f);
+      EXPECT_LE(peak, 1.0f);
+    }
+    // At O's own axial position the peak is 1 (to rounding, which the cone's slack covers).
+    EXPECT_NEAR(shared::lightTriangleReach(c, 0.5f + run, 0.5f + run), 1.0f, 1e-6f) << run;
+  }
+}
+
 }  // namespace
 }  // namespace linea
 
