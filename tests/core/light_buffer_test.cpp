@@ -405,10 +405,14 @@ TEST(LightBuffer, LightConeMatchesTheDivisionsAndStaysFinite) {
     ASSERT_NEAR(shared::lightTriangleFloor(c, ta, tb), floorWeight,
                 1e-6f * (1.0f + std::abs(floorWeight)));
   }
+  // Runs from 0 (a point light's cone, lo = hi) down to the smallest subnormal: under the
+  // threshold a side rules nothing out; its reciprocal would be infinite (1 / 1e-45) and meet a
+  // zero (an extent ending at the light's end) in a NaN.
   const float inf = std::numeric_limits<float>::infinity();
-  for (const float run : {0.0f, 1e-38f, -1e-38f, 1e-31f, 1e-20f, -0.25f, 0.25f}) {
-    const shared::LightCone c = shared::lightConeOf(0.5f + run, 0.5f, 0.5f);
-    for (const vec2 t : {vec2(0.5f, 0.5f), vec2(-inf, inf), vec2(0.0f, 1.0f), vec2(0.6f, inf)}) {
+  for (const float run : {0.0f, 1e-45f, -1e-45f, 1e-38f, -1e-38f, 1e-31f, 1e-20f, -0.25f, 0.25f}) {
+    const shared::LightCone c = shared::lightConeOf(run, 0.0f, 0.0f);
+    for (const vec2 t : {vec2(0.0f, 0.0f), vec2(-inf, inf), vec2(-1.0f, 1.0f), vec2(0.6f, inf),
+                         vec2(-inf, -0.6f), vec2(run, run)}) {
       const float peak = shared::lightTriangleReach(c, t.x, t.y);
       const float near = shared::lightTriangleFloor(c, t.x, t.y);
       EXPECT_FALSE(std::isnan(peak) || std::isnan(near)) << run << " " << t.x << " " << t.y;
@@ -416,7 +420,12 @@ TEST(LightBuffer, LightConeMatchesTheDivisionsAndStaysFinite) {
       EXPECT_LE(peak, 1.0f);
     }
     // At O's own axial position the peak is 1 (to rounding, which the cone's slack covers).
-    EXPECT_NEAR(shared::lightTriangleReach(c, 0.5f + run, 0.5f + run), 1.0f, 1e-6f) << run;
+    EXPECT_NEAR(shared::lightTriangleReach(c, run, run), 1.0f, 1e-6f) << run;
+    // An entry around O's axial position, between the axis and O: the segment from O to the
+    // light's end crosses it, so it is kept.
+    const float reach = 2.0f;
+    const GpuCellEntry e{0u, 0.5f * reach, packAxialExtent(-1.0, 1.0), 0.9f * reach};
+    EXPECT_FALSE(shared::outsideLightTriangle(e, c, reach)) << run;
   }
 }
 
