@@ -395,7 +395,9 @@ TEST(View, NoOpenGl45IsAClearError) {
 
 // A person's keyboard and mouse, played by xdotool in the virtual display: W held flies forward,
 // a drag turns the view, P saves a screenshot, Esc closes the window (the run's JSON says where
-// the camera was each frame).
+// the camera was each frame). Esc is pressed and not released: the window closes on the press,
+// and a release sent to it after it is gone fails xdotool (BadWindow), which failed one run in
+// five or so.
 TEST(View, KeyboardAndMouseFlyTheCamera) {
   REQUIRE_XVFB();
   if (std::system("command -v xdotool >/dev/null 2>&1") != 0)
@@ -412,7 +414,7 @@ TEST(View, KeyboardAndMouseFlyTheCamera) {
       "xdotool mousemove --window \"$w\" 20 24 mousedown 1 sleep 0.3 mousemove --window "
       "\"$w\" 50 24 sleep 0.6 mouseup 1; sleep 0.5\n"
       "xdotool key --window \"$w\" p; sleep 0.5\n"
-      "xdotool key --window \"$w\" Escape\n"
+      "xdotool keydown --window \"$w\" Escape\n"
       "wait $viewer\n");
   const std::string cmd = "cd " + shellQuote(dir.path().string()) +
                           " && LINEA=" + shellQuote(LINEA_BINARY) +
