@@ -435,9 +435,18 @@ vec4 linearLightShadowedIn(vec3 P, vec3 N, vec3 R, GpuLinearLight light, ChebFit
     if (shadows)
       subtractShadows(Q, N, light, from, t1, tileCells, receiver, vs, budget, tested, truncated);
     LinearLightFrame frame = linearLightFrameOf(P, N, R, ax, emissionOf(light), fit);
-    for (int i = 0; i < vs.count; ++i)
-      sum += linearLightSegment(frame, vs.lo[i], vs.hi[i], vs.lo[i] == t0 && t0 > 0.0f,
-                                vs.hi[i] == t1 && t1 < 1.0f, fit);
+    // Piece i read by selects over constant indices: an index that varies per lane made a SIMD
+    // rasteriser load each lane's piece apart (llvmpipe: the cafeteria's lighting 5% slower,
+    // with and without shadows; on RDNA2 the same VGPRs and waves).
+    for (int i = 0; i < vs.count; ++i) {
+      float lo = vs.lo[0];
+      float hi = vs.hi[0];
+      for (int k = 1; k < LINEA_MAX_VISIBLE; ++k) {
+        lo = i == k ? vs.lo[k] : lo;
+        hi = i == k ? vs.hi[k] : hi;
+      }
+      sum += linearLightSegment(frame, lo, hi, lo == t0 && t0 > 0.0f, hi == t1 && t1 < 1.0f, fit);
+    }
     if (!vs.overflowed) break;
     overflowed = walks == LINEA_MAX_SHADOW_WALKS;
     from = windowEnd(vs, t1);
