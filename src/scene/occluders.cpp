@@ -8,6 +8,8 @@
 
 #include <glm/gtx/component_wise.hpp>
 
+#include "scene/plane_strips.h"
+
 namespace linea {
 
 namespace {
@@ -294,6 +296,73 @@ void groupByPlane(std::vector<GpuOccluder>& out, std::size_t begin,
   }
 }
 
+// The occluders of a strip (PlanarPiece): a quad where its fourth corner lies within a millionth
+// of its size of its first three's plane (as appendMeshOccluders pairs triangles), else two
+// triangles.
+void appendPiece(const PlanarPiece& piece, std::vector<GpuOccluder>& out) {
+  const auto& c = piece.corners;
+  if (piece.count == 3) {
+    out.push_back(triangleOccluder(c[0], c[1], c[2]));
+    return;
+  }
+  const glm::dvec3 n =
+      glm::cross(glm::dvec3(c[1]) - glm::dvec3(c[0]), glm::dvec3(c[2]) - glm::dvec3(c[0]));
+  double size = 0.0;
+  for (int k = 0; k < 4; ++k)
+    size = std::max(size, glm::length(glm::dvec3(c[(k + 1) % 4]) - glm::dvec3(c[k])));
+  if (std::abs(glm::dot(glm::dvec3(c[3]) - glm::dvec3(c[0]), n)) <= 1e-6 * size * glm::length(n)) {
+    out.push_back(quadOccluder(c[0], c[1], c[2], c[3]));
+    return;
+  }
+  out.push_back(triangleOccluder(c[0], c[1], c[2]));
+  out.push_back(triangleOccluder(c[0], c[2], c[3]));
+}
+
+// Cuts each of a mesh's receiver groups (groups[firstGroup, ...), runs of out from begin on) that
+// lies along a light's axis into strips along it (stripsAlong), where that takes no more
+// occluders than the group's faces: a light plane cuts such a plane along a line parallel to
+// the axis, which then crosses one strip per stretch of the region where it crossed each face
+// of a fan. The groups are renumbered to their strips, and their bands measured over them.
+void cutGroupsIntoStrips(std::vector<GpuOccluder>& out, std::size_t begin,
+                         std::vector<GpuReceiverGroup>& groups, std::size_t firstGroup,
+                         const std::vector<glm::dvec3>& axes) {
+  if (axes.empty() || firstGroup == groups.size()) return;
+  std::vector<GpuOccluder> tail;
+  std::vector<GpuOccluder> strips;
+  std::size_t at = begin;
+  for (std::size_t g = firstGroup; g < groups.size(); ++g) {
+    GpuReceiverGroup& group = groups[g];
+    tail.insert(tail.end(), out.begin() + std::ptrdiff_t(at),
+                out.begin() + std::ptrdiff_t(group.first));
+    at = group.first + group.count;
+    const glm::dvec3 n = glm::normalize(glm::dvec3(glm::vec3(group.plane)));
+    const glm::dvec3 along = stripDirection(n, axes);
+    strips.clear();
+    if (glm::dot(along, along) > 0.0 && group.count <= kMaxStripFaces)
+      for (const PlanarPiece& p : stripsAlong(out.data() + group.first, group.count, n, along))
+        appendPiece(p, strips);
+    const std::uint32_t first = static_cast<std::uint32_t>(begin + tail.size());
+    if (strips.empty() || strips.size() > group.count) {
+      tail.insert(tail.end(), out.begin() + std::ptrdiff_t(group.first),
+                  out.begin() + std::ptrdiff_t(at));
+    } else {
+      tail.insert(tail.end(), strips.begin(), strips.end());
+      group.count = static_cast<std::uint32_t>(strips.size());
+      std::vector<glm::dvec3> points;
+      for (const GpuOccluder& o : strips) {
+        glm::dvec3 c[4];
+        const int k = polygonCorners(o, c);
+        points.insert(points.end(), c, c + k);
+      }
+      bandOver(group.plane, points.data(), int(points.size()), group.lo, group.hi);
+    }
+    group.first = first;
+  }
+  tail.insert(tail.end(), out.begin() + std::ptrdiff_t(at), out.end());
+  out.resize(begin);
+  out.insert(out.end(), tail.begin(), tail.end());
+}
+
 }  // namespace
 
 std::optional<GpuOccluder> boxOf(const Mesh& m) {
@@ -499,13 +568,23 @@ std::vector<GpuOccluder> gatherOccluders(const Scene& scene, std::vector<SolidBo
   std::size_t meshFirst = 0;                   // the current mesh's first triangle
   std::vector<std::uint32_t> occluderOf;
   std::vector<std::int32_t> groupOf;
+  // The directions strips run along (cutGroupsIntoStrips): the linear lights' axes.
+  std::vector<glm::dvec3> axes;
+  if (quads)
+    for (const LinearLight& l : scene.linearLights) {
+      const glm::dvec3 ab = glm::dvec3(l.b) - glm::dvec3(l.a);
+      if (glm::dot(ab, ab) > 0.0) axes.push_back(glm::normalize(ab));
+    }
   auto flush = [&] {
     const std::size_t begin = out.size();
     appendMeshOccluders(mesh, solid, quads, out, occluderOf);
     if (receivers && !mesh.empty()) {
+      const std::size_t firstGroup = receivers->groups.size();
       groupByPlane(out, begin, occluderOf, receivers->groups, groupOf);
       for (std::size_t i = 0; i < mesh.size(); ++i)
         receivers->ofTriangle[meshFirst + meshTriangle[i]] = groupOf[occluderOf[i] - begin];
+      // A solid's faces stay as they are: which of them a light's cells keep depends on them.
+      if (solid < 0) cutGroupsIntoStrips(out, begin, receivers->groups, firstGroup, axes);
     }
     mesh.clear();
     meshTriangle.clear();
@@ -540,7 +619,10 @@ std::vector<GpuOccluder> gatherOccluders(const Scene& scene, std::vector<SolidBo
 }
 
 std::size_t occluderCount(const Scene& scene) {
-  return gatherOccluders(scene, nullptr, /*boxes=*/true, /*quads=*/true).size();
+  // With the solids and groups the renderer gathers, so that the strips are counted as drawn.
+  std::vector<SolidBounds> solids;
+  ReceiverGroups receivers;
+  return gatherOccluders(scene, &solids, /*boxes=*/true, /*quads=*/true, &receivers).size();
 }
 
 reference::Occluders referenceOccluders(const Scene& scene) {

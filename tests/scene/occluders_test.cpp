@@ -739,6 +739,27 @@ TEST(Occluders, ReceiverGroupsHoldTheirPlanes) {
             gatherOccluders(floorOnly, nullptr, true, true).size());
 }
 
+// The number of each mesh's first triangle in the scene's numbering (ReceiverGroups::ofTriangle).
+std::vector<std::size_t> firstTriangles(const Scene& scene) {
+  std::vector<std::size_t> first;
+  std::size_t total = 0;
+  for (const Mesh& m : scene.meshes) first.push_back(total), total += m.indices.size() / 3;
+  return first;
+}
+
+// A random point of a random triangle of m (the triangle's number written to t), with the
+// triangle's normal.
+vec3 randomPointOn(const Mesh& m, std::mt19937& rng, vec3& N, std::size_t& t) {
+  std::uniform_real_distribution<float> U(0.0f, 1.0f);
+  t = std::size_t(U(rng) * float(m.indices.size() / 3)) % (m.indices.size() / 3);
+  const vec3 p0 = m.positions[m.indices[3 * t]], p1 = m.positions[m.indices[3 * t + 1]],
+             p2 = m.positions[m.indices[3 * t + 2]];
+  float u = U(rng), v = U(rng);
+  if (u + v > 1.0f) u = 1.0f - u, v = 1.0f - v;
+  N = glm::normalize(glm::cross(p1 - p0, p2 - p0));
+  return p0 + u * (p1 - p0) + v * (p2 - p0);
+}
+
 TEST(Occluders, ReceiverGroupsChangeNoShadow) {
   std::mt19937 rng(47);
   std::uniform_real_distribution<float> U(0.0f, 1.0f);
@@ -771,22 +792,13 @@ TEST(Occluders, ReceiverGroupsChangeNoShadow) {
     std::vector<GpuReceiverGroup> forced = rg.groups;
     for (GpuReceiverGroup& g : forced) g.lo = g.hi = 1e30f;
     const Shading forcing{buffers, lights, &forced};
-    std::vector<std::size_t> firstTriangle;
-    std::size_t total = 0;
-    for (const Mesh& m : scene.meshes)
-      firstTriangle.push_back(total), total += m.indices.size() / 3;
+    const std::vector<std::size_t> firstTriangle = firstTriangles(scene);
     for (int f = 0; f < 3000; ++f) {
       // A point of a random triangle; its normal either way (a two-sided surface's back).
       const std::size_t k = f % 3 ? 0 : 1 + std::size_t(U(rng) * 20.0f) % 20;
-      const Mesh& m = scene.meshes[k];
-      const std::size_t t =
-          std::size_t(U(rng) * float(m.indices.size() / 3)) % (m.indices.size() / 3);
-      const vec3 p0 = m.positions[m.indices[3 * t]], p1 = m.positions[m.indices[3 * t + 1]],
-                 p2 = m.positions[m.indices[3 * t + 2]];
-      float u = U(rng), v = U(rng);
-      if (u + v > 1.0f) u = 1.0f - u, v = 1.0f - v;
-      const vec3 P = p0 + u * (p1 - p0) + v * (p2 - p0);
-      vec3 N = glm::normalize(glm::cross(p1 - p0, p2 - p0));
+      std::size_t t;
+      vec3 N;
+      const vec3 P = randomPointOn(scene.meshes[k], rng, N, t);
       if (f % 7 == 3) N = -N;
       const int group = rg.ofTriangle[firstTriangle[k] + t];  // -1 off the floor and pyramids
       withGroup += group >= 0;
@@ -821,6 +833,143 @@ TEST(Occluders, ReceiverGroupsChangeNoShadow) {
       "%ld fragments compared, %ld shadowed; tested %ld with groups, %ld without; a "
       "wrong skip changed %ld\n",
       compared, shadowed, testedWith, testedWithout, wrongSkips);
+}
+
+// A wall w x h (in x and y, facing +z) with a window [x0, x1] x [y0, y1], as a modeller
+// triangulates it: the frame around the window in 8 long triangles (4 quads once paired).
+shapes::MeshData wallWithAWindow(float w, float h, float x0, float x1, float y0, float y1) {
+  shapes::MeshData d;
+  const vec3 outer[4] = {{0, 0, 0}, {w, 0, 0}, {w, h, 0}, {0, h, 0}};
+  const vec3 inner[4] = {{x0, y0, 0}, {x1, y0, 0}, {x1, y1, 0}, {x0, y1, 0}};
+  for (int k = 0; k < 4; ++k) {
+    d.addConvexPolygon({outer[k], outer[(k + 1) % 4], inner[(k + 1) % 4]});
+    d.addConvexPolygon({outer[k], inner[(k + 1) % 4], inner[k]});
+  }
+  return d;
+}
+
+// A wall along a light is cut into strips along its axis (plane_strips.h): 4 around its window,
+// each with its corners at two heights; a light at right angles to it leaves its faces (the
+// frame's 8 triangles paired into 4 quads, two of them with corners at four heights).
+TEST(Occluders, WallsAlongALightAreCutIntoStrips) {
+  for (const bool alongTheWall : {true, false}) {
+    Mesh m = meshOf(wallWithAWindow(4.0f, 2.5f, 1.0f, 2.0f, 0.8f, 2.0f),
+                    vec3(7000.0f, 100.0f, -4000.0f), 1000.0f);
+    Scene scene;
+    scene.materials.push_back(Material{});
+    scene.meshes.push_back(m);
+    LinearLight light;
+    light.a = vec3(7000.0f, 2000.0f, -3000.0f);
+    light.b = light.a + (alongTheWall ? vec3(3000.0f, 0.0f, 0.0f) : vec3(0.0f, 0.0f, 3000.0f));
+    scene.linearLights.push_back(light);
+    std::vector<SolidBounds> solids;
+    ReceiverGroups receivers;
+    const std::vector<GpuOccluder> occluders =
+        gatherOccluders(scene, &solids, true, true, &receivers);
+    ASSERT_EQ(receivers.groups.size(), 1u);
+    const GpuReceiverGroup& g = receivers.groups[0];
+    EXPECT_EQ(g.count, 4u);
+    EXPECT_EQ(occluders.size(), std::size_t(g.count));
+    EXPECT_EQ(occluderCount(scene), occluders.size());
+    for (const std::int32_t t : receivers.ofTriangle) EXPECT_EQ(t, 0);
+    EXPECT_LE(g.lo, 0.0f);
+    EXPECT_GE(g.hi, 0.0f);
+    int moreHeights = 0;
+    for (const GpuOccluder& o : occluders) {
+      glm::dvec3 c[4];
+      const int k = polygonCorners(o, c);
+      std::vector<double> heights;
+      for (int i = 0; i < k; ++i) heights.push_back(std::round(c[i].y));
+      std::sort(heights.begin(), heights.end());
+      heights.erase(std::unique(heights.begin(), heights.end()), heights.end());
+      moreHeights += heights.size() > 2;
+    }
+    EXPECT_EQ(moreHeights, alongTheWall ? 0 : 2);
+  }
+}
+
+// Walls cut into strips along the lights' axes (plane_strips.h) shadow as their faces do, with
+// their receiver groups too (a fragment on the wall's own triangles skips its strips).
+TEST(Occluders, StripsShadowAsTheirFaces) {
+  std::mt19937 rng(53);
+  std::uniform_real_distribution<float> U(0.0f, 1.0f);
+  const ChebFit fit = fitSpecularLobe(20.0f, {});
+  long compared = 0, shadowed = 0, differ = 0, testedFaces = 0, testedStrips = 0;
+  std::size_t facesCount = 0, stripsCount = 0;
+  for (int trial = 0; trial < 4; ++trial) {
+    Scene scene;
+    scene.materials.push_back(Material{});
+    scene.meshes.push_back(tiledFloor(6, 3.0f, -0.5f));
+    for (int k = 0; k < 8; ++k) {
+      const float w = 1.0f + U(rng), h = 1.0f + U(rng);
+      const float x0 = 0.1f + 0.3f * U(rng) * w, x1 = x0 + (0.2f + 0.4f * U(rng)) * w;
+      const float y0 = 0.1f + 0.3f * U(rng) * h, y1 = y0 + (0.2f + 0.4f * U(rng)) * h;
+      Mesh m = meshOf(wallWithAWindow(w, h, x0, x1, y0, y1));
+      // Most along the lights (x), some across them; each either way round.
+      const float angle = (k % 4 == 3 ? 1.5707963f : 0.0f) + (k % 2 ? 3.1415927f : 0.0f);
+      const glm::mat3 turn(glm::rotate(glm::mat4(1.0f), angle, vec3(0, 1, 0)));
+      const vec3 c(4.0f * U(rng) - 2.5f, -0.5f, 4.0f * U(rng) - 2.0f);
+      for (vec3& p : m.positions) p = c + turn * p;
+      scene.meshes.push_back(m);
+    }
+    const vec3 a(-3.0f, 2.6f + U(rng), -1.0f + 2.0f * U(rng)), b(3.0f, a.y, a.z);
+    const vec3 a2(-3.0f, 0.5f, 0.0f), b2(3.0f, 0.5f, 0.0f);  // among the walls
+    for (const auto& [p, q] : {std::pair{a, b}, std::pair{a2, b2}}) {
+      LinearLight light;
+      light.a = p;
+      light.b = q;
+      scene.linearLights.push_back(light);
+    }
+    LightBuffers faces, strips;
+    ReceiverGroups facesGroups, stripsGroups;
+    Scene noLights = scene;
+    noLights.linearLights.clear();  // no axis to cut along: the faces kept
+    faces.occluders = gatherOccluders(noLights, &faces.solids, true, true, &facesGroups);
+    strips.occluders = gatherOccluders(scene, &strips.solids, true, true, &stripsGroups);
+    facesCount += faces.occluders.size();
+    stripsCount += strips.occluders.size();
+    ASSERT_EQ(facesGroups.ofTriangle, stripsGroups.ofTriangle);
+    const vec3 X(0.5f, 3.5f, 0.5f);
+    const std::vector<GpuLinearLight> lf = lightsOf(faces, a, b, a2, b2, X);
+    const std::vector<GpuLinearLight> ls = lightsOf(strips, a, b, a2, b2, X);
+    const Shading withFaces{faces, lf, &facesGroups.groups};
+    const Shading withStrips{strips, ls, &stripsGroups.groups};
+    const std::vector<std::size_t> firstTriangle = firstTriangles(scene);
+    for (int f = 0; f < 3000; ++f) {
+      // A point of a random triangle of the floor or a wall; its normal either way.
+      const std::size_t k = f % 2 ? 0 : 1 + std::size_t(U(rng) * 8.0f) % 8;
+      std::size_t t;
+      vec3 N;
+      const vec3 P = randomPointOn(scene.meshes[k], rng, N, t);
+      if (f % 4 == 2) N = -N;
+      const int group = stripsGroups.ofTriangle[firstTriangle[k] + t];
+      for (std::size_t l = 0; l < 2; ++l) {
+        const vec4 rf = withFaces.linearOn(group, l, P, N, fit);
+        const vec4 rs = withStrips.linearOn(group, l, P, N, fit);
+        const vec4 open = shared::linearLightShadowed(P, N, N, lf[l], fit, false);
+        if (rf.w != 0.0f || rs.w != 0.0f) continue;  // past the walks' bound
+        ++compared;
+        shadowed += rf.x < 0.999f * open.x;
+        testedFaces += long(rf.z);
+        testedStrips += long(rs.z);
+        differ += std::abs(rs.x - rf.x) > 1e-4f * (1.0f + open.x) ||
+                  std::abs(rs.y - rf.y) > 1e-4f * (1.0f + open.y);
+        ASSERT_NEAR(rs.x, rf.x, 1e-3f * (1.0f + open.x)) << "trial " << trial << " f " << f;
+        ASSERT_NEAR(rs.y, rf.y, 1e-3f * (1.0f + open.y)) << "trial " << trial << " f " << f;
+      }
+    }
+  }
+  EXPECT_GT(compared, 15000);
+  EXPECT_GT(shadowed, 3000);
+  EXPECT_LE(differ, compared / 2000) << "fragments beyond 1e-4 of the faces' value";
+  // The walls along the lights are cut (the floor and those across the lights are not) ...
+  EXPECT_LT(stripsCount, facesCount);
+  // ... and their strips spare tests.
+  EXPECT_LT(double(testedStrips), 0.95 * double(testedFaces));
+  std::printf(
+      "occluders %zu as faces, %zu with strips; %ld fragments compared, %ld shadowed, %ld "
+      "beyond 1e-4; tested %ld with faces, %ld with strips\n",
+      facesCount, stripsCount, compared, shadowed, differ, testedFaces, testedStrips);
 }
 
 TEST(Occluders, BackFacesOfSolidsChangeNoShadow) {
