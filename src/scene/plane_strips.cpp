@@ -81,56 +81,20 @@ void emit(const Strip& s, double tol, std::vector<PlanarPiece>& out) {
   out.push_back(piece);
 }
 
-}  // namespace
+// The height at which the lines of edges a and b meet (NaN where they are parallel).
+double crossingHeight(const Edge& a, const Edge& b) {
+  const double sa = (a.hi.u - a.lo.u) / (a.hi.v - a.lo.v);
+  const double sb = (b.hi.u - b.lo.u) / (b.hi.v - b.lo.v);
+  if (sa == sb) return NAN;
+  return (b.lo.u - a.lo.u + sa * a.lo.v - sb * b.lo.v) / (sa - sb);
+}
 
-std::vector<PlanarPiece> stripsAlong(const shared::GpuOccluder* faces, std::size_t count,
-                                     const glm::dvec3& n, const glm::dvec3& along) {
-  const glm::dvec3 inPlane = along - n * glm::dot(n, along);
-  const double length = glm::length(inPlane);
-  if (count == 0 || !(length > 0.0) || !std::isfinite(length)) return {};
-  const glm::dvec3 U = inPlane / length;
-  const glm::dvec3 V = glm::cross(n, U);  // U x V = n: anticlockwise seen from n's side
-
-  std::vector<Edge> edges;
-  std::vector<double> heights;
-  double scale = 0.0;
-  glm::dvec3 origin(0.0);
-  bool haveOrigin = false;
-  for (std::size_t f = 0; f < count; ++f) {
-    glm::dvec3 c[4];
-    const int k = polygonCorners(faces[f], c);
-    if (k < 3) continue;
-    if (!haveOrigin) origin = c[0], haveOrigin = true;
-    Point q[4];
-    double area = 0.0;
-    for (int i = 0; i < k; ++i) {
-      const glm::dvec3 r = c[i] - origin;
-      q[i] = {c[i], glm::dot(r, U), glm::dot(r, V)};
-      if (!std::isfinite(q[i].u) || !std::isfinite(q[i].v)) return {};
-      scale = std::max({scale, std::abs(c[i].x), std::abs(c[i].y), std::abs(c[i].z)});
-    }
-    for (int i = 0; i < k; ++i) area += q[i].u * q[(i + 1) % k].v - q[(i + 1) % k].u * q[i].v;
-    if (area == 0.0) continue;
-    const int orientation = area > 0.0 ? 1 : -1;
-    for (int i = 0; i < k; ++i) {
-      const Point& a = q[i];
-      const Point& b = q[(i + 1) % k];
-      if (a.v == b.v) continue;  // along the strips: it bounds no height band
-      // Anticlockwise, the face lies left of each edge: of one running down (b below a), on
-      // its larger-u side.
-      const int down = b.v < a.v ? 1 : -1;
-      edges.push_back(a.v < b.v ? Edge{a, b, down * orientation} : Edge{b, a, down * orientation});
-      heights.push_back(a.v);
-    }
-  }
-  if (edges.empty()) return {};
-  const double tol = 1e-7 * std::max(scale, 1e-30);
-  std::sort(heights.begin(), heights.end());
-  heights.erase(std::unique(heights.begin(), heights.end()), heights.end());
-  std::sort(edges.begin(), edges.end(),
-            [](const Edge& a, const Edge& b) { return a.lo.v < b.lo.v; });
-
-  std::vector<PlanarPiece> out;
+// One sweep of the edges (sorted by their lower ends) over the bands between the heights:
+// appends the strips to out. False where edges cross within a band, with the heights where
+// they cross in splits (the strips made are then not the region's), or where no height can
+// split the band (parallel edges out of order).
+bool sweep(const std::vector<Edge>& edges, const std::vector<double>& heights, double tol,
+           std::vector<PlanarPiece>& out, std::vector<double>& splits) {
   std::vector<Strip> open, next;
   std::vector<const Edge*> active;
   struct Crossing {
@@ -156,12 +120,15 @@ std::vector<PlanarPiece> stripsAlong(const shared::GpuOccluder* faces, std::size
       return a.u < b.u || (a.u == b.u && a.edge->winding > b.edge->winding);
     });
     // Edges that cross within the band (faces that overlap) would change its intervals
-    // between its heights: such a region is left as its faces.
+    // between its heights: the height where they cross is one more for the next sweep.
     for (std::size_t i = 0; i + 1 < crossings.size(); ++i) {
       const Edge& a = *crossings[i].edge;
       const Edge& b = *crossings[i + 1].edge;
-      if (pointAt(a, v0).u > pointAt(b, v0).u + tol || pointAt(a, v1).u > pointAt(b, v1).u + tol)
-        return {};
+      if (pointAt(a, v0).u > pointAt(b, v0).u + tol || pointAt(a, v1).u > pointAt(b, v1).u + tol) {
+        const double v = crossingHeight(a, b);
+        if (!(v > v0 && v < v1)) return false;
+        splits.push_back(v);
+      }
     }
     // The band's intervals inside the union (winding number above 0), as their edges; an
     // interval that starts within tol of where the one before ended (a crack that rounding
@@ -212,6 +179,72 @@ std::vector<PlanarPiece> stripsAlong(const shared::GpuOccluder* faces, std::size
     std::swap(open, next);
   }
   for (const Strip& s : open) emit(s, tol, out);
+  return splits.empty();
+}
+
+}  // namespace
+
+std::vector<PlanarPiece> stripsAlong(const shared::GpuOccluder* faces, std::size_t count,
+                                     const glm::dvec3& n, const glm::dvec3& along) {
+  const glm::dvec3 inPlane = along - n * glm::dot(n, along);
+  const double length = glm::length(inPlane);
+  if (count == 0 || !(length > 0.0) || !std::isfinite(length)) return {};
+  const glm::dvec3 U = inPlane / length;
+  const glm::dvec3 V = glm::cross(n, U);  // U x V = n: anticlockwise seen from n's side
+
+  std::vector<Edge> edges;
+  std::vector<double> heights;
+  double scale = 0.0;
+  glm::dvec3 origin(0.0);
+  bool haveOrigin = false;
+  for (std::size_t f = 0; f < count; ++f) {
+    glm::dvec3 c[4];
+    const int k = polygonCorners(faces[f], c);
+    if (k < 3) continue;
+    if (!haveOrigin) origin = c[0], haveOrigin = true;
+    Point q[4];
+    double area = 0.0;
+    for (int i = 0; i < k; ++i) {
+      const glm::dvec3 r = c[i] - origin;
+      q[i] = {c[i], glm::dot(r, U), glm::dot(r, V)};
+      if (!std::isfinite(q[i].u) || !std::isfinite(q[i].v)) return {};
+      scale = std::max({scale, std::abs(c[i].x), std::abs(c[i].y), std::abs(c[i].z)});
+    }
+    for (int i = 0; i < k; ++i) area += q[i].u * q[(i + 1) % k].v - q[(i + 1) % k].u * q[i].v;
+    if (area == 0.0) continue;
+    const int orientation = area > 0.0 ? 1 : -1;
+    for (int i = 0; i < k; ++i) {
+      const Point& a = q[i];
+      const Point& b = q[(i + 1) % k];
+      if (a.v == b.v) continue;  // along the strips: it bounds no height band
+      // Anticlockwise, the face lies left of each edge: of one running down (b below a), on
+      // its larger-u side.
+      const int down = b.v < a.v ? 1 : -1;
+      edges.push_back(a.v < b.v ? Edge{a, b, down * orientation} : Edge{b, a, down * orientation});
+      heights.push_back(a.v);
+    }
+  }
+  if (edges.empty()) return {};
+  const double tol = 1e-7 * std::max(scale, 1e-30);
+  std::sort(heights.begin(), heights.end());
+  heights.erase(std::unique(heights.begin(), heights.end()), heights.end());
+  std::sort(edges.begin(), edges.end(),
+            [](const Edge& a, const Edge& b) { return a.lo.v < b.lo.v; });
+
+  // Swept again with the heights where edges cross added, at most kRounds times: faces that
+  // overlap (a modeller's slivers, vertices a few float steps apart) keep their strips.
+  constexpr int kRounds = 4;
+  std::vector<PlanarPiece> out;
+  std::vector<double> splits;
+  for (int round = 0; round < kRounds; ++round) {
+    out.clear();
+    splits.clear();
+    if (sweep(edges, heights, tol, out, splits)) break;
+    if (round + 1 == kRounds) return {};
+    heights.insert(heights.end(), splits.begin(), splits.end());
+    std::sort(heights.begin(), heights.end());
+    heights.erase(std::unique(heights.begin(), heights.end()), heights.end());
+  }
   for (const PlanarPiece& p : out)
     for (int i = 0; i < p.count; ++i)
       if (!std::isfinite(p.corners[i].x) || !std::isfinite(p.corners[i].y) ||

@@ -29,9 +29,10 @@ struct PlanarPiece {
 // intervals are its trapezoids, and a trapezoid continues one of the band before where their
 // common side matches and their other sides run on in one line. Wound as n says (anticlockwise
 // seen from n's side), whatever each face's winding. Corners that are the faces' own keep their
-// positions exactly; the others lie on the faces' edges. Empty where the input gives nothing to
-// cut (no face with an area, or a coordinate that is not finite) or where faces overlap so that
-// their edges cross (the sweep would need more heights than the corners').
+// positions exactly; the others lie on the faces' edges. Where faces overlap so that their
+// edges cross, the heights where they cross are swept too. Empty where the input gives nothing
+// to cut (no face with an area, or a coordinate that is not finite), or where the crossings
+// need more than a few sweeps.
 std::vector<PlanarPiece> stripsAlong(const shared::GpuOccluder* faces, std::size_t count,
                                      const glm::dvec3& n, const glm::dvec3& along);
 
