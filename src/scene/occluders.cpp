@@ -97,13 +97,31 @@ class EdgeTable {
   std::vector<std::uint32_t> slots_;
 };
 
+// The largest weights a quad occluder's fourth corner is fitted with (rebuildsItsCorner).
+constexpr float kMaxQuadWeight = 4.0f;
+
+// Whether a quad occluder stands for the corners it was made of: its fourth corner rebuilt from
+// the fitted weights (v2 + a (v1 - v0) + b (v2 - v0), types.glsl) within two millionths of its
+// size of `corner`, with weights of at most kMaxQuadWeight. The shaders rebuild it in float
+// relative to the fragment, where larger weights (a quad begun from a short side) multiply the
+// rounding of the corners they weigh into cracks the light leaks through; a degenerate fit
+// (weights 0) rebuilds the third corner.
+bool rebuildsItsCorner(const GpuOccluder& quad, const glm::vec3& corner, double size) {
+  const float a = quad.p1.w, b = quad.p2.w;
+  if (!(std::abs(a) <= kMaxQuadWeight && std::abs(b) <= kMaxQuadWeight)) return false;
+  const glm::dvec3 v0(glm::vec3(quad.p0)), v1(glm::vec3(quad.p1)), v2(glm::vec3(quad.p2));
+  const glm::dvec3 v3 = v2 + double(a) * (v1 - v0) + double(b) * (v2 - v0);
+  return glm::length(v3 - glm::dvec3(corner)) <= 2e-6 * size;
+}
+
 // Appends a mesh's triangles as occluders, with `quads` those that pair into quads: a triangle
 // and its neighbour across an edge (the same edge, run the other way) whose union is a planar,
 // strictly convex quadrilateral, taken greedily in the mesh's order. The quad holds the first
 // triangle's corners as they are (its winding, hence its normal, too) and the neighbour's far
 // corner fitted into their plane (quadOccluder); a corner farther from that plane than a
 // millionth of the quad's size keeps the pair apart (what it would move is below what float
-// positions resolve at that size). A quad hides what its two triangles hide: one test and one
+// positions resolve at that size), as does a quad that does not rebuild that corner from its
+// weights (rebuildsItsCorner). A quad hides what its two triangles hide: one test and one
 // interval (a convex set) where there were two, and no rounding crack along its diagonal.
 // occluderOf[i] is set to the index in `out` of triangle i's occluder.
 void appendMeshOccluders(const std::vector<std::array<glm::vec3, 3>>& triangles, int solid,
@@ -148,8 +166,10 @@ void appendMeshOccluders(const std::vector<std::array<glm::vec3, 3>>& triangles,
         convex = glm::dot(glm::cross(b - a, c - b), n) > 0.0;
       }
       if (!convex) continue;
+      const GpuOccluder quad = quadOccluder(q[0], q[1], q[2], q[3], solid);
+      if (!rebuildsItsCorner(quad, q[3], size)) continue;
       occluderOf[i] = occluderOf[neighbour] = static_cast<std::uint32_t>(out.size());
-      out.push_back(quadOccluder(q[0], q[1], q[2], q[3], solid));
+      out.push_back(quad);
       used[i] = used[neighbour] = 1;
       paired = true;
     }
@@ -296,26 +316,28 @@ void groupByPlane(std::vector<GpuOccluder>& out, std::size_t begin,
   }
 }
 
-// The occluders of a strip (PlanarPiece): a quad where its fourth corner lies within a millionth
-// of its size of its first three's plane (as appendMeshOccluders pairs triangles), else two
-// triangles.
+// The occluders of a strip (PlanarPiece): a quad where it rebuilds its fourth corner
+// (rebuildsItsCorner), else two triangles; triangles with no area are left out.
 void appendPiece(const PlanarPiece& piece, std::vector<GpuOccluder>& out) {
   const auto& c = piece.corners;
+  const auto triangle = [&](const glm::vec3& x, const glm::vec3& y, const glm::vec3& z) {
+    const glm::dvec3 n = glm::cross(glm::dvec3(y) - glm::dvec3(x), glm::dvec3(z) - glm::dvec3(x));
+    if (glm::dot(n, n) > 0.0) out.push_back(triangleOccluder(x, y, z));
+  };
   if (piece.count == 3) {
-    out.push_back(triangleOccluder(c[0], c[1], c[2]));
+    triangle(c[0], c[1], c[2]);
     return;
   }
-  const glm::dvec3 n =
-      glm::cross(glm::dvec3(c[1]) - glm::dvec3(c[0]), glm::dvec3(c[2]) - glm::dvec3(c[0]));
   double size = 0.0;
   for (int k = 0; k < 4; ++k)
     size = std::max(size, glm::length(glm::dvec3(c[(k + 1) % 4]) - glm::dvec3(c[k])));
-  if (std::abs(glm::dot(glm::dvec3(c[3]) - glm::dvec3(c[0]), n)) <= 1e-6 * size * glm::length(n)) {
-    out.push_back(quadOccluder(c[0], c[1], c[2], c[3]));
+  const GpuOccluder quad = quadOccluder(c[0], c[1], c[2], c[3]);
+  if (rebuildsItsCorner(quad, c[3], size)) {
+    out.push_back(quad);
     return;
   }
-  out.push_back(triangleOccluder(c[0], c[1], c[2]));
-  out.push_back(triangleOccluder(c[0], c[2], c[3]));
+  triangle(c[0], c[1], c[2]);
+  triangle(c[0], c[2], c[3]);
 }
 
 // Cuts each of a mesh's receiver groups (groups[firstGroup, ...), runs of out from begin on) that

@@ -50,10 +50,14 @@ struct Strip {
   bool taken = false;  // continued by a strip of the next band
 };
 
+// The most corners a strip passes on each side before it ends (each band checks them all again).
+constexpr std::size_t kMaxPassedCorners = 16;
+
 bool continues(const Strip& s, const Point& bl, const Point& br, const Point& tl, const Point& tr,
                double tol) {
   // A strip whose top has closed to a point would continue as a bow tie.
   if (!(s.tr.u - s.tl.u > tol)) return false;
+  if (s.left.size() >= kMaxPassedCorners) return false;
   if (!samePoint(s.tl, bl, tol) || !samePoint(s.tr, br, tol)) return false;
   if (!onLine(s.bl, s.tl, tl, tol) || !onLine(s.br, s.tr, tr, tol)) return false;
   for (const Point& x : s.left)
@@ -74,8 +78,14 @@ void emit(const Strip& s, double tol, std::vector<PlanarPiece>& out) {
   } else if (topPoint) {
     piece.corners = {glm::vec3(s.bl.p), glm::vec3(s.br.p), glm::vec3(s.tr.p), glm::vec3(0.0f)};
     piece.count = 3;
-  } else {
+  } else if (s.br.u - s.bl.u >= s.tr.u - s.tl.u) {
+    // From the longer of the parallel sides: the quad's fourth corner is then fitted with
+    // weights of at most 1 (quadOccluder), not the ratio of the sides, which would multiply the
+    // rounding of the first side's corners.
     piece.corners = {glm::vec3(s.bl.p), glm::vec3(s.br.p), glm::vec3(s.tr.p), glm::vec3(s.tl.p)};
+    piece.count = 4;
+  } else {
+    piece.corners = {glm::vec3(s.tr.p), glm::vec3(s.tl.p), glm::vec3(s.bl.p), glm::vec3(s.br.p)};
     piece.count = 4;
   }
   out.push_back(piece);
@@ -89,12 +99,18 @@ double crossingHeight(const Edge& a, const Edge& b) {
   return (b.lo.u - a.lo.u + sa * a.lo.v - sb * b.lo.v) / (sa - sb);
 }
 
-// One sweep of the edges (sorted by their lower ends) over the bands between the heights:
-// appends the strips to out. False where edges cross within a band, with the heights where
-// they cross in splits (the strips made are then not the region's), or where no height can
-// split the band (parallel edges out of order).
-bool sweep(const std::vector<Edge>& edges, const std::vector<double>& heights, double tol,
-           std::vector<PlanarPiece>& out, std::vector<double>& splits) {
+// What a sweep came to: the strips; heights to add where edges cross within a band (the strips
+// made are then not the region's); or none to be had (edges out of order that no height splits,
+// or more work than its budget).
+enum class Swept { strips, split, declined };
+
+// One sweep of the edges (sorted by their lower ends) over the bands between the heights,
+// appending the strips to out; `work` counts the crossings sorted and the strips matched, up to
+// `budget` (a region of thousands of thin staggered faces or of crossing slivers would take
+// minutes).
+Swept sweep(const std::vector<Edge>& edges, const std::vector<double>& heights, double tol,
+            std::size_t budget, std::vector<PlanarPiece>& out, std::vector<double>& splits) {
+  std::size_t work = 0;
   std::vector<Strip> open, next;
   std::vector<const Edge*> active;
   struct Crossing {
@@ -126,7 +142,7 @@ bool sweep(const std::vector<Edge>& edges, const std::vector<double>& heights, d
       const Edge& b = *crossings[i + 1].edge;
       if (pointAt(a, v0).u > pointAt(b, v0).u + tol || pointAt(a, v1).u > pointAt(b, v1).u + tol) {
         const double v = crossingHeight(a, b);
-        if (!(v > v0 && v < v1)) return false;
+        if (!(v > v0 && v < v1)) return Swept::declined;
         splits.push_back(v);
       }
     }
@@ -154,6 +170,8 @@ bool sweep(const std::vector<Edge>& edges, const std::vector<double>& heights, d
         left = nullptr;
       }
     }
+    work += crossings.size() + intervals.size() * open.size();
+    if (work > budget) return Swept::declined;
     for (const auto& [l, r] : intervals) {
       const Point bl = pointAt(*l, v0), br = pointAt(*r, v0);
       const Point tl = pointAt(*l, v1), tr = pointAt(*r, v1);
@@ -179,7 +197,7 @@ bool sweep(const std::vector<Edge>& edges, const std::vector<double>& heights, d
     std::swap(open, next);
   }
   for (const Strip& s : open) emit(s, tol, out);
-  return splits.empty();
+  return splits.empty() ? Swept::strips : Swept::split;
 }
 
 }  // namespace
@@ -231,16 +249,21 @@ std::vector<PlanarPiece> stripsAlong(const shared::GpuOccluder* faces, std::size
   std::sort(edges.begin(), edges.end(),
             [](const Edge& a, const Edge& b) { return a.lo.v < b.lo.v; });
 
-  // Swept again with the heights where edges cross added, at most kRounds times: faces that
-  // overlap (a modeller's slivers, vertices a few float steps apart) keep their strips.
+  // Swept again with the heights where edges cross added, at most kRounds times and to at most
+  // a few heights per edge: faces that overlap (a modeller's slivers, vertices a few float steps
+  // apart) keep their strips. The work of a sweep is bounded by a multiple of the edges.
   constexpr int kRounds = 4;
+  const std::size_t budget = 256 * edges.size() + 4096;
   std::vector<PlanarPiece> out;
   std::vector<double> splits;
   for (int round = 0; round < kRounds; ++round) {
     out.clear();
     splits.clear();
-    if (sweep(edges, heights, tol, out, splits)) break;
-    if (round + 1 == kRounds) return {};
+    const Swept swept = sweep(edges, heights, tol, budget, out, splits);
+    if (swept == Swept::strips) break;
+    if (swept == Swept::declined || round + 1 == kRounds ||
+        heights.size() + splits.size() > 4 * edges.size())
+      return {};
     heights.insert(heights.end(), splits.begin(), splits.end());
     std::sort(heights.begin(), heights.end());
     heights.erase(std::unique(heights.begin(), heights.end()), heights.end());

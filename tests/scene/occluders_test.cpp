@@ -888,6 +888,69 @@ TEST(Occluders, WallsAlongALightAreCutIntoStrips) {
   }
 }
 
+// A wall whose corner is doubled a float step or so apart (a modeller's sliver), fanned from the
+// opposite corner, with a tube in its plane's directions at angles to its edges: every quad,
+// paired or a strip, rebuilds its fourth corner with weights of at most 4 (a quad begun from a
+// short side was fitted with weights of 1e4 and more, and let the light through the wall), and
+// the strips shadow as the faces do.
+TEST(Occluders, QuadsAreFittedFromTheirLongSides) {
+  const ChebFit fit = fitSpecularLobe(20.0f, {});
+  for (const float degrees : {0.0f, 30.0f, 60.0f, 75.0f}) {
+    Mesh m;
+    std::vector<vec3> ring = {vec3(4.0f - 2e-5f, 0, 0), vec3(4.0f, 2e-5f, 0)};
+    for (int j = 1; j <= 10; ++j) ring.push_back(vec3(4.0f, 0.25f * float(j), 0));
+    for (int i = 15; i >= 0; --i) ring.push_back(vec3(0.25f * float(i), 2.5f, 0));
+    for (std::size_t k = 0; k + 1 < ring.size(); ++k)
+      for (const vec3& p : {vec3(0.0f), ring[k], ring[k + 1]}) {
+        m.indices.push_back(std::uint32_t(m.positions.size()));
+        m.positions.push_back(p);
+        m.normals.push_back(vec3(0, 0, 1));
+      }
+    Scene scene;
+    scene.materials.push_back(Material{});
+    scene.meshes.push_back(m);
+    const float t = glm::radians(degrees);
+    const vec3 dir(std::cos(t), std::sin(t), 0.0f);
+    LinearLight light;
+    light.a = vec3(2.0f, 1.25f, 1.5f) - 1.5f * dir;
+    light.b = light.a + 3.0f * dir;
+    scene.linearLights.push_back(light);
+    Scene noLights = scene;
+    noLights.linearLights.clear();
+    LightBuffers faces, strips;
+    ReceiverGroups facesGroups, stripsGroups;
+    faces.occluders = gatherOccluders(noLights, &faces.solids, true, true, &facesGroups);
+    strips.occluders = gatherOccluders(scene, &strips.solids, true, true, &stripsGroups);
+    for (const LightBuffers* b : {&faces, &strips})
+      for (const GpuOccluder& o : b->occluders)
+        if (shared::occluderKind(o) == shared::LINEA_OCCLUDER_QUAD) {
+          EXPECT_LE(std::abs(o.p1.w), 4.0f) << degrees << " degrees";
+          EXPECT_LE(std::abs(o.p2.w), 4.0f) << degrees << " degrees";
+        }
+    const std::vector<GpuLinearLight> lf = {gpuLinearLight(
+        light.a, light.b, vec3(1), appendLinearLightCells(faces, light.a, light.b, 36), 36)};
+    const std::vector<GpuLinearLight> ls = {gpuLinearLight(
+        light.a, light.b, vec3(1), appendLinearLightCells(strips, light.a, light.b, 36), 36)};
+    std::mt19937 rng(1);
+    std::uniform_real_distribution<float> U(0.0f, 1.0f);
+    long compared = 0, shadowed = 0;
+    for (int i = 0; i < 20000; ++i) {
+      const vec3 P(-1.0f + 6.0f * U(rng), -0.5f + 3.5f * U(rng), -0.3f - 0.7f * U(rng));
+      const vec3 N(0, 0, 1);
+      const vec4 rf = Shading{faces, lf}.linear(0, P, N, fit);
+      const vec4 rs = Shading{strips, ls}.linear(0, P, N, fit);
+      const vec4 open = shared::linearLightShadowed(P, N, N, lf[0], fit, false);
+      if (rf.w != 0.0f || rs.w != 0.0f) continue;
+      ++compared;
+      shadowed += rf.x < 0.999f * open.x;
+      ASSERT_NEAR(rs.x, rf.x, 1e-3f * (1e-6f + open.x))
+          << degrees << " degrees, P " << P.x << " " << P.y << " " << P.z;
+    }
+    EXPECT_GT(compared, 15000);
+    EXPECT_GT(shadowed, 5000);
+  }
+}
+
 // Walls cut into strips along the lights' axes (plane_strips.h) shadow as their faces do, with
 // their receiver groups too (a fragment on the wall's own triangles skips its strips).
 TEST(Occluders, StripsShadowAsTheirFaces) {

@@ -170,8 +170,9 @@ TEST(PlaneStrips, CoverWhatTheFacesCoverOnce) {
     }
   }
   EXPECT_GT(inside, samples / 10);
-  EXPECT_GE(cutOverlapping, 10) << "overlapping faces whose edges do not cross are cut too";
-  EXPECT_GE(cut, 30);
+  // Every region is cut, the 20 with overlapping faces too (their edges' crossings swept).
+  EXPECT_EQ(cutOverlapping, 20);
+  EXPECT_EQ(cut, 40);
   std::printf("%d of 40 regions cut (%d with overlaps), %ld points compared\n", cut, cutOverlapping,
               samples);
 }
@@ -202,6 +203,30 @@ TEST(PlaneStrips, AWallWithADoorIsThreeStrips) {
           glm::cross(dvec3(s.corners[i] - s.corners[0]), dvec3(s.corners[i + 1] - s.corners[0])).z;
   }
   EXPECT_NEAR(area, 4.0 * 2.5 - 2.0, 1e-3);  // anticlockwise about +z: positive
+}
+
+// The sweep's work is bounded by a multiple of the edges: 2048 thin slats at staggered heights
+// (each band crosses them all, and every strip continues through thousands of bands) would have
+// taken about a minute; they are declined (their faces kept). A grid of as many quads is cut.
+TEST(PlaneStrips, WorkIsBounded) {
+  std::vector<GpuOccluder> slats, grid;
+  for (int i = 0; i < 2048; ++i) {
+    const float x = 0.01f * float(i), y = 1e-4f * float(i);
+    slats.push_back(quadOccluder(vec3(x, y, 0), vec3(x + 0.005f, y, 0), vec3(x + 0.005f, y + 1, 0),
+                                 vec3(x, y + 1, 0)));
+  }
+  EXPECT_TRUE(stripsAlong(slats.data(), slats.size(), dvec3(0, 0, 1), dvec3(1, 0, 0)).empty());
+  for (int i = 0; i < 32; ++i)
+    for (int j = 0; j < 64; ++j) {
+      const float x = float(j), y = float(i);
+      grid.push_back(
+          quadOccluder(vec3(x, y, 0), vec3(x + 1, y, 0), vec3(x + 1, y + 1, 0), vec3(x, y + 1, 0)));
+    }
+  const std::vector<PlanarPiece> rows =
+      stripsAlong(grid.data(), grid.size(), dvec3(0, 0, 1), dvec3(1, 0, 0));
+  // One rectangle, its 32 rows running on in one line, but a strip passes at most 16 corners on
+  // a side (each band checks them again): two strips.
+  EXPECT_EQ(rows.size(), 2u);
 }
 
 TEST(PlaneStrips, NothingToCutGivesNothing) {
