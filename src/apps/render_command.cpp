@@ -134,7 +134,7 @@ int renderCommand(const std::vector<std::string>& args) {
   const double loadMs =
       std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
   printNotes(scene, o.scene);
-  gpu::RenderSettings rs = renderSettingsOf(o, scene);
+  gpu::RenderSettings rs = renderSettingsOf(o);
   rs.aovOutputs = !o.aovDir.empty();  // the lighting pass writes diffuse and specular for --aov
 
   return runOnGpu([&] {

@@ -42,7 +42,7 @@ Scene prepareScene(const RenderOptions& o) {
   return scene;
 }
 
-gpu::RenderSettings renderSettingsOf(const RenderOptions& o, const Scene& scene) {
+gpu::RenderSettings renderSettingsOf(const RenderOptions& o) {
   gpu::RenderSettings rs;
   rs.width = o.width;
   rs.height = o.height;
@@ -52,7 +52,7 @@ gpu::RenderSettings renderSettingsOf(const RenderOptions& o, const Scene& scene)
   rs.pointsPerLight = o.pointsPerLight;
   rs.shadows = o.shadows;
   rs.drawLights = o.drawLights;
-  rs.sectors = o.sectors > 0 ? o.sectors : defaultSectors(occluderCount(scene));
+  rs.sectors = o.sectors > 0 ? o.sectors : 0;  // 0: the renderer's default for what it gathers
   rs.tileSize = o.tileSize;  // -1: the renderer's default for the sectors and the GL renderer
   rs.emission = o.emission;
   rs.reference = o.reference;

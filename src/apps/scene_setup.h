@@ -19,7 +19,7 @@ Scene prepareScene(const RenderOptions& o);
 // units.
 float userCameraNear(const Bounds& b);
 
-gpu::RenderSettings renderSettingsOf(const RenderOptions& o, const Scene& scene);
+gpu::RenderSettings renderSettingsOf(const RenderOptions& o);
 
 // The scene's notes (what was skipped or added), one `linea: note:` line each on stderr.
 void printNotes(const Scene& scene, const std::string& file);

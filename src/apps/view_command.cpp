@@ -245,7 +245,7 @@ class Viewer {
 
  private:
   gpu::RenderSettings initialSettings() const {
-    gpu::RenderSettings rs = renderSettingsOf(o_.scene, scene_);
+    gpu::RenderSettings rs = renderSettingsOf(o_.scene);
     rs.reference = false;
     const glm::ivec2 size = renderSize(window_.framebufferSize());
     if (size.x > 0 && size.y > 0) {

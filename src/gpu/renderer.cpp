@@ -270,7 +270,8 @@ struct Renderer::Impl {
 
   static void validate(const RenderSettings& rs) {
     if (rs.width <= 0 || rs.height <= 0) throw GpuError("image size must be positive");
-    if (rs.sectors < 1) throw GpuError("the sector count must be at least 1");
+    if (rs.sectors < 0)
+      throw GpuError("the sector count must be at least 1 (0: the scene's default)");
   }
 
   Impl(const Scene& s, const RenderSettings& rs) : scene(s), settings(rs) {
@@ -283,6 +284,11 @@ struct Renderer::Impl {
     lights = lightsForMethod(sceneLinear, scene.pointLights, settings.pointsPerLight);
     bounds = scene.bounds();
     gatherShadowOccluders();
+    // The default sectors from the occluders just gathered: counting them apart gathered them
+    // twice (the hotel room's, with its strips, 115 ms). Without shadows none were gathered.
+    if (settings.sectors == 0)
+      settings.sectors =
+          defaultSectors(settings.shadows ? shadowData.occluders.size() : occluderCount(scene));
     buildChebTable();
     uploadGeometry();
     uploadLamps();
@@ -475,10 +481,12 @@ struct Renderer::Impl {
     }
   }
 
-  void applySettings(const RenderSettings& next) {
-    validate(next);
-    if (next.reference != settings.reference)
+  void applySettings(const RenderSettings& requested) {
+    validate(requested);
+    if (requested.reference != settings.reference)
       throw GpuError("the reference mode cannot change after the renderer was made");
+    RenderSettings next = requested;
+    if (next.sectors == 0) next.sectors = settings.sectors;  // the default, chosen once
     const RenderSettings prev = settings;
     settings = next;
     if (next.width != prev.width || next.height != prev.height) createTargets();

@@ -24,7 +24,9 @@ struct RenderSettings {
   int pointsPerLight = 0;            // 0: analytic; N: each linear light as N point lights
   bool shadows = true;               // visibility against every occluder (--no-shadows: off)
   bool drawLights = true;            // the linear lights' tubes, emission only (scene/lamps.h)
-  int sectors = 72;                  // S, angular sectors of each linear light buffer
+  int sectors = 72;                  // S, angular sectors of each linear light buffer; 0: the
+                                     // default for the occluders the renderer gathers
+                                     // (defaultSectors), which settings() then reports
   int tileSize = -1;                 // linear lights' occluders gathered per screen tile of this
                                      // many pixels squared (core/tile_lists.h); 0: each fragment
                                      // walks its light's own cells; -1: defaultTileSize for the

@@ -67,6 +67,43 @@ TEST(AutoExposure, MapsThePercentileAndIgnoresBackgroundAndLamps) {
   EXPECT_EQ(autoExposure(black, pos, normal), 1.0f);
 }
 
+// Sectors 0 is the default for the occluders the renderer gathers (defaultSectors of what
+// occluderCount counts), with shadows or without, kept when the settings change with 0 again; a
+// negative count is an error.
+TEST(Renderer, ChoosesTheDefaultSectorsFromWhatItGathers) {
+  auto ctx = createTestContext();
+  Scene s = floorUnderTube();
+  // Enough boxes for more than the least default (72 sectors up to 6143 occluders).
+  for (int i = 0; i < 6200; ++i) {
+    const glm::vec3 c(-1.9f + 0.05f * float(i % 77), 0.1f + 0.01f * float(i / 77 % 9),
+                      -1.9f + 0.3f * float(i / 693));
+    Mesh box;
+    const shapes::MeshData d = shapes::box(glm::vec3(0.01f));
+    for (const glm::vec3& p : d.positions) box.positions.push_back(c + p);
+    box.normals = d.normals;
+    box.indices = d.indices;
+    s.meshes.push_back(box);
+  }
+  const int expected = defaultSectors(occluderCount(s));
+  ASSERT_GT(expected, 72);
+  RenderSettings rs;
+  rs.width = 32;
+  rs.height = 24;
+  rs.sectors = 0;
+  for (const bool shadows : {true, false}) {
+    rs.shadows = shadows;
+    Renderer r(s, rs);
+    EXPECT_EQ(r.settings().sectors, expected) << "shadows " << shadows;
+    RenderSettings next = r.settings();
+    next.sectors = 0;
+    next.shadows = !shadows;
+    r.setSettings(next);
+    EXPECT_EQ(r.settings().sectors, expected) << "shadows " << shadows;
+  }
+  rs.sectors = -1;
+  EXPECT_THROW(Renderer(s, rs), GpuError);
+}
+
 TEST(Renderer, FrameAgainstReferenceAndFinite) {
   auto ctx = createTestContext();
   const Scene s = floorUnderTube();
@@ -362,9 +399,10 @@ TEST(Renderer, SettingsChangedInPlaceMatchAFreshRenderer) {
     EXPECT_EQ(changed.lightBufferInfo().entries, Renderer(s, settings).lightBufferInfo().entries)
         << what;
   }
+  // (0 sectors is the scene's default: ChoosesTheDefaultSectorsFromWhatItGathers.)
   EXPECT_THROW(changed.setSettings([&] {
     RenderSettings bad = base;
-    bad.sectors = 0;
+    bad.sectors = -1;
     return bad;
   }()),
                GpuError);
