@@ -56,7 +56,7 @@ GpuCell cellAt(int i) {
 }
 GpuCellEntry cellEntryAt(int i) {
   uvec4 v = texelFetch(entryTexels, i);
-  return GpuCellEntry(v.x, uintBitsToFloat(v.y), v.z, uintBitsToFloat(v.w));
+  return GpuCellEntry(v.x, uintBitsToFloat(v.y), v.z, v.w);
 }
 #else
 GpuOccluder occluderAt(int i) { return occluders[i]; }

@@ -26,6 +26,7 @@ linea_test(core_tests
   SOURCES core/chebyshev_test.cpp core/linear_light_test.cpp core/reference_test.cpp
            core/visibility_test.cpp core/light_buffer_test.cpp core/occluder_grid_test.cpp
            core/extremes_test.cpp core/tile_lists_test.cpp core/light_buffer_programs_test.cpp
+           core/safe_math_test.cpp
   LIBS linea_core LABELS core)
 
 linea_test(scene_tests

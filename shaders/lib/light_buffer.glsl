@@ -10,21 +10,60 @@
 // covers the rounding of the two distances, computed on different sides in different ways.
 const float LINEA_REACH_MARGIN = 1e-4f;
 
+// Relative slack of the cone test against rounding (t and the distances are float).
+const float LINEA_CONE_SLACK = 1e-4f;
+
 // The cell of X around the light's axis: sector k covers angles [-pi + 2 pi k / S,
 // -pi + 2 pi (k + 1) / S) measured from e1 towards e2; the region is where X's projection onto
-// the axis falls. Returns the sector; region and the distance to the axis are written out.
-int lightSectorOf(GpuLinearLight light, vec3 X, OUT(int) region, OUT(float) axisDistance) {
+// the axis falls. Returns the sector; region, the distance to the axis and X's place within the
+// sector (in its bins, 0 to LINEA_SECTOR_BINS: entryArc) are written out.
+int lightSectorOf(GpuLinearLight light, vec3 X, OUT(int) region, OUT(float) axisDistance,
+                  OUT(float) within) {
   vec3 ax = X - vec3(light.a);
   float t = dot(ax, vec3(light.ab)) / light.ab.w;
   region = t < 0.0f ? LINEA_REGION_BEFORE : (t > 1.0f ? LINEA_REGION_AFTER : LINEA_REGION_CENTRE);
   float x = dot(ax, vec3(light.e1));
   float y = dot(ax, vec3(light.e2));
   axisDistance = length(vec2(x, y));
-  float phi = (x == 0.0f && y == 0.0f) ? 0.0f : atan(y, x);
   int sectors = light.cells.y;
-  int sector = int(floor((phi + LINEA_PI) * (float(sectors) / (2.0f * LINEA_PI))));
-  return clamp(sector, 0, sectors - 1);
+  float place = (preciseAtan2(y, x) + LINEA_PI) * (float(sectors) / (2.0f * LINEA_PI));
+  int sector = clamp(int(floor(place)), 0, sectors - 1);
+  within = (place - float(sector)) * float(LINEA_SECTOR_BINS);
+  return sector;
 }
+
+// An entry less than 1 / LINEA_ARC_NEAR of the fragment's distance from the axis is never passed
+// by for its arc (outsideSectorArc): its angle's margin would be too wide.
+const float LINEA_ARC_NEAR = 4.0f;
+
+// The bins of X's sector that its light plane may lie in (what the walk compares with each
+// entry's arc: outsideSectorArc), as [lo, hi] (-1 to LINEA_SECTOR_BINS), packed as lo + 1 and
+// hi + 1 in 16 bits each: X's place within the sector (lightSectorOf) padded by
+// - the angle's error, 2 LINEA_ATAN2_ERROR: preciseAtan2's, and the map to the sector's place
+//   (rounding near 2 pi, and of a product up to S); and X's position rounded in the float
+//   differences and dot products that make x and y, under 4e-7 max |X, A, B| on the way, taken
+//   as `margin` = 2e-6 max |X, A, B|, which turns X's angle by under margin / r (the rounding of
+//   A and B themselves is no error: the cells are built from the same floats);
+// - the exact tests decide in float too: an occluder whose points clear the plane through the
+//   axis and X by less than `margin` may be found to cross it, and a point at distance d from
+//   the axis that lies an angle g beyond the plane clears it by about g d. An entry passed by
+//   lies at least r / LINEA_ARC_NEAR from the axis, so g > LINEA_ARC_NEAR margin / r is enough.
+// Near the axis (margin / r huge) the bins are all of them: nothing is passed by.
+uint sectorArcOf(GpuLinearLight light, vec3 X, float within, float axisDistance) {
+  float margin = 2e-6f * max(maxAbsComponent(X), max(maxAbsComponent(vec3(light.a)),
+                                                     maxAbsComponent(vec3(light.b))));
+  float perBin = 2.0f * LINEA_PI / (float(light.cells.y) * float(LINEA_SECTOR_BINS));
+  float angle = 2.0f * LINEA_ATAN2_ERROR +
+                (1.0f + LINEA_ARC_NEAR) * margin / max(axisDistance, 1e-30f);
+  float pad = min(angle * (1.0f + 1e-5f) / perBin, 1e6f);
+  float top = float(LINEA_SECTOR_BINS);
+  float lo = clamp(floor(within - pad), -1.0f, top);
+  float hi = clamp(floor(within + pad), -1.0f, top);
+  return uint(lo + 1.0f) | uint(hi + 1.0f) << 16u;
+}
+
+// All of them (the walk of a tile's list, whose entries span sectors).
+uint wholeSectorArc() { return uint(LINEA_SECTOR_BINS + 1) << 16u; }
 
 const float LINEA_HUGE = 1e30f;
 
@@ -112,9 +151,6 @@ uint entryPieces(GpuCellEntry e, GpuOccluder o) {
   return named != 0u ? named : (1u << uint(occluderPieces(o))) - 1u;
 }
 
-// Relative slack of the cone test against rounding (t and the distances are float).
-const float LINEA_CONE_SLACK = 1e-4f;
-
 // The light triangle's near side (the cone test bounds the distance to the axis from above;
 // this, from below): where the apex O lies beyond an end of [lo, hi] on the axis, past hi say,
 // the triangle's points at axial position t (hi <= t <= tO) are at least (t - hi) / (tO - hi)
@@ -132,6 +168,31 @@ vec2 entryAxialExtent(GpuCellEntry e) {
   return unpackHalf2x16(e.axialExtent);
 }
 
+// The entry's upper bound of distance to the axis (GpuCellEntry, types.glsl).
+float entryAxisDistanceMax(GpuCellEntry e) {
+  return uintBitsToFloat(e.farAndArc << 16u);
+}
+
+// The bins [lo, hi + 1) of its sector that the entry's occluder reaches (GpuCellEntry).
+vec2 entryArc(GpuCellEntry e) {
+  return vec2(float((e.farAndArc >> 16u) & 0xFFu), float(e.farAndArc >> 24u) + 1.0f);
+}
+
+// Whether the fragment's light plane (through the axis and its X) passes the entry's occluder by:
+// the entry's bins and the fragment's (sectorArcOf: X's angle, padded for its error and the
+// exact tests' rounding) do not meet, and the entry lies at least r / LINEA_ARC_NEAR from the
+// axis (reach is r with its margin). The light triangle lies in that plane (on X's side of the
+// axis), so such an occluder hides nothing. Not in the shadow rays of point lights
+// (cellBlocksSegment): their copy of it cost 50 instructions, over the budget of the boxes'
+// program (tests/apps/shader_stats_test.cpp).
+bool outsideSectorArc(GpuCellEntry e, uint arc, float reach) {
+  // The entry's bins [lo, hi] and the fragment's, each plus 1.
+  int lo = int((e.farAndArc >> 16u) & 0xFFu) + 1;
+  int hi = int(e.farAndArc >> 24u) + 1;
+  return (hi < int(arc & 0xFFFFu) || lo > int(arc >> 16u)) &&
+         e.axisDistance * LINEA_ARC_NEAR >= reach;
+}
+
 // The cone test, and the near side's (lightTriangleFloor): the entry's bounds of distance
 // [axisDistance, axisDistanceMax] over its axial extent against the light triangle's, with
 // reach O's distance from the axis (with margin) and slack for rounding on either side.
@@ -140,7 +201,7 @@ bool outsideLightTriangle(GpuCellEntry e, LightCone c, float reach) {
   float floorWeight = lightTriangleFloor(c, t.x, t.y);
   return e.axisDistance > reach * (lightTriangleReach(c, t.x, t.y) + LINEA_CONE_SLACK) ||
          floorWeight > 1.0f + LINEA_CONE_SLACK ||
-         e.axisDistanceMax * (1.0f + 2.0f * LINEA_REACH_MARGIN) <
+         entryAxisDistanceMax(e) * (1.0f + 2.0f * LINEA_REACH_MARGIN) <
              reach * (floorWeight - LINEA_CONE_SLACK);
 }
 
@@ -173,9 +234,10 @@ float groupTriangleReach(float tOLo, float tOHi, float lo, float hi, float ta, f
 // subtraction for every kind of occluder (each inlined copy costs registers and instructions);
 // the cracks that rounding opens between a box's faces are dropped as a mesh's are
 // (LINEA_MIN_VISIBLE_PIECE). The occluders [skip.x, skip.x + skip.y) are passed by unread (the
-// receiver's group: receiverSkip).
-void subtractCell(int cell, float ta, float tb, LightPlane lp, float tO, float reach, uvec2 skip,
-                  INOUT(VisibleSet) vs, INOUT(float) spanHi, INOUT(int) budget,
+// receiver's group: receiverSkip). Entries whose arc O's angle lies beyond are passed by
+// (outsideSectorArc; `arc` from sectorArcOf).
+void subtractCell(int cell, float ta, float tb, LightPlane lp, float tO, float reach, uint arc,
+                  uvec2 skip, INOUT(VisibleSet) vs, INOUT(float) spanHi, INOUT(int) budget,
                   INOUT(int) tested, INOUT(bool) truncated) {
   GpuCell c = cellAt(cell);
   uint count = min(c.count, uint(max(budget, 0)));
@@ -204,6 +266,9 @@ void subtractCell(int cell, float ta, float tb, LightPlane lp, float tO, float r
         if ((e.occluder & LINEA_ENTRY_INDEX) - skip.x < skip.y) continue;
 #endif
         if (outsideLightTriangle(e, cone, reach)) continue;
+#if (LINEA_LINEAR_WALK & 1) != 0
+        if (outsideSectorArc(e, arc, reach)) continue;
+#endif
         ++tested;
 #if LINEA_BOX_CELLS && (LINEA_LINEAR_WALK & 2) != 0
         // A box takes up to three steps of the walk (its faces): where the light plane passes
@@ -284,16 +349,16 @@ bool cellBlocksSegment(int cell, int slab, vec3 O, vec3 X, float tO, float tX, f
 
 // Subtracts from vs what the occluders listed in the fragment's cells hide (the light's own cells
 // around O, or its tile's list: linearLightShadowedIn); counts as subtractCell.
-void subtractCells(GpuLinearLight light, int sector, float tO, float reach, LightPlane lp,
-                   int tileCells, uvec2 skip, INOUT(VisibleSet) vs, INOUT(int) budget,
+void subtractCells(GpuLinearLight light, int sector, float tO, float reach, uint arc,
+                   LightPlane lp, int tileCells, uvec2 skip, INOUT(VisibleSet) vs, INOUT(int) budget,
                    INOUT(int) tested, INOUT(bool) truncated) {
   if (vs.count == 0) return;
   // The set is one interval, [lp.t0, lp.t1].
   float spanHi = lp.t1;
 #if (LINEA_LINEAR_WALK & 2) != 0
   if (tileCells >= 0) {
-    subtractCell(tileCells, -LINEA_HUGE, LINEA_HUGE, lp, tO, reach, skip, vs, spanHi, budget,
-                 tested, truncated);
+    subtractCell(tileCells, -LINEA_HUGE, LINEA_HUGE, lp, tO, reach, wholeSectorArc(), skip, vs,
+                 spanHi, budget, tested, truncated);
     return;
   }
 #endif
@@ -320,7 +385,7 @@ void subtractCells(GpuLinearLight light, int sector, float tO, float reach, Ligh
     int k = findLSB(slabs);
     slabs &= slabs - 1u;
     float before = spanHi;
-    subtractCell(cells + k, slabEdge(k), slabEdge(k + 1), lp, tO, reach, skip, vs, spanHi,
+    subtractCell(cells + k, slabEdge(k), slabEdge(k + 1), lp, tO, reach, arc, skip, vs, spanHi,
                  budget, tested, truncated);
     if (vs.count == 0) break;
     if (spanHi < before) {
@@ -332,7 +397,7 @@ void subtractCells(GpuLinearLight light, int sector, float tO, float reach, Ligh
   // The slabs the light triangle spans, from O's towards the light's far end; the span shrinks
   // with the visible set.
   for (int k = slabOf(min(tO, lp.t0)); k <= slabOf(max(tO, spanHi)); ++k) {
-    subtractCell(base + k, slabEdge(k), slabEdge(k + 1), lp, tO, reach, skip, vs, spanHi,
+    subtractCell(base + k, slabEdge(k), slabEdge(k + 1), lp, tO, reach, arc, skip, vs, spanHi,
                  budget, tested, truncated);
     if (vs.count == 0) break;
   }
@@ -376,16 +441,19 @@ void subtractShadows(vec3 Q, vec3 N, GpuLinearLight light, float t0, float t1, i
   if (!lightPlaneFromShadow(Q, offset, ax, t0, t1, lp)) return;
   int region;
   float axisDistance;
-  int sector = lightSectorOf(light, Q + offset, region, axisDistance);
+  float within;
+  int sector = lightSectorOf(light, Q + offset, region, axisDistance, within);
   float reach = axisDistance * (1.0f + LINEA_REACH_MARGIN);
   float tO = axialPosition(light, Q + offset);
+  uint arc = sectorArcOf(light, Q + offset, within, axisDistance);
 #if LINEA_RECEIVER_GROUPS
   uvec2 skip =
       receiver >= 0 ? receiverSkip(receiverGroupAt(receiver), Q, offset, ax, t0, t1) : uvec2(0u);
 #else
   uvec2 skip = uvec2(0u);
 #endif
-  subtractCells(light, sector, tO, reach, lp, tileCells, skip, vs, budget, tested, truncated);
+  subtractCells(light, sector, tO, reach, arc, lp, tileCells, skip, vs, budget, tested,
+                truncated);
 }
 
 // The most walks of a fragment's cells for one light (linearLightShadowedIn). A fragment that
@@ -469,7 +537,8 @@ bool pointLightVisible(vec3 O, GpuPointLight light, INOUT(int) tested, INOUT(boo
   GpuLinearLight source = linearLightAt(light.shadow.x);
   int region;
   float axisDistance;
-  int sector = lightSectorOf(source, O, region, axisDistance);
+  float within;
+  int sector = lightSectorOf(source, O, region, axisDistance, within);
   float reach = axisDistance * (1.0f + LINEA_REACH_MARGIN);
   int base = source.cells.x + LINEA_SLABS * sector;
   float tO = axialPosition(source, O);

@@ -34,6 +34,33 @@ vec3 fusedMultiplyAdd(vec3 a, vec3 b, vec3 c) {
   return r;
 }
 
+// atan(y, x) in (-pi, pi] from +, *, / alone, within LINEA_ATAN2_ERROR radians of the exact
+// angle (at the float inputs): GLSL bounds its built-in atan only to 4096 ULP, and a fragment's
+// place within its sector (lightSectorOf) needs better. The octant's ratio a in [0, 1] (one
+// division), then atan(a) = a (1 + c2 a^2 + ... + c16 a^16), Abramowitz & Stegun 4.4.49 (error
+// under 2e-8), then the octant's reflections. 0 where x = y = 0.
+const float LINEA_ATAN2_ERROR = 1e-6f;
+float preciseAtan2(float y, float x) {
+  float ax = abs(x);
+  float ay = abs(y);
+  float big = max(ax, ay);
+  if (!(big > 0.0f)) return 0.0f;
+  float a = min(ax, ay) / big;
+  float s = a * a;
+  float p = 0.0028662257f;
+  p = p * s - 0.0161657367f;
+  p = p * s + 0.0429096138f;
+  p = p * s - 0.0752896400f;
+  p = p * s + 0.1065626393f;
+  p = p * s - 0.1420889944f;
+  p = p * s + 0.1999355085f;
+  p = p * s - 0.3333314528f;
+  float r = a + a * (s * p);
+  r = ay > ax ? LINEA_HALF_PI - r : r;
+  r = x < 0.0f ? LINEA_PI - r : r;
+  return y < 0.0f ? -r : r;
+}
+
 // Unit vector along v, or the zero vector when v has no length (never NaN).
 vec3 safeNormalize(vec3 v) {
   float len2 = dot(v, v);

@@ -117,8 +117,14 @@ struct GpuCellEntry {
   uint axialExtent;    // the occluder's extent along the axis within the cell (t: 0 at A, 1 at
                        // B), padded, as two half floats (packHalf2x16: lo, hi) rounded outwards
                        // (entryAxialExtent, light_buffer.glsl)
-  float axisDistanceMax;  // an upper bound of its distance to the axis within the cell
+  uint farAndArc;  // low 16 bits: an upper bound of its distance to the axis within the cell,
+                   // as the top half of a float's bits, rounded up (entryAxisDistanceMax);
+                   // high 16: the bins [lo, hi] (8 bits each, hi above lo) of the cell's sector
+                   // that its angles around the axis within the cell reach, the sector cut into
+                   // LINEA_SECTOR_BINS bins (entryArc, light_buffer.glsl); all of them in a
+                   // tile's list, which spans sectors
 };
+const int LINEA_SECTOR_BINS = 256;
 
 // A receiver group (src/scene/occluders.h, ReceiverGroups): the occluders [first, first + count)
 // of the array lie, every point of them, at heights n.x - d within [lo, hi] of the plane

@@ -227,10 +227,21 @@ void slabRange(double tLo, double tHi, int& k0, int& k1) {
 
 struct Listing {
   std::uint32_t cell;
-  float distance, farthest;
+  float distance;
+  std::uint32_t farAndArc;
   std::uint32_t occluder;
   std::uint32_t axialExtent;
 };
+
+// The bin of sector k (unwrapped: its angles may lie a turn away) that holds angle phi, clamped
+// to the sector's bins; the place within the sector mapped as lightSectorOf maps it (its float
+// pi), so that only its rounding is left to the fragment's pad (sectorArcOf).
+int sectorBin(double phi, long k, int sectors) {
+  const double pi = double(shared::LINEA_PI);
+  const double place = (phi + pi) * (sectors / (2.0 * pi)) - double(k);
+  return int(std::clamp(std::floor(place * shared::LINEA_SECTOR_BINS), 0.0,
+                        double(shared::LINEA_SECTOR_BINS - 1)));
+}
 
 // Lists an occluder whose part in `slab` has angular extent e and axial extent [tLo, tHi], in
 // the cells from `cellBase` on (0: triangles and spheres; 20 S: those walked first, boxes and the
@@ -240,24 +251,28 @@ void listInSectors(std::vector<Listing>& out, const AngularExtent& e, int sector
   // The bounds are stored in float: the lower rounded down, the upper up, the axial extent
   // outwards.
   const float distance = std::max(0.0f, float(e.distance * (1.0 - 1e-6)));
-  const float farthest = float(e.farthest * (1.0 + 1e-6));
+  const std::uint32_t far = packAxisDistanceMax(e.farthest * (1.0 + 1e-6));
   // Relative too: a point light's virtual segment is short, so its t values are large, and the
   // fragment's t is rounded in float.
   const std::uint32_t extent = packAxialExtent(tLo - padOf(tLo), tHi + padOf(tHi));
-  auto push = [&](int sector) {
+  auto push = [&](int sector, std::uint32_t arc) {
     out.push_back({std::uint32_t(cellBase + shared::LINEA_SLABS * sector + slab), distance,
-                   farthest, occluder, extent});
+                   far | arc, occluder, extent});
   };
   const double lo = e.lo - kSectorAnglePad, hi = e.hi + kSectorAnglePad;
-  if (e.all || hi - lo >= 2.0 * kPi) {
-    for (int k = 0; k < sectors; ++k) push(k);
-    return;
-  }
   const double perSector = sectors / (2.0 * kPi);
   const long first = long(std::floor((lo + kPi) * perSector));
   const long last = long(std::floor((hi + kPi) * perSector));
-  for (long k = first; k <= std::min(last, first + sectors - 1); ++k)
-    push(int(((k % sectors) + sectors) % sectors));
+  // All sectors, with all of their bins, where the arc (padded) goes round the axis: a sector
+  // it would reach twice gets one entry.
+  if (e.all || hi - lo >= 2.0 * kPi || last - first >= sectors) {
+    for (int k = 0; k < sectors; ++k) push(k, kWholeSectorArc);
+    return;
+  }
+  // Each sector's bins from the unpadded arc: the fragment's angle is padded (sectorArcOf).
+  for (long k = first; k <= last; ++k)
+    push(int(((k % sectors) + sectors) % sectors),
+         packSectorArc(sectorBin(e.lo, k, sectors), sectorBin(e.hi, k, sectors)));
 }
 
 // Counting sort by cell, then each cell's (short) run by distance: linear in the listings
@@ -274,7 +289,7 @@ void sortIntoCells(const std::vector<Listing>& listings, int cellCount, std::vec
   entries.resize(listings.size());
   std::vector<std::uint32_t> next(start.begin(), start.end() - 1);
   for (const Listing& l : listings)
-    entries[next[l.cell]++] = {l.occluder, l.distance, l.axialExtent, l.farthest};
+    entries[next[l.cell]++] = {l.occluder, l.distance, l.axialExtent, l.farAndArc};
   for (const GpuCell& c : cells)
     std::sort(entries.begin() + c.first, entries.begin() + c.first + c.count,
               [](const GpuCellEntry& x, const GpuCellEntry& y) {
@@ -321,6 +336,16 @@ std::uint32_t packAxialExtent(double lo, double hi) {
   std::uint16_t b = glm::packHalf1x16(float(hi));
   while (double(glm::unpackHalf1x16(b)) < hi) b = halfAbove(b);
   return std::uint32_t(a) | std::uint32_t(b) << 16u;
+}
+
+std::uint32_t packAxisDistanceMax(double d) {
+  const float f = float(d);
+  if (!(f >= 0.0f)) return 0x7F80u;  // unknown: +inf, which rules nothing out
+  std::uint32_t bits;
+  std::memcpy(&bits, &f, sizeof bits);
+  // Rounded up (towards +inf for a positive float: the next top half), unless exact.
+  const std::uint32_t top = bits >> 16u;
+  return std::min(0x7F80u, top + ((bits & 0xFFFFu) != 0u ? 1u : 0u));
 }
 
 std::uint32_t widerAxialExtent(std::uint32_t x, std::uint32_t y) {

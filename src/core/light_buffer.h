@@ -67,6 +67,16 @@ inline glm::vec2 unpackAxialExtent(std::uint32_t packed) {
 // The smallest packed extent that holds both.
 std::uint32_t widerAxialExtent(std::uint32_t x, std::uint32_t y);
 
+// GpuCellEntry::farAndArc (types.glsl): the upper bound d of distance to the axis as the low 16
+// bits, the top half of its float's bits rounded up (entryAxisDistanceMax reads it back exactly,
+// at least d; NaN or negative: infinity); the bins [lo, hi] of the sector as the high 16.
+std::uint32_t packAxisDistanceMax(double d);
+inline constexpr std::uint32_t packSectorArc(int lo, int hi) {
+  return std::uint32_t(lo) << 16u | std::uint32_t(hi) << 24u;
+}
+inline constexpr std::uint32_t kWholeSectorArc = packSectorArc(0, shared::LINEA_SECTOR_BINS - 1);
+inline constexpr std::uint32_t kAxisDistanceMaxBits = 0xFFFFu;
+
 GpuOccluder triangleOccluder(const glm::vec3& v0, const glm::vec3& v1, const glm::vec3& v2,
                              int solid = -1);
 // The quad v0 v1 v2 v3 (in order around it, convex, planar: v3 is then v2 + a (v1 - v0) + b

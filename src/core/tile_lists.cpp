@@ -556,14 +556,18 @@ void gatherKind(const LightBuffers& buffers, const Occluders& occluders,
           ruledOut.push_back(e.occluder);
           continue;
         }
+        // A tile's list spans sectors: its entries keep all of a sector's bins (no arc), so
+        // their farAndArc words order as their distance bounds do (positive floats' bits).
+        const std::uint32_t far = (e.farAndArc & kAxisDistanceMaxBits) | kWholeSectorArc;
         if (slot < 0) {
           slot = int(list.size());
           list.push_back(e);
+          list.back().farAndArc = far;
           continue;
         }
         GpuCellEntry& m = list[std::size_t(slot)];
         m.axisDistance = std::min(m.axisDistance, e.axisDistance);
-        m.axisDistanceMax = std::max(m.axisDistanceMax, e.axisDistanceMax);
+        m.farAndArc = std::max(m.farAndArc, far);
         m.axialExtent = widerAxialExtent(m.axialExtent, e.axialExtent);
       }
     }

@@ -33,11 +33,10 @@ static_assert(offsetof(GpuOccluder, p1) == 16);
 static_assert(offsetof(GpuOccluder, p2) == 32);
 static_assert(sizeof(GpuCell) == 8, "std430 GpuCell is 2 uint");
 static_assert(offsetof(GpuCell, count) == 4);
-static_assert(sizeof(GpuCellEntry) == 16,
-              "std430 GpuCellEntry is a uint, a float, a uint and a float");
+static_assert(sizeof(GpuCellEntry) == 16, "std430 GpuCellEntry is a uint, a float and two uint");
 static_assert(offsetof(GpuCellEntry, axisDistance) == 4);
 static_assert(offsetof(GpuCellEntry, axialExtent) == 8);
-static_assert(offsetof(GpuCellEntry, axisDistanceMax) == 12);
+static_assert(offsetof(GpuCellEntry, farAndArc) == 12);
 // Read as two RGBA32UI texels (lighting.frag, receiverGroupAt).
 static_assert(sizeof(GpuReceiverGroup) == 32, "GpuReceiverGroup is a vec4, 2 uint and 2 float");
 static_assert(offsetof(GpuReceiverGroup, first) == 16);

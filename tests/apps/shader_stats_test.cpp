@@ -74,8 +74,10 @@ TEST(ShaderStats, LightingPassOnRdna2) {
   // program that walks them: within the same instruction budget; 120 VGPRs when it landed, 88
   // since the light's axis comes from its record and a box face's corners are not carried from
   // one step of the walk to the next. The screen tiles' walk (linea render's default on a
-  // software rasteriser): 112 when it landed, 88 since.
-  within("lighting-shadowed-boxes", 88, -1);
+  // software rasteriser): 112 when it landed, 88 since. The boxes' program holds the sector's
+  // bins of the fragment through its walk (outsideSectorArc, light_buffer.glsl) at 96 VGPRs, 10
+  // waves as at 88.
+  within("lighting-shadowed-boxes", 96, 10);
   within("lighting-shadowed-tiles", 88, -1);
   // A scene with quads (pairs of a mesh's triangles, one test each): the quad test holds a
   // fourth corner in the light plane (three registers more at its peak), 88 VGPRs and 10 waves

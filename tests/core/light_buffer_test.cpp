@@ -2,6 +2,7 @@
 // occluder that hides part of a fragment's light is among those the fragment's cells give it,
 // and the shaded result is bit-identical to testing every occluder, for any sector count.
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <limits>
 #include <random>
@@ -35,6 +36,7 @@ TEST(LightBuffer, CellsListEveryOccluderThatHidesAndShadingIsIdenticalToBruteFor
   const int sectorCounts[] = {1, 3, 24, 720};
   long fragments = 0, hiding = 0, manyPieces = 0;
   long tested[4] = {0, 0, 0, 0};
+  long passedByArc = 0;
   for (int scene = 0; scene < 6; ++scene) {
     const RandomScene s = randomScene(rng);
     LightBuffers buffers;
@@ -71,8 +73,10 @@ TEST(LightBuffer, CellsListEveryOccluderThatHidesAndShadingIsIdenticalToBruteFor
         // Every occluder that hides must be reached by the walk of the fragment's cells.
         int region;
         float axisDistance;
-        const int sector = shared::lightSectorOf(light, O, region, axisDistance);
+        float within;
+        const int sector = shared::lightSectorOf(light, O, region, axisDistance, within);
         const float reach = axisDistance * (1.0f + shared::LINEA_REACH_MARGIN);
+        const unsigned arc = shared::sectorArcOf(light, O, within, axisDistance);
         // The slabs the light triangle spans (types.glsl), each walked to the fragment's reach.
         const float tO = shared::axialPosition(light, O);
         std::set<unsigned> reached;
@@ -84,6 +88,7 @@ TEST(LightBuffer, CellsListEveryOccluderThatHidesAndShadingIsIdenticalToBruteFor
             for (unsigned e = c.first; e < c.first + c.count; ++e) {
               if (buffers.entries[e].axisDistance > reach) break;
               reached.insert(buffers.entries[e].occluder);
+              passedByArc += shared::outsideSectorArc(buffers.entries[e], arc, reach);
             }
           }
         }
@@ -108,6 +113,8 @@ TEST(LightBuffer, CellsListEveryOccluderThatHidesAndShadingIsIdenticalToBruteFor
   EXPECT_GT(hiding, fragments / 4);
   EXPECT_GT(manyPieces, 50) << "the walks again after a set fills must be exercised";
   EXPECT_LT(tested[3], tested[0]) << "more sectors must test fewer occluders";
+  // The sectors' arcs must pass entries by, else the shading above did not exercise them.
+  EXPECT_GT(passedByArc, fragments);
 }
 
 // Whether the linear light a->b's cells list o with those walked first: a box, or a triangle or
@@ -176,6 +183,141 @@ TEST(LightBuffer, SortedByDistanceAndSizedAsListed) {
     }
   }
   EXPECT_GT(longThere, 0);
+}
+
+// A point of an occluder, at random: on a triangle or quad, in a sphere or a box.
+glm::dvec3 randomPointOf(const GpuOccluder& o, std::mt19937& rng) {
+  std::uniform_real_distribution<double> U(0.0, 1.0);
+  const int kind = shared::occluderKind(o);
+  if (kind == shared::LINEA_OCCLUDER_SPHERE)
+    return glm::dvec3(vec3(o.p0)) +
+           double(o.p1.x) * std::cbrt(U(rng)) * glm::dvec3(test::randomUnit(rng));
+  if (kind == shared::LINEA_OCCLUDER_BOX) {
+    const glm::dvec3 e[3] = {glm::dvec3(vec3(o.p1)), glm::dvec3(vec3(o.p2)),
+                             glm::dvec3(shared::boxThirdEdge(o))};
+    glm::dvec3 p(vec3(o.p0));
+    for (const glm::dvec3& ek : e) p += (2.0 * U(rng) - 1.0) * ek;
+    return p;
+  }
+  glm::dvec3 c[4];
+  const int n = polygonCorners(o, c);
+  // A triangle of the fan from corner 0 (a quad is convex), then a point in it.
+  const int k = n == 4 && U(rng) < 0.5 ? 2 : 1;
+  double u = U(rng), v = U(rng);
+  if (u + v > 1.0) u = 1.0 - u, v = 1.0 - v;
+  return c[0] + u * (c[k] - c[0]) + v * (c[k + 1] - c[0]);
+}
+
+// Every point of an occluder lies within the arc and below the far bound of its entry in the
+// cell that holds it (sector and slab by the point's own angle and axial position, in double):
+// the bins are what the walk passes entries by (outsideSectorArc), so a bin left out would let
+// light through. And the arcs are narrow: many entries span part of their sector.
+TEST(LightBuffer, ArcsHoldTheOccludersAnglesInTheirCells) {
+  std::mt19937 rng(41);
+  long points = 0, narrow = 0, entriesSeen = 0;
+  for (int scene = 0; scene < 4; ++scene) {
+    const RandomScene s = randomScene(rng);
+    for (const int S : {1, 7, 720}) {
+      LightBuffers buffers;
+      buffers.occluders = s.occluders;
+      const int first = appendLinearLightCells(buffers, s.a, s.b, S);
+      vec3 e1, e2;
+      lightAxisFrame(s.a, s.b, e1, e2);
+      const glm::dvec3 A(s.a), ab = glm::dvec3(s.b) - A;
+      const double pi = double(shared::LINEA_PI);
+      for (std::uint32_t i = 0; i < buffers.occluders.size(); ++i) {
+        const int kind = walkedFirst(buffers.occluders[i], s.a, s.b) ? 1 : 0;
+        for (int n = 0; n < 200; ++n) {
+          const glm::dvec3 r = randomPointOf(buffers.occluders[i], rng) - A;
+          const double x = glm::dot(r, glm::dvec3(e1)), y = glm::dot(r, glm::dvec3(e2));
+          const double d = std::hypot(x, y);
+          if (d < 1e-3) continue;  // at the axis, where every angle is its own
+          const double t = glm::dot(r, ab) / glm::dot(ab, ab);
+          const double place = (std::atan2(y, x) + pi) * (S / (2.0 * pi));
+          const int sector = std::clamp(int(std::floor(place)), 0, S - 1);
+          const double bin = (place - sector) * shared::LINEA_SECTOR_BINS;
+          const int slab = shared::slabOf(float(t));
+          const GpuCell& c =
+              buffers.cells[std::size_t(first + shared::LINEA_SLABS * (kind * S + sector) + slab)];
+          const GpuCellEntry* entry = nullptr;
+          for (unsigned k = c.first; k < c.first + c.count; ++k)
+            if (buffers.entries[k].occluder == i) entry = &buffers.entries[k];
+          // A face of a solid the light's cells leave out has no entry: the random scene's
+          // occluders are of no solid, so every one is listed.
+          ASSERT_NE(entry, nullptr) << "occluder " << i << " not in its cell, S = " << S;
+          const vec2 arc = shared::entryArc(*entry);
+          ++points;
+          ASSERT_GE(bin, double(arc.x) - 1e-6) << "occluder " << i << ", S = " << S;
+          ASSERT_LE(bin, double(arc.y) + 1e-6) << "occluder " << i << ", S = " << S;
+          ASSERT_GE(double(shared::entryAxisDistanceMax(*entry)), d * (1.0 - 1e-6));
+          if (S == 720) {
+            ++entriesSeen;
+            narrow += arc.y - arc.x < float(shared::LINEA_SECTOR_BINS);
+          }
+        }
+      }
+    }
+  }
+  EXPECT_GT(points, 100000);
+  std::printf("%ld points; S = 720: %ld of %ld in a part of their sector's bins\n", points, narrow,
+              entriesSeen);
+  EXPECT_GT(narrow, entriesSeen / 40) << "arcs must be narrower than their sectors";
+}
+
+// The fragment's bins (sectorArcOf) hold the place within its sector of its angle computed in
+// double, and that padded by the angle's rounding, at lights and points far from the origin
+// (millimetre rooms) and near the axis and far from it: the walk passes an entry by only beyond
+// that pad, which is a small part of the sector for most of them at a room's distances.
+TEST(LightBuffer, SectorPlaceIsWithinItsPad) {
+  std::mt19937 rng(43);
+  std::uniform_real_distribution<double> U(0.0, 1.0);
+  long small = 0, all = 0;
+  for (int i = 0; i < 200000; ++i) {
+    const double scale = std::pow(10.0, 4.0 * U(rng));
+    const vec3 mid = vec3(test::randomUnit(rng) * (scale * 10.0 * U(rng)));
+    const vec3 u = vec3(test::randomUnit(rng));
+    const float L = float(scale * (0.1 + U(rng)));
+    const vec3 a = mid - 0.5f * L * u, b = mid + 0.5f * L * u;
+    const int S = std::array<int, 4>{1, 72, 1440, 4096}[std::size_t(i % 4)];
+    const GpuLinearLight light = gpuLinearLight(a, b, vec3(1), 0, S);
+    const vec3 X = glm::mix(a, b, float(-1.0 + 3.0 * U(rng))) +
+                   vec3(test::randomUnit(rng) * (double(L) * std::pow(10.0, -5.0 + 6.0 * U(rng))));
+    int region;
+    float axisDistance, within;
+    const int sector = shared::lightSectorOf(light, X, region, axisDistance, within);
+    const unsigned arc = shared::sectorArcOf(light, X, within, axisDistance);
+    const int lo = int(arc & 0xFFFFu) - 1, hi = int(arc >> 16u) - 1;
+    const glm::dvec3 r = glm::dvec3(X) - glm::dvec3(a);
+    const double x = glm::dot(r, glm::dvec3(vec3(light.e1))),
+                 y = glm::dot(r, glm::dvec3(vec3(light.e2)));
+    const double pi = double(shared::LINEA_PI);
+    double exact =
+        ((std::atan2(y, x) + pi) * (S / (2.0 * pi)) - sector) * shared::LINEA_SECTOR_BINS;
+    // A turn away where the angle is at +-pi.
+    const double turn = S * double(shared::LINEA_SECTOR_BINS);
+    if (exact - within > 0.5 * turn) exact -= turn;
+    if (exact - within < -0.5 * turn) exact += turn;
+    // The bins must hold the exact place, with room for the exact tests' rounding: the angle's
+    // error that sectorArcOf allows for is more than its error here.
+    const double margin =
+        2e-6 * std::max({double(shared::maxAbsComponent(X)), double(shared::maxAbsComponent(a)),
+                         double(shared::maxAbsComponent(b))});
+    const double perBin = 2.0 * M_PI / (S * double(shared::LINEA_SECTOR_BINS));
+    const double pad =
+        (2.0 * double(shared::LINEA_ATAN2_ERROR) + margin / double(axisDistance)) / perBin;
+    ASSERT_LE(double(lo), std::max(-1.0, std::floor(exact - pad)))
+        << "S = " << S << ", X at " << axisDistance << " from the axis";
+    ASSERT_GE(double(hi), std::min(double(shared::LINEA_SECTOR_BINS), std::floor(exact + pad)))
+        << "S = " << S << ", X at " << axisDistance << " from the axis";
+    // Where a room's fragments are: a sector at most as fine as the default's, at least a
+    // hundredth of the light's length from its axis.
+    if (S <= 1440 && axisDistance >= 0.01f * L) {
+      ++all;
+      small += hi - lo < shared::LINEA_SECTOR_BINS / 16;
+    }
+  }
+  std::printf("pads under a 16th of the sector: %ld of %ld\n", small, all);
+  EXPECT_GT(small, all / 2) << "the pad must be a small part of the sector";
 }
 
 // Shadow rays of point lights against their cells agree with testing every occluder.
@@ -295,7 +437,7 @@ TEST(LightBuffer, PackedAxialExtentsHoldTheExtent) {
     return U(rng) < 0.5 ? -magnitude : magnitude;
   };
   auto read = [](std::uint32_t packed) {
-    return shared::entryAxialExtent(GpuCellEntry{0u, 0.0f, packed, 0.0f});
+    return shared::entryAxialExtent(GpuCellEntry{0u, 0.0f, packed, 0u});
   };
   for (int i = 0; i < 200000; ++i) {
     double lo = i % 97 == 0 ? 0.0 : draw(), hi = draw();
@@ -350,8 +492,12 @@ TEST(LightBuffer, LightTriangleTestRulesOutOnlyWhatMissesTheTriangle) {
     const float tO = -3.0f + 7.0f * U(rng), r = 0.01f + 3.0f * U(rng);
     const float ta = -4.0f + 9.0f * U(rng), tb = ta + 2.0f * U(rng) * U(rng);
     const float d0 = r * 1.2f * U(rng), d1 = d0 + r * U(rng) * U(rng);
-    GpuCellEntry e{0u, d0, packAxialExtent(ta, tb), d1};
+    GpuCellEntry e{0u, d0, packAxialExtent(ta, tb), packAxisDistanceMax(d1) | kWholeSectorArc};
     const vec2 t = shared::entryAxialExtent(e);
+    // The bound as read back: at least d1, and within its rounding (8 bits of mantissa).
+    const float d1Read = shared::entryAxisDistanceMax(e);
+    ASSERT_GE(d1Read, d1);
+    ASSERT_LE(d1Read, d1 * (1.0f + 1.0f / 128.0f));
     const float reach = r * (1.0f + shared::LINEA_REACH_MARGIN);
     if (!shared::outsideLightTriangle(e, tO, lo, hi, reach)) continue;
     ++outside;
@@ -372,10 +518,10 @@ TEST(LightBuffer, LightTriangleTestRulesOutOnlyWhatMissesTheTriangle) {
       const double ft = k < 4 ? double(k & 1) : (k < 16 ? (k - 4) / 11.0 : double(U(rng)));
       const double fd = k < 4 ? double(k >> 1) : (k < 16 ? double(k & 1) : double(U(rng)));
       const double pt = double(t.x) + ft * (double(t.y) - double(t.x));
-      const double pd = double(d0) + fd * (double(d1) - double(d0));
+      const double pd = double(d0) + fd * (double(d1Read) - double(d0));
       ASSERT_FALSE(inside(pt, pd))
-          << "entry t [" << t.x << ", " << t.y << "] d [" << d0 << ", " << d1 << "], triangle lo "
-          << lo << " hi " << hi << " O (" << tO << ", " << r << ")";
+          << "entry t [" << t.x << ", " << t.y << "] d [" << d0 << ", " << d1Read
+          << "], triangle lo " << lo << " hi " << hi << " O (" << tO << ", " << r << ")";
     }
   }
   EXPECT_GT(outside, 50000);
@@ -424,7 +570,8 @@ TEST(LightBuffer, LightConeMatchesTheDivisionsAndStaysFinite) {
     // An entry around O's axial position, between the axis and O: the segment from O to the
     // light's end crosses it, so it is kept.
     const float reach = 2.0f;
-    const GpuCellEntry e{0u, 0.5f * reach, packAxialExtent(-1.0, 1.0), 0.9f * reach};
+    const GpuCellEntry e{0u, 0.5f * reach, packAxialExtent(-1.0, 1.0),
+                         packAxisDistanceMax(0.9f * reach) | kWholeSectorArc};
     EXPECT_FALSE(shared::outsideLightTriangle(e, c, reach)) << run;
   }
 }
@@ -461,7 +608,7 @@ TEST(LightBuffer, ParallelBuildEqualsSequential) {
     ASSERT_EQ(all.entries[i].occluder, one.entries[i].occluder);
     ASSERT_EQ(all.entries[i].axisDistance, one.entries[i].axisDistance);
     ASSERT_EQ(all.entries[i].axialExtent, one.entries[i].axialExtent);
-    ASSERT_EQ(all.entries[i].axisDistanceMax, one.entries[i].axisDistanceMax);
+    ASSERT_EQ(all.entries[i].farAndArc, one.entries[i].farAndArc);
   }
 }
 
