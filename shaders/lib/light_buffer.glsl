@@ -39,21 +39,27 @@ const float LINEA_ARC_NEAR = 4.0f;
 // The bins of X's sector that its light plane may lie in (what the walk compares with each
 // entry's arc: outsideSectorArc), as [lo, hi] (-1 to LINEA_SECTOR_BINS), packed as lo + 1 and
 // hi + 1 in 16 bits each: X's place within the sector (lightSectorOf) padded by
-// - the angle's error, 2 LINEA_ATAN2_ERROR: preciseAtan2's, and the map to the sector's place
-//   (rounding near 2 pi, and of a product up to S); and X's position rounded in the float
+// - the angle's error, 3 LINEA_ATAN2_ERROR: preciseAtan2's, and the map to the sector's place
+//   (rounding near 2 pi, of a product up to S, and of S / (2 pi), a division GLSL allows 2.5
+//   ULP); and X's position rounded in the float
 //   differences and dot products that make x and y, under 4e-7 max |X, A, B| on the way, taken
 //   as `margin` = 2e-6 max |X, A, B|, which turns X's angle by under margin / r (the rounding of
 //   A and B themselves is no error: the cells are built from the same floats);
-// - the exact tests decide in float too: an occluder whose points clear the plane through the
-//   axis and X by less than `margin` may be found to cross it, and a point at distance d from
-//   the axis that lies an angle g beyond the plane clears it by about g d. An entry passed by
-//   lies at least r / LINEA_ARC_NEAR from the axis, so g > LINEA_ARC_NEAR margin / r is enough.
-// Near the axis (margin / r huge) the bins are all of them: nothing is passed by.
+// - the exact tests decide in float too: they take an occluder's corners V from O (V - O), so
+//   one whose points clear the plane through the axis and X by less than a few float epsilons
+//   of max |V, X| may be found to cross it; `margin` therefore bounds the occluders' coordinates
+//   as well (the light's e1.w: occluderScale, the largest of the scene's; a huge occluder far
+//   along the axis, nearly in a plane through it, was found crossing where it missed). A point
+//   at distance d from the axis that lies an angle g beyond the plane clears it by about g d;
+//   an entry passed by lies at least r / LINEA_ARC_NEAR from the axis, so
+//   g > LINEA_ARC_NEAR margin / r is enough.
+// Near the axis (margin / r huge), or with no bound of the occluders' coordinates (e1.w
+// infinite), the bins are all of them: nothing is passed by.
 uint sectorArcOf(GpuLinearLight light, vec3 X, float within, float axisDistance) {
-  float margin = 2e-6f * max(maxAbsComponent(X), max(maxAbsComponent(vec3(light.a)),
-                                                     maxAbsComponent(vec3(light.b))));
+  float margin = 2e-6f * max(max(maxAbsComponent(X), light.e1.w),
+                             max(maxAbsComponent(vec3(light.a)), maxAbsComponent(vec3(light.b))));
   float perBin = 2.0f * LINEA_PI / (float(light.cells.y) * float(LINEA_SECTOR_BINS));
-  float angle = 2.0f * LINEA_ATAN2_ERROR +
+  float angle = 3.0f * LINEA_ATAN2_ERROR +
                 (1.0f + LINEA_ARC_NEAR) * margin / max(axisDistance, 1e-30f);
   float pad = min(angle * (1.0f + 1e-5f) / perBin, 1e6f);
   float top = float(LINEA_SECTOR_BINS);

@@ -350,7 +350,8 @@ void benchTable2(BenchRun& run) {
       buffers.occluders = occluders;
       const int first = appendLinearLightCells(buffers, light.a, light.b, S);
       const double buildMs = msSince(tb);
-      const GpuLinearLight gl = gpuLinearLight(light.a, light.b, light.intensity, first, S);
+      const GpuLinearLight gl = gpuLinearLight(light.a, light.b, light.intensity, first, S,
+                                               occluderScale(buffers.occluders));
       const shared::ShadowBufferBinding bind(
           {&gl, buffers.occluders.data(), buffers.cells.data(), buffers.entries.data()});
       const ChebFit fit = fitSpecularLobe(32.0, {});

@@ -339,8 +339,10 @@ std::uint32_t packAxialExtent(double lo, double hi) {
 }
 
 std::uint32_t packAxisDistanceMax(double d) {
-  const float f = float(d);
-  if (!(f >= 0.0f)) return 0x7F80u;  // unknown: +inf, which rules nothing out
+  if (!(d >= 0.0)) return 0x7F80u;  // unknown: +inf, which rules nothing out
+  if (d == 0.0) return 0u;          // -0 too
+  float f = float(d);
+  if (double(f) < d) f = std::nextafter(f, INFINITY);
   std::uint32_t bits;
   std::memcpy(&bits, &f, sizeof bits);
   // Rounded up (towards +inf for a positive float: the next top half), unless exact.
@@ -418,8 +420,32 @@ void lightAxisFrame(const glm::vec3& a, const glm::vec3& b, glm::vec3& e1, glm::
   e2 = glm::normalize(glm::cross(u, e1));
 }
 
+float occluderScale(const std::vector<GpuOccluder>& occluders) {
+  double scale = 0.0;
+  for (const GpuOccluder& o : occluders) {
+    const int kind = shared::occluderKind(o);
+    const dvec3 c(glm::vec3(o.p0));
+    dvec3 half(0.0);  // the occluder's half extent around c, per axis
+    if (kind == shared::LINEA_OCCLUDER_SPHERE) {
+      half = dvec3(std::abs(double(o.p1.x)));
+    } else if (kind == shared::LINEA_OCCLUDER_BOX) {
+      half = glm::abs(dvec3(glm::vec3(o.p1))) + glm::abs(dvec3(glm::vec3(o.p2))) +
+             glm::abs(dvec3(shared::boxThirdEdge(o)));
+    } else {
+      dvec3 corners[4];
+      const int n = polygonCorners(o, corners);
+      for (int k = 0; k < n; ++k) half = glm::max(half, glm::abs(corners[k] - c));
+    }
+    const dvec3 far = glm::abs(c) + half;
+    const double m = std::max(far.x, std::max(far.y, far.z));
+    // A NaN corner makes the scale infinite (nothing passed by), never NaN.
+    scale = m >= scale ? m : (m == m ? scale : INFINITY);
+  }
+  return float(scale * (1.0 + 1e-6));
+}
+
 GpuLinearLight gpuLinearLight(const glm::vec3& a, const glm::vec3& b, const glm::vec3& intensity,
-                              int firstCell, int sectors) {
+                              int firstCell, int sectors, float scale) {
   glm::vec3 e1, e2;
   lightAxisFrame(a, b, e1, e2);
   const shared::LightAxis axis = shared::lightAxisOf(a, b);
@@ -429,7 +455,7 @@ GpuLinearLight gpuLinearLight(const glm::vec3& a, const glm::vec3& b, const glm:
           glm::vec4(axis.u, axis.L),
           glm::vec4(axis.uErr, axis.clearance),
           glm::vec4(intensity, 0.0f),
-          glm::vec4(e1, 0.0f),
+          glm::vec4(e1, scale),
           glm::vec4(e2, 0.0f),
           glm::ivec4(firstCell, sectors, 0, 0)};
 }

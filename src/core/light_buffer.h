@@ -100,9 +100,17 @@ GpuOccluder boxOccluder(const glm::vec3& c, const glm::vec3& e0, const glm::vec3
 // The unit vectors e1, e2 perpendicular to B - A from which sectors are measured.
 void lightAxisFrame(const glm::vec3& a, const glm::vec3& b, glm::vec3& e1, glm::vec3& e2);
 
-// The GPU record of a linear light whose cells start at firstCell (appendLinearLightCells).
+// The largest |coordinate| of any point of the occluders (a box's corners, a sphere's extent):
+// the scale of the exact tests' rounding that a fragment's walk allows for where it passes
+// entries by for their sector arcs (sectorArcOf, light_buffer.glsl).
+float occluderScale(const std::vector<GpuOccluder>& occluders);
+
+// The GPU record of a linear light whose cells start at firstCell (appendLinearLightCells), over
+// occluders of occluderScale `scale` (infinite: not known, and no entry is passed by for its
+// arc).
 GpuLinearLight gpuLinearLight(const glm::vec3& a, const glm::vec3& b, const glm::vec3& intensity,
-                              int firstCell, int sectors);
+                              int firstCell, int sectors,
+                              float scale = std::numeric_limits<float>::infinity());
 
 // An opening of a solid that is closed but for holes (an open tube, a lampshade, a box without
 // its lid): the planar polygon its boundary loop bounds, which closes the solid. The loop lies

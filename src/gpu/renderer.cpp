@@ -778,11 +778,12 @@ struct Renderer::Impl {
         shadowsActive ? appendLinearLightCells(shadowData, segments, settings.sectors)
                       : std::vector<int>(segments.size(), 0);
     std::vector<GpuLinearLight> lin;
+    const float scale = occluderScale(shadowData.occluders);
     for (std::size_t i = 0; i < segments.size(); ++i) {
       lin.push_back(
           gpuLinearLight(segments[i].a, segments[i].b,
                          i < sceneLinear.size() ? sceneLinear[i].intensity : glm::vec3(0.0f),
-                         first[i], settings.sectors));
+                         first[i], settings.sectors, scale));
       if (i < sceneLinear.size()) lin.back().intensity.w = float(sceneLinear[i].emission);
     }
     std::vector<GpuPointLight> pts;

@@ -48,7 +48,8 @@ TEST(LightBufferPrograms, LongPolygonsWalkedFirstWithoutBoxesMatchBruteForce) {
     buffers.occluders = s.occluders;
     const int S = 24;
     const GpuLinearLight light =
-        gpuLinearLight(s.a, s.b, vec3(1), appendLinearLightCells(buffers, s.a, s.b, S), S);
+        gpuLinearLight(s.a, s.b, vec3(1), appendLinearLightCells(buffers, s.a, s.b, S), S,
+                       occluderScale(buffers.occluders));
     listedFirst += listsAnythingFirst(buffers, light.cells.x, S);
     const shared::ShadowBufferBinding bind(
         {&light, buffers.occluders.data(), buffers.cells.data(), buffers.entries.data()});

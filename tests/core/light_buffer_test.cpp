@@ -43,8 +43,9 @@ TEST(LightBuffer, CellsListEveryOccluderThatHidesAndShadingIsIdenticalToBruteFor
     buffers.occluders = s.occluders;
     std::vector<GpuLinearLight> lights;
     for (int S : sectorCounts)
-      lights.push_back(
-          gpuLinearLight(s.a, s.b, vec3(1), appendLinearLightCells(buffers, s.a, s.b, S), S));
+      lights.push_back(gpuLinearLight(s.a, s.b, vec3(1),
+                                      appendLinearLightCells(buffers, s.a, s.b, S), S,
+                                      occluderScale(buffers.occluders)));
     const shared::ShadowBufferBinding bind(
         {lights.data(), buffers.occluders.data(), buffers.cells.data(), buffers.entries.data()});
     for (int f = 0; f < 1500; ++f) {
@@ -185,6 +186,63 @@ TEST(LightBuffer, SortedByDistanceAndSizedAsListed) {
   EXPECT_GT(longThere, 0);
 }
 
+// Passing entries by for their arcs gives what walking them all gives, bit for bit, where the
+// exact tests' rounding is largest: a triangle a thousand times the light's length along its
+// axis, nearly in a plane through the axis, its corners a turn of at most 3e-4 radians from the
+// fragments' (a review's case). Its corners' heights over the light plane come from V - O, off
+// by more than the fragment's own coordinates allow for; the light's occluderScale covers them
+// (without it, tens of these fragments came out lit where the walk of all entries found the
+// light hidden by a crossing that rounding made).
+TEST(LightBuffer, ArcsPassByOnlyWhatTheExactTestsPassBy) {
+  std::mt19937 rng(7);
+  std::uniform_real_distribution<float> U(0.0f, 1.0f);
+  const ChebFit fit = fitSpecularLobe(16.0f, {});
+  long fragments = 0, differ = 0, differWithoutScale = 0, passedBy = 0;
+  for (int scene = 0; scene < 40; ++scene) {
+    const vec3 u = glm::normalize(vec3(U(rng) - 0.5f, U(rng) - 0.5f, U(rng) - 0.5f));
+    const vec3 mid(U(rng), U(rng), U(rng));
+    const vec3 a = mid - 0.5f * u, b = mid + 0.5f * u;
+    vec3 e1, e2;
+    lightAxisFrame(a, b, e1, e2);
+    const float phi = 6.2831853f * U(rng);
+    auto at = [&](float t, float d, float angle) {
+      return a + t * (b - a) + d * (std::cos(angle) * e1 + std::sin(angle) * e2);
+    };
+    const float T = 1000.0f;
+    LightBuffers buffers;
+    buffers.occluders = {
+        triangleOccluder(at(-T, 0.6f, phi), at(T, 0.6f, phi), at(0.5f, 1.5f, phi))};
+    const int S = scene % 2 == 0 ? 720 : 72;
+    const int first = appendLinearLightCells(buffers, a, b, S);
+    const GpuLinearLight light =
+        gpuLinearLight(a, b, vec3(1), first, S, occluderScale(buffers.occluders));
+    GpuLinearLight withoutScale = light;
+    withoutScale.e1.w = 0.0f;
+    std::vector<GpuCellEntry> whole = buffers.entries;
+    for (GpuCellEntry& e : whole)
+      e.farAndArc = (e.farAndArc & kAxisDistanceMaxBits) | kWholeSectorArc;
+    for (int f = 0; f < 400; ++f) {
+      const vec3 P = at(U(rng), 2.0f, phi + 3e-4f * (2.0f * U(rng) - 1.0f));
+      const vec3 N = glm::normalize(glm::mix(a, b, U(rng)) - P);
+      auto shade = [&](const GpuLinearLight& l, const std::vector<GpuCellEntry>& entries) {
+        const shared::ShadowBufferBinding bind(
+            {&l, buffers.occluders.data(), buffers.cells.data(), entries.data()});
+        return shared::linearLightShadowed(P, N, N, l, fit, true);
+      };
+      const glm::vec4 all = shade(light, whole), arcs = shade(light, buffers.entries),
+                      unscaled = shade(withoutScale, buffers.entries);
+      ++fragments;
+      differ += arcs.x != all.x || arcs.y != all.y;
+      differWithoutScale += unscaled.x != all.x || unscaled.y != all.y;
+      passedBy += long(all.z - unscaled.z);
+    }
+  }
+  EXPECT_EQ(differ, 0) << "of " << fragments << " fragments";
+  // The case is one the scale is needed for: without it arcs pass the triangle by.
+  EXPECT_GT(differWithoutScale, 0);
+  EXPECT_GT(passedBy, 0);
+}
+
 // A point of an occluder, at random: on a triangle or quad, in a sphere or a box.
 glm::dvec3 randomPointOf(const GpuOccluder& o, std::mt19937& rng) {
   std::uniform_real_distribution<double> U(0.0, 1.0);
@@ -208,10 +266,11 @@ glm::dvec3 randomPointOf(const GpuOccluder& o, std::mt19937& rng) {
   return c[0] + u * (c[k] - c[0]) + v * (c[k + 1] - c[0]);
 }
 
-// Every point of an occluder lies within the arc and below the far bound of its entry in the
-// cell that holds it (sector and slab by the point's own angle and axial position, in double):
-// the bins are what the walk passes entries by (outsideSectorArc), so a bin left out would let
-// light through. And the arcs are narrow: many entries span part of their sector.
+// Every point of an occluder lies within occluderScale of the origin in each coordinate, and
+// within the arc and below the far bound of its entry in the cell that holds it (sector and slab
+// by the point's own angle and axial position, in double): the bins are what the walk passes
+// entries by (outsideSectorArc), so a bin left out would let light through. And the arcs are
+// narrow: many entries span part of their sector.
 TEST(LightBuffer, ArcsHoldTheOccludersAnglesInTheirCells) {
   std::mt19937 rng(41);
   long points = 0, narrow = 0, entriesSeen = 0;
@@ -221,6 +280,7 @@ TEST(LightBuffer, ArcsHoldTheOccludersAnglesInTheirCells) {
       LightBuffers buffers;
       buffers.occluders = s.occluders;
       const int first = appendLinearLightCells(buffers, s.a, s.b, S);
+      const float scale = occluderScale(buffers.occluders);
       vec3 e1, e2;
       lightAxisFrame(s.a, s.b, e1, e2);
       const glm::dvec3 A(s.a), ab = glm::dvec3(s.b) - A;
@@ -228,7 +288,11 @@ TEST(LightBuffer, ArcsHoldTheOccludersAnglesInTheirCells) {
       for (std::uint32_t i = 0; i < buffers.occluders.size(); ++i) {
         const int kind = walkedFirst(buffers.occluders[i], s.a, s.b) ? 1 : 0;
         for (int n = 0; n < 200; ++n) {
-          const glm::dvec3 r = randomPointOf(buffers.occluders[i], rng) - A;
+          const glm::dvec3 point = randomPointOf(buffers.occluders[i], rng);
+          // occluderScale bounds every point's coordinates.
+          ASSERT_LE(std::max({std::abs(point.x), std::abs(point.y), std::abs(point.z)}),
+                    double(scale));
+          const glm::dvec3 r = point - A;
           const double x = glm::dot(r, glm::dvec3(e1)), y = glm::dot(r, glm::dvec3(e2));
           const double d = std::hypot(x, y);
           if (d < 1e-3) continue;  // at the axis, where every angle is its own
@@ -279,7 +343,7 @@ TEST(LightBuffer, SectorPlaceIsWithinItsPad) {
     const float L = float(scale * (0.1 + U(rng)));
     const vec3 a = mid - 0.5f * L * u, b = mid + 0.5f * L * u;
     const int S = std::array<int, 4>{1, 72, 1440, 4096}[std::size_t(i % 4)];
-    const GpuLinearLight light = gpuLinearLight(a, b, vec3(1), 0, S);
+    const GpuLinearLight light = gpuLinearLight(a, b, vec3(1), 0, S, 0.0f);
     const vec3 X = glm::mix(a, b, float(-1.0 + 3.0 * U(rng))) +
                    vec3(test::randomUnit(rng) * (double(L) * std::pow(10.0, -5.0 + 6.0 * U(rng))));
     int region;
@@ -475,6 +539,31 @@ TEST(LightBuffer, PackedAxialExtentsHoldTheExtent) {
     EXPECT_EQ(t.x, -std::numeric_limits<float>::infinity());
     EXPECT_EQ(t.y, std::numeric_limits<float>::infinity());
   }
+}
+
+// The far bound packed in 16 bits (packAxisDistanceMax) reads back (entryAxisDistanceMax) as at
+// least its value and within 8 bits of mantissa above it, from subnormals to beyond float's
+// range; zero (either sign) as zero, NaN and negatives as infinity (rules nothing out).
+TEST(LightBuffer, FarBoundReadsBackAtLeastItsValue) {
+  auto read = [](double d) {
+    return double(shared::entryAxisDistanceMax(GpuCellEntry{0u, 0.0f, 0u, packAxisDistanceMax(d)}));
+  };
+  std::mt19937 rng(5);
+  std::uniform_real_distribution<double> U(0.0, 1.0);
+  for (int i = 0; i < 100000; ++i) {
+    const double d = std::pow(10.0, -40.0 + 79.0 * U(rng));
+    const double r = read(d);
+    ASSERT_GE(r, d) << d;
+    if (d >= 1e-37 && d <= 3e38) {
+      ASSERT_LE(r, d * (1.0 + 1.0 / 64.0)) << d;
+    }
+  }
+  EXPECT_EQ(read(0.0), 0.0);
+  EXPECT_EQ(read(-0.0), 0.0);
+  EXPECT_EQ(read(1e300), INFINITY);
+  EXPECT_EQ(read(INFINITY), INFINITY);
+  EXPECT_EQ(read(std::nan("")), INFINITY);
+  EXPECT_EQ(read(-1.0), INFINITY);
 }
 
 // The light triangle's cone test with its near side (outsideLightTriangle), against points: in

@@ -68,7 +68,8 @@ std::vector<GpuLinearLight> lightsOf(LightBuffers& buffers, const vec3& a, const
                                      const vec3& a2, const vec3& b2, const vec3& X) {
   std::vector<GpuLinearLight> lights;
   for (const auto& [p, q] : {std::pair{a, b}, std::pair{a2, b2}})
-    lights.push_back(gpuLinearLight(p, q, vec3(1), appendLinearLightCells(buffers, p, q, 36), 36));
+    lights.push_back(gpuLinearLight(p, q, vec3(1), appendLinearLightCells(buffers, p, q, 36), 36,
+                                    occluderScale(buffers.occluders)));
   lights.push_back(appendPointLightCells(buffers, X, vec3(0, -1, 0), 1e-4f, 36));
   return lights;
 }
