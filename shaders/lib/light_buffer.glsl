@@ -41,10 +41,10 @@ const float LINEA_ARC_NEAR = 4.0f;
 // hi + 1 in 16 bits each: X's place within the sector (lightSectorOf) padded by
 // - the angle's error, 3 LINEA_ATAN2_ERROR: preciseAtan2's, and the map to the sector's place
 //   (rounding near 2 pi, of a product up to S, and of S / (2 pi), a division GLSL allows 2.5
-//   ULP); and X's position rounded in the float
-//   differences and dot products that make x and y, under 4e-7 max |X, A, B| on the way, taken
-//   as `margin` = 2e-6 max |X, A, B|, which turns X's angle by under margin / r (the rounding of
-//   A and B themselves is no error: the cells are built from the same floats);
+//   ULP); and X's position rounded in the float differences and dot products that make x and
+//   y, under 4e-7 max |X, A, B| on the way, taken as `margin` = 2e-6 max |X, A, B|, which turns
+//   X's angle by under margin / r (the rounding of A and B themselves is no error: the cells
+//   are built from the same floats);
 // - the exact tests decide in float too: they take an occluder's corners V from O (V - O), so
 //   one whose points clear the plane through the axis and X by less than a few float epsilons
 //   of max |V, X| may be found to cross it; `margin` therefore bounds the occluders' coordinates
