@@ -48,16 +48,15 @@ const float LINEA_ARC_NEAR = 4.0f;
 // - the exact tests decide in float too: they take an occluder's corners V from O (V - O), so
 //   one whose points clear the plane through the axis and X by less than a few float epsilons
 //   of max |V, X| may be found to cross it; `margin` therefore bounds the occluders' coordinates
-//   as well (the light's e1.w: occluderScale, the largest of the scene's; a huge occluder far
-//   along the axis, nearly in a plane through it, was found crossing where it missed). A point
-//   at distance d from the axis that lies an angle g beyond the plane clears it by about g d;
-//   an entry passed by lies at least r / LINEA_ARC_NEAR from the axis, so
-//   g > LINEA_ARC_NEAR margin / r is enough.
+//   as well (the light's e1.w holds max |V, A, B| over the scene's occluders, made once on the
+//   CPU: occluderScale, gpuLinearLight; a huge occluder far along the axis, nearly in a plane
+//   through it, was found crossing where it missed). A point at distance d from the axis that
+//   lies an angle g beyond the plane clears it by about g d; an entry passed by lies at least
+//   r / LINEA_ARC_NEAR from the axis, so g > LINEA_ARC_NEAR margin / r is enough.
 // Near the axis (margin / r huge), or with no bound of the occluders' coordinates (e1.w
 // infinite), the bins are all of them: nothing is passed by.
 uint sectorArcOf(GpuLinearLight light, vec3 X, float within, float axisDistance) {
-  float margin = 2e-6f * max(max(maxAbsComponent(X), light.e1.w),
-                             max(maxAbsComponent(vec3(light.a)), maxAbsComponent(vec3(light.b))));
+  float margin = 2e-6f * max(maxAbsComponent(X), light.e1.w);
   float perBin = 2.0f * LINEA_PI / (float(light.cells.y) * float(LINEA_SECTOR_BINS));
   float angle = 3.0f * LINEA_ATAN2_ERROR +
                 (1.0f + LINEA_ARC_NEAR) * margin / max(axisDistance, 1e-30f);
@@ -179,9 +178,9 @@ float entryAxisDistanceMax(GpuCellEntry e) {
   return uintBitsToFloat(e.farAndArc << 16u);
 }
 
-// The bins [lo, hi + 1) of its sector that the entry's occluder reaches (GpuCellEntry).
-vec2 entryArc(GpuCellEntry e) {
-  return vec2(float((e.farAndArc >> 16u) & 0xFFu), float(e.farAndArc >> 24u) + 1.0f);
+// The bins [lo, hi] of its sector that the entry's occluder reaches (GpuCellEntry).
+ivec2 entryArc(GpuCellEntry e) {
+  return ivec2(int((e.farAndArc >> 16u) & 0xFFu), int(e.farAndArc >> 24u));
 }
 
 // Whether the fragment's light plane (through the axis and its X) passes the entry's occluder by:
@@ -192,10 +191,9 @@ vec2 entryArc(GpuCellEntry e) {
 // (cellBlocksSegment): their copy of it cost 50 instructions, over the budget of the boxes'
 // program (tests/apps/shader_stats_test.cpp).
 bool outsideSectorArc(GpuCellEntry e, uint arc, float reach) {
-  // The entry's bins [lo, hi] and the fragment's, each plus 1.
-  int lo = int((e.farAndArc >> 16u) & 0xFFu) + 1;
-  int hi = int(e.farAndArc >> 24u) + 1;
-  return (hi < int(arc & 0xFFFFu) || lo > int(arc >> 16u)) &&
+  // The entry's bins against the fragment's, which are packed plus 1.
+  ivec2 bins = entryArc(e) + 1;
+  return (bins.y < int(arc & 0xFFFFu) || bins.x > int(arc >> 16u)) &&
          e.axisDistance * LINEA_ARC_NEAR >= reach;
 }
 

@@ -29,7 +29,8 @@ struct GpuLinearLight {
   vec4 uErr;       // xyz: (B - A) exactly, minus u L; w: the clearance LINEA_LINE_CLEARANCE L
   vec4 intensity;  // rgb: intensity per unit length; w: emission model (LINEA_EMISSION_*)
   vec4 e1;         // xyz: unit, perpendicular to B - A: angle 0 of the sectors around the axis;
-                   // w: the largest |coordinate| of the occluders (occluderScale; sectorArcOf)
+                   // w: the largest |coordinate| of the occluders and of A and B
+                   // (occluderScale, gpuLinearLight; sectorArcOf)
   vec4 e2;         // xyz: unit, (B - A) / L x e1: angle pi/2
   ivec4 cells;     // x: index of the light's first cell (GpuCell), y: sector count S
 };

@@ -455,7 +455,8 @@ GpuLinearLight gpuLinearLight(const glm::vec3& a, const glm::vec3& b, const glm:
           glm::vec4(axis.u, axis.L),
           glm::vec4(axis.uErr, axis.clearance),
           glm::vec4(intensity, 0.0f),
-          glm::vec4(e1, scale),
+          glm::vec4(e1, std::max(scale,
+                                 std::max(shared::maxAbsComponent(a), shared::maxAbsComponent(b)))),
           glm::vec4(e2, 0.0f),
           glm::ivec4(firstCell, sectors, 0, 0)};
 }

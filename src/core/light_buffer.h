@@ -107,7 +107,7 @@ float occluderScale(const std::vector<GpuOccluder>& occluders);
 
 // The GPU record of a linear light whose cells start at firstCell (appendLinearLightCells), over
 // occluders of occluderScale `scale` (infinite: not known, and no entry is passed by for its
-// arc).
+// arc); its e1.w holds the larger of `scale` and its ends' |coordinates|.
 GpuLinearLight gpuLinearLight(const glm::vec3& a, const glm::vec3& b, const glm::vec3& intensity,
                               int firstCell, int sectors,
                               float scale = std::numeric_limits<float>::infinity());

@@ -198,6 +198,7 @@ struct Renderer::Impl {
   LightSet lights;
   std::optional<Camera> cameraOverride;  // setCamera
   LightBuffers shadowData;               // occluders (static) and every light's cells (rebuilt)
+  float shadowScale = 0.0f;              // occluderScale of shadowData's occluders (static)
   bool shadowsActive = false;
   LightBufferInfo bufferInfo;
   bool softwareGl = false;  // GL_RENDERER is a software rasteriser (defaultTileSize)
@@ -448,6 +449,7 @@ struct Renderer::Impl {
                      " occluders; at most " + std::to_string(shared::LINEA_ENTRY_INDEX) +
                      " can cast shadows");
     shadowsActive = !shadowData.occluders.empty();
+    shadowScale = occluderScale(shadowData.occluders);  // once: a light's move does not change it
     uploadOccluders();
     uploadReceiverGroups(receivers);
   }
@@ -778,12 +780,11 @@ struct Renderer::Impl {
         shadowsActive ? appendLinearLightCells(shadowData, segments, settings.sectors)
                       : std::vector<int>(segments.size(), 0);
     std::vector<GpuLinearLight> lin;
-    const float scale = occluderScale(shadowData.occluders);
     for (std::size_t i = 0; i < segments.size(); ++i) {
       lin.push_back(
           gpuLinearLight(segments[i].a, segments[i].b,
                          i < sceneLinear.size() ? sceneLinear[i].intensity : glm::vec3(0.0f),
-                         first[i], settings.sectors, scale));
+                         first[i], settings.sectors, shadowScale));
       if (i < sceneLinear.size()) lin.back().intensity.w = float(sceneLinear[i].emission);
     }
     std::vector<GpuPointLight> pts;

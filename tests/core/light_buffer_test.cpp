@@ -309,14 +309,14 @@ TEST(LightBuffer, ArcsHoldTheOccludersAnglesInTheirCells) {
           // A face of a solid the light's cells leave out has no entry: the random scene's
           // occluders are of no solid, so every one is listed.
           ASSERT_NE(entry, nullptr) << "occluder " << i << " not in its cell, S = " << S;
-          const vec2 arc = shared::entryArc(*entry);
+          const glm::ivec2 arc = shared::entryArc(*entry);
           ++points;
           ASSERT_GE(bin, double(arc.x) - 1e-6) << "occluder " << i << ", S = " << S;
-          ASSERT_LE(bin, double(arc.y) + 1e-6) << "occluder " << i << ", S = " << S;
+          ASSERT_LE(bin, double(arc.y + 1) + 1e-6) << "occluder " << i << ", S = " << S;
           ASSERT_GE(double(shared::entryAxisDistanceMax(*entry)), d * (1.0 - 1e-6));
           if (S == 720) {
             ++entriesSeen;
-            narrow += arc.y - arc.x < float(shared::LINEA_SECTOR_BINS);
+            narrow += arc.y - arc.x + 1 < shared::LINEA_SECTOR_BINS;
           }
         }
       }
