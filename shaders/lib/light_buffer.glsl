@@ -84,24 +84,25 @@ float axialPosition(GpuLinearLight light, vec3 X) {
   return dot(X - vec3(light.a), vec3(light.ab)) / light.ab.w;
 }
 
-// The lower edge of slab k (0..20; 0 and 20 are -inf and +inf): see types.glsl.
-float slabEdge(int k) {
+// The lower edge of slab k (0..20; 0 and 20 are -inf and +inf) for end slabs of width w (the
+// light record's e2.w): see types.glsl.
+float slabEdge(int k, float w) {
   if (k <= 0) return -LINEA_HUGE;
   if (k >= LINEA_SLABS) return LINEA_HUGE;
-  if (k < LINEA_SLABS_BEFORE) return -0.25f * float(1 << (LINEA_SLABS_BEFORE - 1 - k));
+  if (k < LINEA_SLABS_BEFORE) return -w * float(1 << (LINEA_SLABS_BEFORE - 1 - k));
   if (k <= LINEA_SLABS_BEFORE + LINEA_SLABS_CENTRE)
     return 0.25f * float(k - LINEA_SLABS_BEFORE);
-  return 1.0f + 0.25f * float(1 << (k - LINEA_SLABS_BEFORE - LINEA_SLABS_CENTRE - 1));
+  return 1.0f + w * float(1 << (k - LINEA_SLABS_BEFORE - LINEA_SLABS_CENTRE - 1));
 }
 
-// The slab holding axial position t.
-int slabOf(float t) {
+// The slab holding axial position t, for end slabs of width w.
+int slabOf(float t, float w) {
   if (t >= 0.0f && t <= 1.0f)
     return LINEA_SLABS_BEFORE + min(int(t * float(LINEA_SLABS_CENTRE)), LINEA_SLABS_CENTRE - 1);
   // Before A, or after B mirrored onto before A: 1 - t.
   float u = t < 0.0f ? t : 1.0f - t;
   int k = LINEA_SLABS_BEFORE - 1;
-  while (k > 0 && u < slabEdge(k)) --k;
+  while (k > 0 && u < slabEdge(k, w)) --k;
   return t < 0.0f ? k : LINEA_SLABS - 1 - k;
 }
 
@@ -324,12 +325,13 @@ uint slabsThrough(int kLast) { return 0xFFFFFFFFu >> uint(31 - kLast); }
 
 // True when a segment from O (axial position tO) to X (on the axis at tX) crosses an occluder
 // listed in the cell; counts the tests. The segment is a light triangle with A' = B' = X.
-bool cellBlocksSegment(int cell, int slab, vec3 O, vec3 X, float tO, float tX, float reach,
-                       INOUT(int) budget, INOUT(int) tested, INOUT(bool) truncated) {
+bool cellBlocksSegment(int cell, int slab, float w, vec3 O, vec3 X, float tO, float tX,
+                       float reach, INOUT(int) budget, INOUT(int) tested, INOUT(bool) truncated) {
   GpuCell c = cellAt(cell);
   LightCone cone = lightConeOf(tO, tX, tX);
   float slabReach =
-      reach * (lightTriangleReach(cone, slabEdge(slab), slabEdge(slab + 1)) + LINEA_CONE_SLACK);
+      reach *
+      (lightTriangleReach(cone, slabEdge(slab, w), slabEdge(slab + 1, w)) + LINEA_CONE_SLACK);
   // Bounded as subtractCell is: what lies beyond the bound is not tested (the ray passes).
   uint count = min(c.count, uint(max(budget, 0)));
   uint k = 0u;
@@ -367,6 +369,7 @@ void subtractCells(GpuLinearLight light, int sector, float tO, float reach, uint
   }
 #endif
   int base = light.cells.x + LINEA_SLABS * sector;
+  float w = light.e2.w;
 #if (LINEA_LINEAR_WALK & 1) == 0
   // This program walks tile lists only.
 #elif LINEA_FIRST_CELLS
@@ -374,7 +377,7 @@ void subtractCells(GpuLinearLight light, int sector, float tO, float reach, uint
   // end, as bits (LINEA_SLABS <= 32); the span shrinks with the visible set. The cells of boxes
   // and long polygons first (large, they hide the most and shrink the span soonest), then the
   // others, in one loop: the walk is compiled once.
-  uint span = slabsFrom(slabOf(min(tO, lp.t0))) & slabsThrough(slabOf(max(tO, spanHi)));
+  uint span = slabsFrom(slabOf(min(tO, lp.t0), w)) & slabsThrough(slabOf(max(tO, spanHi), w));
   uvec2 masks = sectorSlabMasks(light, sector);
   uint slabs = masks.y & span;
   uint later = masks.x & span;
@@ -389,20 +392,20 @@ void subtractCells(GpuLinearLight light, int sector, float tO, float reach, uint
     int k = findLSB(slabs);
     slabs &= slabs - 1u;
     float before = spanHi;
-    subtractCell(cells + k, slabEdge(k), slabEdge(k + 1), lp, tO, reach, arc, skip, vs, spanHi,
-                 budget, tested, truncated);
+    subtractCell(cells + k, slabEdge(k, w), slabEdge(k + 1, w), lp, tO, reach, arc, skip, vs,
+                 spanHi, budget, tested, truncated);
     if (vs.count == 0) break;
     if (spanHi < before) {
-      span &= slabsThrough(slabOf(max(tO, spanHi)));
+      span &= slabsThrough(slabOf(max(tO, spanHi), w));
       slabs &= span;
     }
   }
 #else
   // The slabs the light triangle spans, from O's towards the light's far end; the span shrinks
   // with the visible set.
-  for (int k = slabOf(min(tO, lp.t0)); k <= slabOf(max(tO, spanHi)); ++k) {
-    subtractCell(base + k, slabEdge(k), slabEdge(k + 1), lp, tO, reach, arc, skip, vs, spanHi,
-                 budget, tested, truncated);
+  for (int k = slabOf(min(tO, lp.t0), w); k <= slabOf(max(tO, spanHi), w); ++k) {
+    subtractCell(base + k, slabEdge(k, w), slabEdge(k + 1, w), lp, tO, reach, arc, skip, vs,
+                 spanHi, budget, tested, truncated);
     if (vs.count == 0) break;
   }
 #endif
@@ -545,11 +548,12 @@ bool pointLightVisible(vec3 O, GpuPointLight light, INOUT(int) tested, INOUT(boo
   int sector = lightSectorOf(source, O, region, axisDistance, within);
   float reach = axisDistance * (1.0f + LINEA_REACH_MARGIN);
   int base = source.cells.x + LINEA_SLABS * sector;
+  float w = source.e2.w;
   float tO = axialPosition(source, O);
   float tX = axialPosition(source, X);
   int budget = LINEA_MAX_LIGHT_ENTRIES;
 #if LINEA_FIRST_CELLS
-  uint span = slabsFrom(slabOf(min(tO, tX))) & slabsThrough(slabOf(max(tO, tX)));
+  uint span = slabsFrom(slabOf(min(tO, tX), w)) & slabsThrough(slabOf(max(tO, tX), w));
   uvec2 masks = sectorSlabMasks(source, sector);
   // Boxes and long polygons (y, in the cells after the others) first, as linearLightShadowed:
   // large, they end the ray soonest. Then the rest (x).
@@ -559,13 +563,13 @@ bool pointLightVisible(vec3 O, GpuPointLight light, INOUT(int) tested, INOUT(boo
     while (slabs != 0u) {
       int k = findLSB(slabs);
       slabs &= slabs - 1u;
-      if (cellBlocksSegment(cells + k, k, O, X, tO, tX, reach, budget, tested, truncated))
+      if (cellBlocksSegment(cells + k, k, w, O, X, tO, tX, reach, budget, tested, truncated))
         return false;
     }
   }
 #else
-  for (int k = slabOf(min(tO, tX)); k <= slabOf(max(tO, tX)); ++k)
-    if (cellBlocksSegment(base + k, k, O, X, tO, tX, reach, budget, tested, truncated))
+  for (int k = slabOf(min(tO, tX), w); k <= slabOf(max(tO, tX), w); ++k)
+    if (cellBlocksSegment(base + k, k, w, O, X, tO, tX, reach, budget, tested, truncated))
         return false;
 #endif
   return true;

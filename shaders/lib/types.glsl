@@ -31,7 +31,8 @@ struct GpuLinearLight {
   vec4 e1;         // xyz: unit, perpendicular to B - A: angle 0 of the sectors around the axis;
                    // w: the largest |coordinate| of the occluders and of A and B
                    // (occluderScale, gpuLinearLight; sectorArcOf)
-  vec4 e2;         // xyz: unit, (B - A) / L x e1: angle pi/2
+  vec4 e2;         // xyz: unit, (B - A) / L x e1: angle pi/2; w: the width in t of the
+                   // slabs next to A and B (endSlabWidth, light_buffer.h; slabEdge)
   ivec4 cells;     // x: index of the light's first cell (GpuCell), y: sector count S
 };
 
@@ -91,15 +92,16 @@ struct GpuOccluder {
 // The linear light buffer (DESIGN.md section 3): per light, S sectors x 3 regions (before A,
 // between A and B, after B), each region cut into slabs along the axis, so that a fragment
 // walks only the slabs its light triangle spans, each with its own reach (light_buffer.glsl).
-// In t (0 at A, 1 at B) the slabs' edges are -inf, -16, -8, -4, -2, -1, -0.5, -0.25 | 0, 0.25,
-// 0.5, 0.75 | 1, 1.25, 1.5, 2, 3, 5, 9, 17, +inf (slabEdge); cell = first + 20 sector + slab,
-// each a run of entries sorted by axisDistance, listing triangles and spheres. The next 20 S
-// cells (cell + 20 S) list the boxes and the triangles and quads at least kLongAlongTheAxis of
-// the light long along its axis (light_buffer.h), which a walk visits first (large, they hide
-// the most and shrink the light triangle soonest). Then come S mask cells, one per sector
-// (first + 40 S + sector): bit k of `first` (of `count`) is set when the sector's slab k lists
-// any triangle or sphere (anything walked first), so that a walk visits only those (most of a
-// room's cells are empty).
+// In t (0 at A, 1 at B) the slabs' edges are -inf, -64 w, -32 w, ..., -2 w, -w | 0, 0.25, 0.5,
+// 0.75 | 1, 1 + w, 1 + 2 w, ..., 1 + 64 w, +inf, w the light's end slab width (its record's e2.w;
+// 0.25 unless the scene says otherwise: endSlabWidth, light_buffer.h; slabEdge); cell = first +
+// 20 sector + slab, each a run of entries sorted by axisDistance, listing triangles and
+// spheres. The next 20 S cells (cell + 20 S) list the boxes and the triangles and quads at least
+// kLongAlongTheAxis of the light long along its axis (light_buffer.h), which a walk visits first
+// (large, they hide the most and shrink the light triangle soonest). Then come S mask cells, one
+// per sector (first + 40 S + sector): bit k of `first` (of `count`) is set when the sector's slab
+// k lists any triangle or sphere (anything walked first), so that a walk visits only those (most
+// of a room's cells are empty).
 const int LINEA_REGION_BEFORE = 0;  // t < 0, before A
 const int LINEA_REGION_CENTRE = 1;  // 0 <= t <= 1
 const int LINEA_REGION_AFTER = 2;   // t > 1, after B

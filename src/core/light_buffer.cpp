@@ -197,33 +197,30 @@ namespace {
 double padOf(double t) {
   return kRegionPad + 1e-5 * std::abs(t);
 }
-// shared::slabEdge, tabulated: the builder asks for it for every occluder.
+// shared::slabEdge for one light's end slab width, tabulated (the builder asks for it for every
+// occluder), with each slab's padded extent.
 struct SlabEdges {
   double e[shared::LINEA_SLABS + 1];
-  SlabEdges() {
-    for (int k = 0; k <= shared::LINEA_SLABS; ++k) e[k] = shared::slabEdge(k);
+  explicit SlabEdges(float endSlab) {
+    for (int k = 0; k <= shared::LINEA_SLABS; ++k) e[k] = shared::slabEdge(k, endSlab);
+  }
+  double lo(int k) const {
+    if (k <= 0) return -INFINITY;
+    return e[k] - padOf(e[k]);
+  }
+  double hi(int k) const {
+    if (k + 1 >= shared::LINEA_SLABS) return INFINITY;
+    return e[k + 1] + padOf(e[k + 1]);
+  }
+  // The slabs whose padded extents [tLo, tHi] can touch.
+  void range(double tLo, double tHi, int& k0, int& k1) const {
+    // The first slab whose padded top reaches tLo, the last whose padded bottom is under tHi.
+    k0 = 0;
+    while (k0 + 1 < shared::LINEA_SLABS && hi(k0) < tLo) ++k0;
+    k1 = k0;
+    while (k1 + 1 < shared::LINEA_SLABS && lo(k1 + 1) <= tHi) ++k1;
   }
 };
-const SlabEdges kSlabEdges;
-
-double slabLo(int k) {
-  if (k <= 0) return -INFINITY;
-  const double e = kSlabEdges.e[k];
-  return e - padOf(e);
-}
-double slabHi(int k) {
-  if (k + 1 >= shared::LINEA_SLABS) return INFINITY;
-  const double e = kSlabEdges.e[k + 1];
-  return e + padOf(e);
-}
-// The slabs whose padded extents [tLo, tHi] can touch.
-void slabRange(double tLo, double tHi, int& k0, int& k1) {
-  // The first slab whose padded top reaches tLo, the last whose padded bottom is under tHi.
-  k0 = 0;
-  while (k0 + 1 < shared::LINEA_SLABS && slabHi(k0) < tLo) ++k0;
-  k1 = k0;
-  while (k1 + 1 < shared::LINEA_SLABS && slabLo(k1 + 1) <= tHi) ++k1;
-}
 
 struct Listing {
   std::uint32_t cell;
@@ -420,22 +417,31 @@ void lightAxisFrame(const glm::vec3& a, const glm::vec3& b, glm::vec3& e1, glm::
   e2 = glm::normalize(glm::cross(u, e1));
 }
 
+namespace {
+// The occluder's centre c (p0) and its half extent around c per axis: every point of it lies
+// within c +- half.
+void occluderExtent(const GpuOccluder& o, dvec3& c, dvec3& half) {
+  const int kind = shared::occluderKind(o);
+  c = dvec3(glm::vec3(o.p0));
+  half = dvec3(0.0);
+  if (kind == shared::LINEA_OCCLUDER_SPHERE) {
+    half = dvec3(std::abs(double(o.p1.x)));
+  } else if (kind == shared::LINEA_OCCLUDER_BOX) {
+    half = glm::abs(dvec3(glm::vec3(o.p1))) + glm::abs(dvec3(glm::vec3(o.p2))) +
+           glm::abs(dvec3(shared::boxThirdEdge(o)));
+  } else {
+    dvec3 corners[4];
+    const int n = polygonCorners(o, corners);
+    for (int k = 0; k < n; ++k) half = glm::max(half, glm::abs(corners[k] - c));
+  }
+}
+}  // namespace
+
 float occluderScale(const std::vector<GpuOccluder>& occluders) {
   double scale = 0.0;
   for (const GpuOccluder& o : occluders) {
-    const int kind = shared::occluderKind(o);
-    const dvec3 c(glm::vec3(o.p0));
-    dvec3 half(0.0);  // the occluder's half extent around c, per axis
-    if (kind == shared::LINEA_OCCLUDER_SPHERE) {
-      half = dvec3(std::abs(double(o.p1.x)));
-    } else if (kind == shared::LINEA_OCCLUDER_BOX) {
-      half = glm::abs(dvec3(glm::vec3(o.p1))) + glm::abs(dvec3(glm::vec3(o.p2))) +
-             glm::abs(dvec3(shared::boxThirdEdge(o)));
-    } else {
-      dvec3 corners[4];
-      const int n = polygonCorners(o, corners);
-      for (int k = 0; k < n; ++k) half = glm::max(half, glm::abs(corners[k] - c));
-    }
+    dvec3 c, half;
+    occluderExtent(o, c, half);
     const dvec3 far = glm::abs(c) + half;
     const double m = std::max(far.x, std::max(far.y, far.z));
     // A NaN corner makes the scale infinite (nothing passed by), never NaN.
@@ -444,8 +450,51 @@ float occluderScale(const std::vector<GpuOccluder>& occluders) {
   return float(scale * (1.0 + 1e-6));
 }
 
+bool occluderBounds(const std::vector<GpuOccluder>& occluders, glm::vec3& lo, glm::vec3& hi) {
+  dvec3 l(INFINITY), h(-INFINITY);
+  for (const GpuOccluder& o : occluders) {
+    dvec3 c, half, corners[4];
+    occluderExtent(o, c, half);
+    dvec3 a = c - half, b = c + half;
+    // A polygon's own corners: its half extent is taken about its first.
+    if (const int n = polygonCorners(o, corners)) {
+      a = b = corners[0];
+      for (int k = 1; k < n; ++k) {
+        a = glm::min(a, corners[k]);
+        b = glm::max(b, corners[k]);
+      }
+    }
+    if (!(std::isfinite(a.x) && std::isfinite(a.y) && std::isfinite(a.z) && std::isfinite(b.x) &&
+          std::isfinite(b.y) && std::isfinite(b.z)))
+      continue;
+    l = glm::min(l, a);
+    h = glm::max(h, b);
+  }
+  if (!(l.x <= h.x)) return false;
+  lo = glm::vec3(l);
+  hi = glm::vec3(h);
+  return true;
+}
+
+float endSlabWidth(const glm::vec3& lo, const glm::vec3& hi, const glm::vec3& a,
+                   const glm::vec3& b) {
+  const dvec3 A(a), ab = dvec3(b) - A;
+  const double length2 = glm::dot(ab, ab);
+  if (!(length2 > 0.0) || !std::isfinite(length2)) return kDefaultEndSlab;
+  // How far beyond A or B the box reaches, in t: at a corner (t is linear).
+  double reach = 0.0;
+  for (int k = 0; k < 8; ++k) {
+    const dvec3 p(k & 1 ? hi.x : lo.x, k & 2 ? hi.y : lo.y, k & 4 ? hi.z : lo.z);
+    const double t = glm::dot(p - A, ab) / length2;
+    reach = std::max(reach, std::max(t - 1.0, -t));
+  }
+  if (!(reach > 0.0) || !std::isfinite(reach)) return kDefaultEndSlab;
+  const double exponent = std::clamp(std::round(std::log2(reach / 8.0)), -6.0, 0.0);
+  return float(std::exp2(exponent));
+}
+
 GpuLinearLight gpuLinearLight(const glm::vec3& a, const glm::vec3& b, const glm::vec3& intensity,
-                              int firstCell, int sectors, float scale) {
+                              int firstCell, int sectors, float scale, float endSlab) {
   glm::vec3 e1, e2;
   lightAxisFrame(a, b, e1, e2);
   const shared::LightAxis axis = shared::lightAxisOf(a, b);
@@ -457,7 +506,7 @@ GpuLinearLight gpuLinearLight(const glm::vec3& a, const glm::vec3& b, const glm:
           glm::vec4(intensity, 0.0f),
           glm::vec4(e1, std::max(scale,
                                  std::max(shared::maxAbsComponent(a), shared::maxAbsComponent(b)))),
-          glm::vec4(e2, 0.0f),
+          glm::vec4(e2, endSlab),
           glm::ivec4(firstCell, sectors, 0, 0)};
 }
 
@@ -470,8 +519,8 @@ int appendSegmentCells(LightBuffers& buffers, const LightSegment& light, int sec
 }  // namespace
 
 int appendLinearLightCells(LightBuffers& buffers, const glm::vec3& a, const glm::vec3& b,
-                           int sectors) {
-  return appendSegmentCells(buffers, {a, b}, sectors);
+                           int sectors, float endSlab) {
+  return appendSegmentCells(buffers, {a, b, false, endSlab}, sectors);
 }
 
 bool listsAnythingFirst(const LightBuffers& buffers, int firstCell, int sectors) {
@@ -510,8 +559,8 @@ namespace {
 // Lists a box in every cell its part in each slab touches: that part is the box clipped to the
 // slab, whose projection along the axis is the hull of its corners within the slab and of its
 // edges' crossings of the slab's planes.
-void listBox(std::vector<Listing>& listings, const Frame& f, const GpuOccluder& o, int sectors,
-             std::uint32_t index) {
+void listBox(std::vector<Listing>& listings, const Frame& f, const SlabEdges& slabs,
+             const GpuOccluder& o, int sectors, std::uint32_t index) {
   const dvec3 c(glm::vec3(o.p0)), e0(glm::vec3(o.p1)), e1(glm::vec3(o.p2)),
       e2(shared::boxThirdEdge(o));
   AxisPoint corner[8];
@@ -522,9 +571,9 @@ void listBox(std::vector<Listing>& listings, const Frame& f, const GpuOccluder& 
     tMax = std::max(tMax, corner[i].t);
   }
   int k0, k1;
-  slabRange(tMin, tMax, k0, k1);
+  slabs.range(tMin, tMax, k0, k1);
   for (int k = k0; k <= k1; ++k) {
-    const double lo = slabLo(k), hi = slabHi(k);
+    const double lo = slabs.lo(k), hi = slabs.hi(k);
     AxisPoint pts[32];
     int n = 0;
     for (const AxisPoint& p : corner)
@@ -561,6 +610,7 @@ void buildLightCells(const LightBuffers& buffers, const LightSegment& light, int
   Frame f{dvec3(a), dvec3(b) - dvec3(a), dvec3(e1), dvec3(e2), 0.0};
   f.length2 = glm::dot(f.ab, f.ab);
   const double length = std::sqrt(f.length2);
+  const SlabEdges slabs(light.endSlab);
   // Solids the light stays clear of (padded bounds): their faces that turn their back on the
   // whole light cannot shadow it (SolidBounds).
   const dvec3 A(a), B(b);
@@ -599,16 +649,16 @@ void buildLightCells(const LightBuffers& buffers, const LightSegment& light, int
       }
       e.farthest = rho + r;
       int k0, k1;
-      slabRange(c.t - r / length, c.t + r / length, k0, k1);
+      slabs.range(c.t - r / length, c.t + r / length, k0, k1);
       for (int k = k0; k <= k1; ++k) {
-        const double lo = std::max(c.t - r / length, slabLo(k));
-        const double hi = std::min(c.t + r / length, slabHi(k));
+        const double lo = std::max(c.t - r / length, slabs.lo(k));
+        const double hi = std::min(c.t + r / length, slabs.hi(k));
         if (lo <= hi) listInSectors(listings, e, sectors, k, index, lo, hi);
       }
       continue;
     }
     if (kind == shared::LINEA_OCCLUDER_BOX) {
-      listBox(listings, f, o, sectors, index);
+      listBox(listings, f, slabs, o, sectors, index);
       continue;
     }
     // A triangle or a quad.
@@ -622,11 +672,11 @@ void buildLightCells(const LightBuffers& buffers, const LightSegment& light, int
       tMax = std::max(tMax, tri.v[q].t);
     }
     int k0, k1;
-    slabRange(tMin, tMax, k0, k1);
+    slabs.range(tMin, tMax, k0, k1);
     const int cellBase = !light.point && tMax - tMin >= kLongAlongTheAxis ? slabCells : 0;
     for (int k = k0; k <= k1; ++k) {
       // A polygon within one slab needs no clipping.
-      const Polygon part = k0 == k1 ? tri : clipToSlab(tri, slabLo(k), slabHi(k));
+      const Polygon part = k0 == k1 ? tri : clipToSlab(tri, slabs.lo(k), slabs.hi(k));
       if (part.n == 0) continue;
       double lo = part.v[0].t, hi = part.v[0].t;
       for (int q = 1; q < part.n; ++q) {

@@ -105,12 +105,34 @@ void lightAxisFrame(const glm::vec3& a, const glm::vec3& b, glm::vec3& e1, glm::
 // entries by for their sector arcs (sectorArcOf, light_buffer.glsl).
 float occluderScale(const std::vector<GpuOccluder>& occluders);
 
-// The GPU record of a linear light whose cells start at firstCell (appendLinearLightCells), over
-// occluders of occluderScale `scale` (infinite: not known, and no entry is passed by for its
-// arc); its e1.w holds the larger of `scale` and its ends' |coordinates|.
+// The box lo..hi around every point of the occluders (as occluderScale takes them; NaN
+// coordinates left out). False, and lo..hi untouched, where there is no such point.
+bool occluderBounds(const std::vector<GpuOccluder>& occluders, glm::vec3& lo, glm::vec3& hi);
+
+// The width in t of the slabs next to a light's ends (types.glsl: the end slabs' edges lie at w,
+// 2 w, 4 w, ... 64 w beyond A and B) where nothing is known of the scene.
+inline constexpr float kDefaultEndSlab = 0.25f;
+// The end slab width for the light a->b over occluders within lo..hi: the power of two nearest an
+// eighth of how far the occluders reach beyond the light's farther end (in the light's lengths),
+// within [1/64, 1]; kDefaultEndSlab where they reach nowhere beyond it. A fragment's walk visits
+// in its own slab everything within its reach, past its apex along the axis too, so the slab
+// should be narrow where fragments lie just past an end (a room as long as its tubes) and wide
+// where most lie far beyond them (a hall lit by short tubes), where the light triangle spans many
+// slabs and each costs a cell. With w so chosen the occluders beyond an end fill its first four
+// slabs. Measured (llvmpipe, 320x240, lighting pass, every pixel walking its own cells): the hotel
+// room (reach 0.46) 53.4 ms at 0.25, 50.7 at 1/8, 50.0 at 1/16; the cafeteria (11.2) 234 ms at
+// 0.25, 223 at 0.5, 208-211 at 1; the library (10.7) 364, 344-352, 328-356.
+float endSlabWidth(const glm::vec3& lo, const glm::vec3& hi, const glm::vec3& a,
+                   const glm::vec3& b);
+
+// The GPU record of a linear light whose cells start at firstCell (appendLinearLightCells, with
+// end slabs `endSlab` wide), over occluders of occluderScale `scale` (infinite: not known, and no
+// entry is passed by for its arc); its e1.w holds the larger of `scale` and its ends'
+// |coordinates|, its e2.w the end slab width.
 GpuLinearLight gpuLinearLight(const glm::vec3& a, const glm::vec3& b, const glm::vec3& intensity,
                               int firstCell, int sectors,
-                              float scale = std::numeric_limits<float>::infinity());
+                              float scale = std::numeric_limits<float>::infinity(),
+                              float endSlab = kDefaultEndSlab);
 
 // An opening of a solid that is closed but for holes (an open tube, a lampshade, a box without
 // its lid): the planar polygon its boundary loop bounds, which closes the solid. The loop lies
@@ -155,10 +177,10 @@ struct LightBuffers {
 };
 
 // Appends the S x 20 cells (sectors x slabs, types.glsl) and the S mask cells of the linear light
-// a->b (frame from lightAxisFrame) and their entries; returns the index of its first cell. sectors
-// >= 1.
+// a->b (frame from lightAxisFrame) and their entries, with end slabs `endSlab` wide; returns the
+// index of its first cell. sectors >= 1.
 int appendLinearLightCells(LightBuffers& buffers, const glm::vec3& a, const glm::vec3& b,
-                           int sectors);
+                           int sectors, float endSlab = kDefaultEndSlab);
 
 // A triangle or quad whose extent along a linear light's axis is at least this fraction of the
 // light's length is listed with the boxes, in the cells a walk visits first (types.glsl): such
@@ -175,6 +197,7 @@ struct LightSegment {
   // its length along the axis (kLongAlongTheAxis), since its t measures the segment, not the
   // occluders.
   bool point = false;
+  float endSlab = kDefaultEndSlab;  // the end slabs' width (endSlabWidth; types.glsl)
 };
 std::vector<int> appendLinearLightCells(LightBuffers& buffers,
                                         const std::vector<LightSegment>& lights, int sectors);

@@ -531,8 +531,9 @@ void gatherKind(const LightBuffers& buffers, const Occluders& occluders,
   ruledOut.clear();
   const int S = light.cells.y;
   const int first = light.cells.x;
-  const int slabLo = shared::slabOf(std::min(c.tOLo, 0.0f));
-  const int slabHi = shared::slabOf(std::max(c.tOHi, 1.0f));
+  const float w = light.e2.w;
+  const int slabLo = shared::slabOf(std::min(c.tOLo, 0.0f), w);
+  const int slabHi = shared::slabOf(std::max(c.tOHi, 1.0f), w);
   for (int n = 0; n < c.sectors; ++n) {
     const int sector = (c.firstSector + n) % S;
     const GpuCell& mask = buffers.cells[std::size_t(first + 2 * LINEA_SLABS * S + sector)];
@@ -542,8 +543,8 @@ void gatherKind(const LightBuffers& buffers, const Occluders& occluders,
       if (!(bits >> unsigned(k) & 1u)) continue;
       const GpuCell& cell = buffers.cells[std::size_t(base + k)];
       const float slabReach =
-          c.reach * (shared::groupTriangleReach(c.tOLo, c.tOHi, 0.0f, 1.0f, shared::slabEdge(k),
-                                                shared::slabEdge(k + 1)) +
+          c.reach * (shared::groupTriangleReach(c.tOLo, c.tOHi, 0.0f, 1.0f, shared::slabEdge(k, w),
+                                                shared::slabEdge(k + 1, w)) +
                      LINEA_CONE_SLACK);
       for (unsigned i = 0; i < cell.count; ++i) {
         const GpuCellEntry& e = buffers.entries[cell.first + i];

@@ -199,6 +199,8 @@ struct Renderer::Impl {
   std::optional<Camera> cameraOverride;  // setCamera
   LightBuffers shadowData;               // occluders (static) and every light's cells (rebuilt)
   float shadowScale = 0.0f;              // occluderScale of shadowData's occluders (static)
+  bool shadowBounded = false;            // occluderBounds of them, where they have any
+  glm::vec3 shadowLo{0.0f}, shadowHi{0.0f};
   bool shadowsActive = false;
   LightBufferInfo bufferInfo;
   bool softwareGl = false;  // GL_RENDERER is a software rasteriser (defaultTileSize)
@@ -449,7 +451,9 @@ struct Renderer::Impl {
                      " occluders; at most " + std::to_string(shared::LINEA_ENTRY_INDEX) +
                      " can cast shadows");
     shadowsActive = !shadowData.occluders.empty();
-    shadowScale = occluderScale(shadowData.occluders);  // once: a light's move does not change it
+    // Once: a light's move does not change them.
+    shadowScale = occluderScale(shadowData.occluders);
+    shadowBounded = occluderBounds(shadowData.occluders, shadowLo, shadowHi);
     uploadOccluders();
     uploadReceiverGroups(receivers);
   }
@@ -766,7 +770,10 @@ struct Renderer::Impl {
     // records go after the scene's linear lights), along the direction to the scene's centre so
     // that the sectors slice the scene as the light sees it.
     std::vector<LightSegment> segments;
-    for (const LinearLight& l : sceneLinear) segments.push_back({l.a, l.b});
+    for (const LinearLight& l : sceneLinear)
+      segments.push_back(
+          {l.a, l.b, false,
+           shadowBounded ? endSlabWidth(shadowLo, shadowHi, l.a, l.b) : kDefaultEndSlab});
     const float halfLength = 1e-4f * std::max(glm::length(bounds.extent()), 1e-6f);
     std::vector<int> source = lights.pointSource;
     for (std::size_t k = 0; k < lights.points.size(); ++k) {
@@ -784,7 +791,7 @@ struct Renderer::Impl {
       lin.push_back(
           gpuLinearLight(segments[i].a, segments[i].b,
                          i < sceneLinear.size() ? sceneLinear[i].intensity : glm::vec3(0.0f),
-                         first[i], settings.sectors, shadowScale));
+                         first[i], settings.sectors, shadowScale, segments[i].endSlab));
       if (i < sceneLinear.size()) lin.back().intensity.w = float(sceneLinear[i].emission);
     }
     std::vector<GpuPointLight> pts;

@@ -34,6 +34,9 @@ TEST(LightBuffer, CellsListEveryOccluderThatHidesAndShadingIsIdenticalToBruteFor
   std::uniform_real_distribution<float> U(0.0f, 1.0f);
   const ChebFit fit = fitSpecularLobe(16.0f, {});
   const int sectorCounts[] = {1, 3, 24, 720};
+  // Each with its own end slab width (endSlabWidth's range and the default): the cells and the
+  // walk must agree on any.
+  const float endSlabs[] = {kDefaultEndSlab, 1.0f / 64.0f, 1.0f / 16.0f, 1.0f};
   long fragments = 0, hiding = 0, manyPieces = 0;
   long tested[4] = {0, 0, 0, 0};
   long passedByArc = 0;
@@ -42,10 +45,11 @@ TEST(LightBuffer, CellsListEveryOccluderThatHidesAndShadingIsIdenticalToBruteFor
     LightBuffers buffers;
     buffers.occluders = s.occluders;
     std::vector<GpuLinearLight> lights;
-    for (int S : sectorCounts)
-      lights.push_back(gpuLinearLight(s.a, s.b, vec3(1),
-                                      appendLinearLightCells(buffers, s.a, s.b, S), S,
-                                      occluderScale(buffers.occluders)));
+    for (int k = 0; k < 4; ++k)
+      lights.push_back(
+          gpuLinearLight(s.a, s.b, vec3(1),
+                         appendLinearLightCells(buffers, s.a, s.b, sectorCounts[k], endSlabs[k]),
+                         sectorCounts[k], occluderScale(buffers.occluders), endSlabs[k]));
     const shared::ShadowBufferBinding bind(
         {lights.data(), buffers.occluders.data(), buffers.cells.data(), buffers.entries.data()});
     for (int f = 0; f < 1500; ++f) {
@@ -81,8 +85,9 @@ TEST(LightBuffer, CellsListEveryOccluderThatHidesAndShadingIsIdenticalToBruteFor
         // The slabs the light triangle spans (types.glsl), each walked to the fragment's reach.
         const float tO = shared::axialPosition(light, O);
         std::set<unsigned> reached;
-        for (int slab = shared::slabOf(std::min(tO, t0)); slab <= shared::slabOf(std::max(tO, t1));
-             ++slab) {
+        const float w = light.e2.w;
+        for (int slab = shared::slabOf(std::min(tO, t0), w);
+             slab <= shared::slabOf(std::max(tO, t1), w); ++slab) {
           for (int kind = 0; kind < 2; ++kind) {  // the others, those walked first
             const GpuCell c = buffers.cells[std::size_t(
                 light.cells.x + shared::LINEA_SLABS * (kind * light.cells.y + sector) + slab)];
@@ -300,7 +305,7 @@ TEST(LightBuffer, ArcsHoldTheOccludersAnglesInTheirCells) {
           const double place = (std::atan2(y, x) + pi) * (S / (2.0 * pi));
           const int sector = std::clamp(int(std::floor(place)), 0, S - 1);
           const double bin = (place - sector) * shared::LINEA_SECTOR_BINS;
-          const int slab = shared::slabOf(float(t));
+          const int slab = shared::slabOf(float(t), kDefaultEndSlab);
           const GpuCell& c =
               buffers.cells[std::size_t(first + shared::LINEA_SLABS * (kind * S + sector) + slab)];
           const GpuCellEntry* entry = nullptr;
@@ -466,27 +471,65 @@ TEST(LightBuffer, TheRecordsAxisShadesAsTheEndPointsDo) {
   EXPECT_GT(lit, compared / 4) << "the points must see the light";
 }
 
-// slabOf and slabEdge agree: every t lies in its slab, and the slabs are ordered along the axis.
+// slabOf and slabEdge agree for every end slab width endSlabWidth gives: every t lies in its
+// slab, and the slabs are ordered along the axis.
 TEST(LightBuffer, SlabsPartitionTheAxis) {
-  for (int k = 0; k < shared::LINEA_SLABS; ++k)
-    EXPECT_LT(shared::slabEdge(k), shared::slabEdge(k + 1)) << k;
-  EXPECT_EQ(shared::slabEdge(shared::LINEA_SLABS_BEFORE), 0.0f);
-  EXPECT_EQ(shared::slabEdge(shared::LINEA_SLABS_BEFORE + shared::LINEA_SLABS_CENTRE), 1.0f);
-  std::mt19937 rng(3);
-  std::uniform_real_distribution<float> U(-40.0f, 40.0f);
-  for (int i = 0; i < 100000; ++i) {
-    const float t = i % 2 ? U(rng) : U(rng) / 20.0f;
-    const int k = shared::slabOf(t);
-    ASSERT_GE(k, 0);
-    ASSERT_LT(k, shared::LINEA_SLABS);
-    ASSERT_LE(shared::slabEdge(k), t) << t;
-    ASSERT_LE(t, shared::slabEdge(k + 1)) << t;
+  for (const float w : {1.0f / 64.0f, 1.0f / 16.0f, 0.125f, kDefaultEndSlab, 0.5f, 1.0f}) {
+    for (int k = 0; k < shared::LINEA_SLABS; ++k)
+      EXPECT_LT(shared::slabEdge(k, w), shared::slabEdge(k + 1, w)) << k << ", w = " << w;
+    EXPECT_EQ(shared::slabEdge(shared::LINEA_SLABS_BEFORE, w), 0.0f);
+    EXPECT_EQ(shared::slabEdge(shared::LINEA_SLABS_BEFORE + shared::LINEA_SLABS_CENTRE, w), 1.0f);
+    EXPECT_EQ(shared::slabEdge(shared::LINEA_SLABS_BEFORE - 1, w), -w);
+    EXPECT_EQ(shared::slabEdge(shared::LINEA_SLABS_BEFORE + shared::LINEA_SLABS_CENTRE + 1, w),
+              1.0f + w);
+    std::mt19937 rng(3);
+    std::uniform_real_distribution<float> U(-40.0f, 40.0f);
+    for (int i = 0; i < 50000; ++i) {
+      const float t = i % 2 ? U(rng) : U(rng) / 20.0f;
+      const int k = shared::slabOf(t, w);
+      ASSERT_GE(k, 0);
+      ASSERT_LT(k, shared::LINEA_SLABS);
+      ASSERT_LE(shared::slabEdge(k, w), t) << t << ", w = " << w;
+      ASSERT_LE(t, shared::slabEdge(k + 1, w)) << t << ", w = " << w;
+    }
+    // An edge belongs to both slabs it bounds (they are closed): either answer is right.
+    for (int k = 1; k < shared::LINEA_SLABS; ++k) {
+      const int got = shared::slabOf(shared::slabEdge(k, w), w);
+      EXPECT_TRUE(got == k || got == k - 1) << "edge " << k << " in slab " << got << ", w = " << w;
+    }
   }
-  // An edge belongs to both slabs it bounds (they are closed): either answer is right.
-  for (int k = 1; k < shared::LINEA_SLABS; ++k) {
-    const int got = shared::slabOf(shared::slabEdge(k));
-    EXPECT_TRUE(got == k || got == k - 1) << "edge " << k << " in slab " << got;
-  }
+}
+
+// The end slabs' width follows how far the occluders reach beyond the light's ends: a room as
+// long as its tube (the hotel room's 0.46 of a length) gets narrow ones, a hall lit by short tubes
+// (the cafeteria's 11) wide ones, within [1/64, 1]; the default where nothing lies beyond an end,
+// or nothing is known. occluderBounds holds every occluder's points, polygons by their corners.
+TEST(LightBuffer, EndSlabsFollowTheOccludersReach) {
+  const vec3 a(0.0f), b(2.0f, 0.0f, 0.0f);  // t = x / 2
+  auto width = [&](float x0, float x1) {
+    return endSlabWidth(vec3(x0, -1.0f, -1.0f), vec3(x1, 1.0f, 1.0f), a, b);
+  };
+  EXPECT_EQ(width(-0.9f, 2.4f), 1.0f / 16.0f);         // reach 0.45: 0.45 / 8 is nearest 1/16
+  EXPECT_EQ(width(-1.0f, 24.0f), 1.0f);                // reach 11
+  EXPECT_EQ(width(-2.0f, 10.0f), 0.5f);                // reach 4
+  EXPECT_EQ(width(-1e4f, 2.0f), 1.0f);                 // clamped above
+  EXPECT_EQ(width(0.0f, 2.0f + 1e-3f), 1.0f / 64.0f);  // clamped below
+  EXPECT_EQ(width(0.5f, 1.5f), kDefaultEndSlab);       // nothing beyond either end
+  EXPECT_EQ(endSlabWidth(vec3(-9.0f), vec3(9.0f), a, a), kDefaultEndSlab);  // no light length
+  EXPECT_EQ(endSlabWidth(vec3(-INFINITY), vec3(9.0f), a, b), kDefaultEndSlab);
+
+  // A triangle is bounded by its corners (not by its extent about its first), a box by its
+  // corners, a sphere by its radius; a NaN occluder is left out; no occluder, no bounds.
+  vec3 lo(7.0f), hi(7.0f);
+  EXPECT_FALSE(occluderBounds({}, lo, hi));
+  EXPECT_EQ(lo, vec3(7.0f));
+  const std::vector<GpuOccluder> occluders = {
+      triangleOccluder(vec3(0, 0, 0), vec3(4, 0, 0), vec3(0, 3, 0)),
+      boxOccluder(vec3(10, 0, 0), vec3(1, 0, 0), vec3(0, 2, 0), vec3(0, 0, 3)),
+      sphereOccluder(vec3(0, 0, -5), 0.5f), triangleOccluder(vec3(NAN), vec3(1e9f), vec3(-1e9f))};
+  ASSERT_TRUE(occluderBounds(occluders, lo, hi));
+  EXPECT_EQ(lo, vec3(-0.5f, -2.0f, -5.5f));
+  EXPECT_EQ(hi, vec3(11.0f, 3.0f, 3.0f));
 }
 
 // An entry's axial extent, two half floats: what the shaders read back (unpackHalf2x16) holds
