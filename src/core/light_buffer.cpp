@@ -489,7 +489,7 @@ float endSlabWidth(const glm::vec3& lo, const glm::vec3& hi, const glm::vec3& a,
     reach = std::max(reach, std::max(t - 1.0, -t));
   }
   if (!(reach > 0.0) || !std::isfinite(reach)) return kDefaultEndSlab;
-  const double exponent = std::clamp(std::round(std::log2(reach / 8.0)), -6.0, 0.0);
+  const double exponent = std::clamp(std::round(std::log2(reach / 4.0)), -6.0, 1.0);
   return float(std::exp2(exponent));
 }
 

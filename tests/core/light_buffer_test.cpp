@@ -36,7 +36,7 @@ TEST(LightBuffer, CellsListEveryOccluderThatHidesAndShadingIsIdenticalToBruteFor
   const int sectorCounts[] = {1, 3, 24, 720};
   // Each with its own end slab width (endSlabWidth's range and the default): the cells and the
   // walk must agree on any.
-  const float endSlabs[] = {kDefaultEndSlab, 1.0f / 64.0f, 1.0f / 16.0f, 1.0f};
+  const float endSlabs[] = {kDefaultEndSlab, 1.0f / 64.0f, 1.0f / 8.0f, 2.0f};
   long fragments = 0, hiding = 0, manyPieces = 0;
   long tested[4] = {0, 0, 0, 0};
   long passedByArc = 0;
@@ -474,7 +474,7 @@ TEST(LightBuffer, TheRecordsAxisShadesAsTheEndPointsDo) {
 // slabOf and slabEdge agree for every end slab width endSlabWidth gives: every t lies in its
 // slab, and the slabs are ordered along the axis.
 TEST(LightBuffer, SlabsPartitionTheAxis) {
-  for (const float w : {1.0f / 64.0f, 1.0f / 16.0f, 0.125f, kDefaultEndSlab, 0.5f, 1.0f}) {
+  for (const float w : {1.0f / 64.0f, 1.0f / 16.0f, 0.125f, kDefaultEndSlab, 1.0f, 2.0f}) {
     for (int k = 0; k < shared::LINEA_SLABS; ++k)
       EXPECT_LT(shared::slabEdge(k, w), shared::slabEdge(k + 1, w)) << k << ", w = " << w;
     EXPECT_EQ(shared::slabEdge(shared::LINEA_SLABS_BEFORE, w), 0.0f);
@@ -502,17 +502,18 @@ TEST(LightBuffer, SlabsPartitionTheAxis) {
 
 // The end slabs' width follows how far the occluders reach beyond the light's ends: a room as
 // long as its tube (the hotel room's 0.46 of a length) gets narrow ones, a hall lit by short tubes
-// (the cafeteria's 11) wide ones, within [1/64, 1]; the default where nothing lies beyond an end,
+// (the cafeteria's 11) wide ones, within [1/64, 2]; the default where nothing lies beyond an end,
 // or nothing is known. occluderBounds holds every occluder's points, polygons by their corners.
 TEST(LightBuffer, EndSlabsFollowTheOccludersReach) {
   const vec3 a(0.0f), b(2.0f, 0.0f, 0.0f);  // t = x / 2
   auto width = [&](float x0, float x1) {
     return endSlabWidth(vec3(x0, -1.0f, -1.0f), vec3(x1, 1.0f, 1.0f), a, b);
   };
-  EXPECT_EQ(width(-0.9f, 2.4f), 1.0f / 16.0f);         // reach 0.45: 0.45 / 8 is nearest 1/16
-  EXPECT_EQ(width(-1.0f, 24.0f), 1.0f);                // reach 11
-  EXPECT_EQ(width(-2.0f, 10.0f), 0.5f);                // reach 4
-  EXPECT_EQ(width(-1e4f, 2.0f), 1.0f);                 // clamped above
+  EXPECT_EQ(width(-0.9f, 2.4f), 0.125f);               // reach 0.45: 0.45 / 4 is nearest 1/8
+  EXPECT_EQ(width(-1.0f, 24.0f), 2.0f);                // reach 11
+  EXPECT_EQ(width(-2.0f, 10.0f), 1.0f);                // reach 4
+  EXPECT_EQ(width(-2.0f, 3.0f), 0.25f);                // reach 1 (before A)
+  EXPECT_EQ(width(-1e4f, 2.0f), 2.0f);                 // clamped above
   EXPECT_EQ(width(0.0f, 2.0f + 1e-3f), 1.0f / 64.0f);  // clamped below
   EXPECT_EQ(width(0.5f, 1.5f), kDefaultEndSlab);       // nothing beyond either end
   EXPECT_EQ(endSlabWidth(vec3(-9.0f), vec3(9.0f), a, a), kDefaultEndSlab);  // no light length
