@@ -493,6 +493,12 @@ float endSlabWidth(const glm::vec3& lo, const glm::vec3& hi, const glm::vec3& a,
   return float(std::exp2(exponent));
 }
 
+float endSlabWidth(const std::vector<GpuOccluder>& occluders, const glm::vec3& a,
+                   const glm::vec3& b) {
+  glm::vec3 lo, hi;
+  return occluderBounds(occluders, lo, hi) ? endSlabWidth(lo, hi, a, b) : kDefaultEndSlab;
+}
+
 GpuLinearLight gpuLinearLight(const glm::vec3& a, const glm::vec3& b, const glm::vec3& intensity,
                               int firstCell, int sectors, float scale, float endSlab) {
   glm::vec3 e1, e2;

@@ -125,6 +125,9 @@ inline constexpr float kDefaultEndSlab = 0.25f;
 // (10.7) 364, 344-352, 328-356, 314-324, 320-326.
 float endSlabWidth(const glm::vec3& lo, const glm::vec3& hi, const glm::vec3& a,
                    const glm::vec3& b);
+// The same over the occluders' bounds (occluderBounds), kDefaultEndSlab where they have none.
+float endSlabWidth(const std::vector<GpuOccluder>& occluders, const glm::vec3& a,
+                   const glm::vec3& b);
 
 // The GPU record of a linear light whose cells start at firstCell (appendLinearLightCells, with
 // end slabs `endSlab` wide), over occluders of occluderScale `scale` (infinite: not known, and no
