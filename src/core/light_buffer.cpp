@@ -512,7 +512,7 @@ GpuLinearLight gpuLinearLight(const glm::vec3& a, const glm::vec3& b, const glm:
           glm::vec4(intensity, 0.0f),
           glm::vec4(e1, std::max(scale,
                                  std::max(shared::maxAbsComponent(a), shared::maxAbsComponent(b)))),
-          glm::vec4(e2, endSlab),
+          glm::vec4(e2, usableEndSlab(endSlab)),
           glm::ivec4(firstCell, sectors, 0, 0)};
 }
 
@@ -616,7 +616,7 @@ void buildLightCells(const LightBuffers& buffers, const LightSegment& light, int
   Frame f{dvec3(a), dvec3(b) - dvec3(a), dvec3(e1), dvec3(e2), 0.0};
   f.length2 = glm::dot(f.ab, f.ab);
   const double length = std::sqrt(f.length2);
-  const SlabEdges slabs(light.endSlab);
+  const SlabEdges slabs(usableEndSlab(light.endSlab));
   // Solids the light stays clear of (padded bounds): their faces that turn their back on the
   // whole light cannot shadow it (SolidBounds).
   const dvec3 A(a), B(b);

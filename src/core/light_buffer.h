@@ -112,17 +112,23 @@ bool occluderBounds(const std::vector<GpuOccluder>& occluders, glm::vec3& lo, gl
 // The width in t of the slabs next to a light's ends (types.glsl: the end slabs' edges lie at w,
 // 2 w, 4 w, ... 64 w beyond A and B) where nothing is known of the scene.
 inline constexpr float kDefaultEndSlab = 0.25f;
-// The end slab width for the light a->b over occluders within lo..hi: the power of two nearest a
-// quarter of how far the occluders reach beyond the light's farther end (in the light's
-// lengths), within [1/64, 2]; kDefaultEndSlab where they reach nowhere beyond it. A fragment's
-// walk visits in its own slab everything within its reach, past its apex along the axis too, so
-// the slab should be narrow where fragments lie just past an end (a room as long as its tubes)
-// and wide where most lie far beyond them (a hall lit by short tubes), where the light triangle
-// spans many slabs and each costs a cell. With w so chosen the occluders beyond an end fill its
-// first three slabs. Measured (llvmpipe, 320x240, lighting pass, every pixel walking its own
-// cells): the hotel room (reach 0.46) 53.4 ms at 0.25, 50.7 at 1/8, 50.0 at 1/16; the cafeteria
-// (reach 11.2) 234 ms at 0.25, 223 at 0.5, 208-211 at 1, 195-198 at 2, 192-199 at 4; the library
-// (10.7) 364, 344-352, 328-356, 314-324, 320-326.
+// The width the cells and the record take for a given one: kDefaultEndSlab for a width that is
+// no positive finite number (a NaN would have the builder and the walk put t in other slabs).
+inline float usableEndSlab(float w) {
+  return w > 0.0f && w <= 1024.0f ? w : kDefaultEndSlab;
+}
+// The end slab width for the light a->b over occluders within lo..hi: a power of two, the one
+// nearest (in log2) a quarter of how far the occluders reach beyond the light's ends (the larger
+// overhang of the two, at the box's corners, in the light's lengths), within [1/64, 2];
+// kDefaultEndSlab where they reach nowhere beyond them. A fragment's walk visits in its own slab
+// everything within its reach, past its apex along the axis too, so the slab should be narrow
+// where fragments lie just past an end (a room as long as its tubes) and wide where most lie far
+// beyond them (a hall lit by short tubes), where the light triangle spans many slabs and each
+// costs a cell. With w so chosen the occluders beyond an end fill about its first three slabs.
+// Measured (llvmpipe, 320x240, lighting pass, every pixel walking its own cells): the hotel room
+// (reach 0.46) 53.4 ms at 0.25, 50.7 at 1/8, 50.0 at 1/16; the cafeteria (reach 11.2) 234 ms at
+// 0.25, 223 at 0.5, 208-211 at 1, 195-198 at 2, 192-199 at 4; the library (10.7) 364, 344-352,
+// 328-356, 314-324, 320-326.
 float endSlabWidth(const glm::vec3& lo, const glm::vec3& hi, const glm::vec3& a,
                    const glm::vec3& b);
 // The same over the occluders' bounds (occluderBounds), kDefaultEndSlab where they have none.

@@ -482,10 +482,11 @@ TEST(LightBuffer, SlabsPartitionTheAxis) {
     EXPECT_EQ(shared::slabEdge(shared::LINEA_SLABS_BEFORE - 1, w), -w);
     EXPECT_EQ(shared::slabEdge(shared::LINEA_SLABS_BEFORE + shared::LINEA_SLABS_CENTRE + 1, w),
               1.0f + w);
+    // Out to twice the last finite edge, 1 + 64 w.
     std::mt19937 rng(3);
-    std::uniform_real_distribution<float> U(-40.0f, 40.0f);
+    std::uniform_real_distribution<float> U(-128.0f * w - 2.0f, 128.0f * w + 2.0f);
     for (int i = 0; i < 50000; ++i) {
-      const float t = i % 2 ? U(rng) : U(rng) / 20.0f;
+      const float t = i % 3 == 0 ? U(rng) : (i % 3 == 1 ? U(rng) / 20.0f : U(rng) / 200.0f);
       const int k = shared::slabOf(t, w);
       ASSERT_GE(k, 0);
       ASSERT_LT(k, shared::LINEA_SLABS);
@@ -518,6 +519,19 @@ TEST(LightBuffer, EndSlabsFollowTheOccludersReach) {
   EXPECT_EQ(width(0.5f, 1.5f), kDefaultEndSlab);       // nothing beyond either end
   EXPECT_EQ(endSlabWidth(vec3(-9.0f), vec3(9.0f), a, a), kDefaultEndSlab);  // no light length
   EXPECT_EQ(endSlabWidth(vec3(-INFINITY), vec3(9.0f), a, b), kDefaultEndSlab);
+  // A width that is no positive number is the default in the record as in the cells.
+  for (const float bad : {NAN, 0.0f, -1.0f, INFINITY}) {
+    LightBuffers buffers;
+    buffers.occluders = {triangleOccluder(vec3(3, -1, -1), vec3(3, 1, -1), vec3(3, 0, 1))};
+    const int first = appendLinearLightCells(buffers, a, b, 8, bad);
+    LightBuffers plain;
+    plain.occluders = buffers.occluders;
+    appendLinearLightCells(plain, a, b, 8);
+    EXPECT_EQ(gpuLinearLight(a, b, vec3(1), first, 8, 1.0f, bad).e2.w, kDefaultEndSlab);
+    ASSERT_EQ(buffers.entries.size(), plain.entries.size());
+    for (std::size_t k = 0; k < buffers.cells.size(); ++k)
+      EXPECT_EQ(buffers.cells[k].count, plain.cells[k].count) << bad << ", cell " << k;
+  }
 
   // A triangle is bounded by its corners (not by its extent about its first), a box by its
   // corners, a sphere by its radius; a NaN occluder is left out; no occluder, no bounds.

@@ -3,6 +3,8 @@
 // lists, and shading from the tile's lists is identical to shading from the fragment's own cells.
 #include <algorithm>
 #include <cmath>
+#include <iterator>
+#include <limits>
 #include <random>
 #include <set>
 
@@ -79,9 +81,15 @@ TEST(TileLists, ListEveryOccluderThatHidesAndShadeAsTheFragmentsOwnCells) {
     // of the lights' lists shows).
     std::vector<GpuLinearLight> lights;
     std::vector<std::pair<vec3, vec3>> segments;
-    for (int S : sectorCounts) {
-      lights.push_back(
-          gpuLinearLight(s.a, s.b, vec3(1), appendLinearLightCells(buffers, s.a, s.b, S), S));
+    // Each with an end slab width of its own (endSlabWidth's range): the lists gather the
+    // light's cells by its record's width.
+    const float endSlabs[] = {1.0f / 64.0f, 2.0f, 1.0f / 8.0f, kDefaultEndSlab};
+    for (std::size_t k = 0; k < std::size(sectorCounts); ++k) {
+      const int S = sectorCounts[k];
+      const float endSlab = endSlabs[k % std::size(endSlabs)];
+      lights.push_back(gpuLinearLight(s.a, s.b, vec3(1),
+                                      appendLinearLightCells(buffers, s.a, s.b, S, endSlab), S,
+                                      std::numeric_limits<float>::infinity(), endSlab));
       segments.emplace_back(s.a, s.b);
     }
     const vec3 mid = 0.5f * (s.a + s.b), across = 0.5f * glm::length(s.b - s.a) * randomUnit(rng);

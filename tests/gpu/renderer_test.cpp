@@ -214,6 +214,75 @@ TEST(Renderer, EachMixOfOccluderKindsMatchesTheReference) {
   }
 }
 
+// A hall lit by a short tube: a 16 x 16 floor, a tube of length 1 at its middle, and tilted cards
+// over the floor up to seven lengths beyond the tube's ends, where the light buffer's end slabs
+// are wide (endSlabWidth: 2). Its cells and its record must agree on them: walked with the
+// default width, cells built with this one miss occluders and the image is wrong.
+Scene hallUnderShortTube() {
+  Scene s;
+  Mesh floor;
+  floor.positions = {{-8, 0, -8}, {8, 0, -8}, {8, 0, 8}, {-8, 0, 8}};
+  floor.normals.assign(4, glm::vec3(0, 1, 0));
+  floor.indices = {0, 2, 1, 0, 3, 2};
+  s.meshes.push_back(floor);
+  for (const float x : {-6.5f, -5.0f, -3.5f, -2.0f, 2.0f, 3.5f, 5.0f, 6.5f})
+    for (const float z : {-1.5f, 0.0f, 1.5f}) {
+      Mesh card;
+      card.positions = {{x - 0.25f, 0.9f, z - 0.25f},
+                        {x + 0.25f, 1.1f, z - 0.25f},
+                        {x + 0.25f, 1.1f, z + 0.25f},
+                        {x - 0.25f, 0.9f, z + 0.25f}};
+      card.normals.assign(4, glm::vec3(0, 1, 0));
+      card.indices = {0, 2, 1, 0, 3, 2};
+      s.meshes.push_back(card);
+    }
+  Material m;
+  m.kd = glm::vec3(0.7f);
+  m.ks = glm::vec3(0.3f);
+  m.shininess = 40.0f;
+  s.materials.push_back(m);
+  LinearLight l;
+  l.a = {-0.5f, 2.5f, 0.0f};
+  l.b = {0.5f, 2.5f, 0.0f};
+  l.intensity = glm::vec3(2.0f);
+  s.linearLights.push_back(l);
+  completeScene(s);
+  return s;
+}
+
+TEST(Renderer, WideEndSlabsOfAHallMatchTheReference) {
+  auto ctx = createTestContext();
+  const Scene s = hallUnderShortTube();
+  const LinearLight& l = s.linearLights[0];
+  ASSERT_EQ(endSlabWidth(gatherOccluders(s, nullptr, true, true), l.a, l.b), 2.0f);
+  RenderSettings rs;
+  rs.width = 96;
+  rs.height = 72;
+  rs.shadows = false;
+  const Frame open = Renderer(s, rs).render();
+  rs.shadows = true;
+  rs.reference = true;
+  const Frame ref = Renderer(s, rs).render();
+  rs.reference = false;
+  float peak = 0.0f;
+  for (const auto& v : ref.diffuse) peak = std::max(peak, v.r);
+  ASSERT_GT(peak, 0.0f);
+  for (const int tileSize : {0, 4}) {  // each pixel's own cells, and the tiles' lists
+    rs.tileSize = tileSize;
+    const Frame gpu = Renderer(s, rs).render();
+    int shadowed = 0;
+    for (std::size_t i = 0; i < gpu.diffuse.size(); ++i) {
+      ASSERT_TRUE(std::isfinite(gpu.beauty[i].r)) << i;
+      EXPECT_LT(std::abs(gpu.diffuse[i].r - ref.diffuse[i].r), peak / 256)
+          << "tile size " << tileSize << ", pixel " << i;
+      shadowed += open.diffuse[i].r - gpu.diffuse[i].r > peak / 100;
+    }
+    // 59 pixels when it came in; with the record's width left at the default (the cells' 2),
+    // the own cells' walk missed the cards' shadows (0 such pixels) and both walks were off.
+    EXPECT_GT(shadowed, 40) << "the cards shadow the floor, tile size " << tileSize;
+  }
+}
+
 // The scene of floorWithOccluders(true, true) scaled by s about the origin, framed anew.
 Scene scaledOccluderScene(float s) {
   Scene scene = floorWithOccluders(true, true);
