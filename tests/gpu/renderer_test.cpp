@@ -17,10 +17,12 @@
 namespace linea::gpu {
 namespace {
 
-Scene floorUnderTube() {
+// A square floor of half-size h at y = 0 under the tube a->b, not yet completed (completeScene),
+// so that more can be put in it.
+Scene floorAndTube(float h, const glm::vec3& a, const glm::vec3& b) {
   Scene s;
   Mesh floor;
-  floor.positions = {{-2, 0, -2}, {2, 0, -2}, {2, 0, 2}, {-2, 0, 2}};
+  floor.positions = {{-h, 0, -h}, {h, 0, -h}, {h, 0, h}, {-h, 0, h}};
   floor.normals.assign(4, glm::vec3(0, 1, 0));
   floor.indices = {0, 2, 1, 0, 3, 2};
   s.meshes.push_back(floor);
@@ -30,10 +32,15 @@ Scene floorUnderTube() {
   m.shininess = 40.0f;
   s.materials.push_back(m);
   LinearLight l;
-  l.a = {-1.0f, 1.0f, 0.2f};
-  l.b = {1.2f, 1.3f, -0.3f};
+  l.a = a;
+  l.b = b;
   l.intensity = glm::vec3(2.0f);
   s.linearLights.push_back(l);
+  return s;
+}
+
+Scene floorUnderTube() {
+  Scene s = floorAndTube(2.0f, {-1.0f, 1.0f, 0.2f}, {1.2f, 1.3f, -0.3f});
   completeScene(s);
   return s;
 }
@@ -219,12 +226,7 @@ TEST(Renderer, EachMixOfOccluderKindsMatchesTheReference) {
 // are wide (endSlabWidth: 2). Its cells and its record must agree on them: walked with the
 // default width, cells built with this one miss occluders and the image is wrong.
 Scene hallUnderShortTube() {
-  Scene s;
-  Mesh floor;
-  floor.positions = {{-8, 0, -8}, {8, 0, -8}, {8, 0, 8}, {-8, 0, 8}};
-  floor.normals.assign(4, glm::vec3(0, 1, 0));
-  floor.indices = {0, 2, 1, 0, 3, 2};
-  s.meshes.push_back(floor);
+  Scene s = floorAndTube(8.0f, {-0.5f, 2.5f, 0.0f}, {0.5f, 2.5f, 0.0f});
   for (const float x : {-6.5f, -5.0f, -3.5f, -2.0f, 2.0f, 3.5f, 5.0f, 6.5f})
     for (const float z : {-1.5f, 0.0f, 1.5f}) {
       Mesh card;
@@ -236,16 +238,6 @@ Scene hallUnderShortTube() {
       card.indices = {0, 2, 1, 0, 3, 2};
       s.meshes.push_back(card);
     }
-  Material m;
-  m.kd = glm::vec3(0.7f);
-  m.ks = glm::vec3(0.3f);
-  m.shininess = 40.0f;
-  s.materials.push_back(m);
-  LinearLight l;
-  l.a = {-0.5f, 2.5f, 0.0f};
-  l.b = {0.5f, 2.5f, 0.0f};
-  l.intensity = glm::vec3(2.0f);
-  s.linearLights.push_back(l);
   completeScene(s);
   return s;
 }
