@@ -48,6 +48,7 @@ struct TileCone {
   glm::dvec3 roofA, roofB;
   glm::dvec3 lightPlane;            // the unit normal of the light plane through the box's centre
   glm::dvec2 roofAHull, roofBHull;  // the hull's extents along them
+  glm::dvec3 hullLo, hullHi;        // the hull's box: of lo..hi and the light's ends
 };
 
 glm::dvec2 hullExtent(const TileCone& c, const glm::dvec3& n);
@@ -68,6 +69,8 @@ TileCone tileCone(const GpuLinearLight& light, glm::vec3 lo, glm::vec3 hi, bool 
   c.lightB = glm::dvec3(b);
   for (const glm::dvec3& p : {c.lo, c.hi, c.lightA, c.lightB})
     c.scale = std::max(c.scale, std::max(std::abs(p.x), std::max(std::abs(p.y), std::abs(p.z))));
+  c.hullLo = glm::min(c.lo, glm::min(c.lightA, c.lightB));
+  c.hullHi = glm::max(c.hi, glm::max(c.lightA, c.lightB));
   {
     const glm::dvec3 B(b), M = 0.5 * (c.lo + c.hi);
     const glm::dvec3 n = glm::cross(B - A, M - A);
@@ -144,6 +147,10 @@ struct Occluders {
     glm::dvec3 axis[3];                    // edge[i] normalised
     double edgeLength2[3], edgeLength[3];  // |edge[i]|^2, |edge[i]|
     glm::dvec2 extent[3];                  // the box's along axis[i] (extentAlong from the origin)
+    // Where axis[i] is a world axis, +-(0, 0, 1) say: that axis (2) plus 1, negated for -;
+    // else 0. Most of a room's boxes are so aligned, and the hull's extent along a world axis
+    // is its box's (TileCone::hullLo, hullHi), exactly.
+    int worldAxis[3];
     // Half the box's extent along n: the sum of its half-edges' projections.
     double radiusAlong(const glm::dvec3& n) const {
       return std::abs(glm::dot(edge[0], n)) + std::abs(glm::dot(edge[1], n)) +
@@ -191,6 +198,11 @@ struct Occluders {
       for (int k = 0; k < 3; ++k) {
         const double c = glm::dot(p0, b.axis[k]), r = b.radiusAlong(b.axis[k]);
         b.extent[k] = {c - r, c + r};
+        b.worldAxis[k] = 0;
+        for (int j = 0; j < 3; ++j)
+          if (std::abs(b.axis[k][j]) == 1.0 && b.axis[k][(j + 1) % 3] == 0.0 &&
+              b.axis[k][(j + 2) % 3] == 0.0)
+            b.worldAxis[k] = b.axis[k][j] > 0.0 ? j + 1 : -(j + 1);
       }
       boxes.push_back(b);
     }
@@ -303,8 +315,14 @@ bool separatedFromHull(const Occluders& occluders, std::uint32_t index, const Ti
     // Along each edge's direction, the box's full extent: its edges need not be exactly
     // orthogonal (boxOf accepts a tolerance), so every edge's projection counts.
     const Occluders::Box& b = occluders.box(index);
-    for (int k = 0; k < 3; ++k)
-      if (apart(b.extent[k].x, b.extent[k].y, hullExtent(c, b.axis[k]), c, 1.0)) return true;
+    for (int k = 0; k < 3; ++k) {
+      const int w = b.worldAxis[k];
+      const int j = std::abs(w) - 1;
+      const glm::dvec2 hull = w > 0   ? glm::dvec2(c.hullLo[j], c.hullHi[j])
+                              : w < 0 ? glm::dvec2(-c.hullHi[j], -c.hullLo[j])
+                                      : hullExtent(c, b.axis[k]);
+      if (apart(b.extent[k].x, b.extent[k].y, hull, c, 1.0)) return true;
+    }
   }
   if (!c.roof) return false;
   double lo, hi;

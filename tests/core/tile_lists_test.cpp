@@ -75,6 +75,18 @@ TEST(TileLists, ListEveryOccluderThatHidesAndShadeAsTheFragmentsOwnCells) {
       s.occluders.push_back(
           boxOccluder(c, e0, e1, glm::normalize(glm::cross(e0, e1)) * (0.02f + 0.3f * U(rng))));
     }
+    // And boxes along the world's axes, some of them negated (as a room's furniture mostly is:
+    // the lists take such a box's extents along its axes apart).
+    for (int i = 0; i < 5; ++i) {
+      const vec3 c = glm::mix(s.a, s.b, -0.5f + 2.0f * U(rng)) + randomUnit(rng) * (2.0f * U(rng));
+      const int j = i % 3;
+      vec3 x(0.0f), y(0.0f);
+      x[j] = i % 2 ? -1.0f : 1.0f;
+      y[(j + 1) % 3] = i < 3 ? 1.0f : -1.0f;
+      const vec3 e0 = x * (0.05f + 0.4f * U(rng)), e1 = y * (0.05f + 0.4f * U(rng));
+      s.occluders.push_back(
+          boxOccluder(c, e0, e1, glm::normalize(glm::cross(e0, e1)) * (0.02f + 0.3f * U(rng))));
+    }
     LightBuffers buffers;
     buffers.occluders = s.occluders;
     // The scene's light at each sector count, and a second light across it (so that a mix-up
