@@ -138,9 +138,9 @@ TileCone tileCone(const GpuLinearLight& light, glm::vec3 lo, glm::vec3 hi, bool 
 // The occluders as the tile tests take them: each box's half-edge vectors (the third one made
 // from the other two, as the fragments make it, in float) and their directions, once per build
 // rather than at every test of every tile (the lists' largest cost: perf, in the commit message).
-// So too what the separating-axis tests need of an occluder alone (separatedFromHull): a
-// triangle's or quad's plane (and a quad's fourth corner), a box's extent along each of its axes;
-// every tile of a frame tests them.
+// So too what the separating-axis tests need of an occluder alone (separatedAlongItsAxes,
+// separatedAlongTheRoof): a triangle's or quad's plane (and a quad's fourth corner), a box's extent
+// along each of its axes; every tile of a frame tests them.
 struct Occluders {
   struct Box {
     glm::dvec3 edge[3];
@@ -304,9 +304,9 @@ bool apart(double lo, double hi, glm::dvec2 hull, const TileCone& c, double nLen
 }
 
 // Separating-axis tests between the occluder and the tile's hull on the occluder's own face
-// normals (a triangle's or quad's, a box's three) and on the sloping sides of the light triangle
-// at the tile's centre (roofA, roofB).
-bool separatedFromHull(const Occluders& occluders, std::uint32_t index, const TileCone& c) {
+// normals (a triangle's or quad's, a box's three; separatedAlongItsAxes) and on the sloping sides
+// of the light triangle at the tile's centre (roofA, roofB; separatedAlongTheRoof).
+bool separatedAlongItsAxes(const Occluders& occluders, std::uint32_t index, const TileCone& c) {
   const int kind = shared::occluderKind(occluders[index]);
   if (kind == shared::LINEA_OCCLUDER_TRIANGLE || kind == shared::LINEA_OCCLUDER_QUAD) {
     const Occluders::Plane& t = occluders.plane(index);
@@ -324,6 +324,10 @@ bool separatedFromHull(const Occluders& occluders, std::uint32_t index, const Ti
       if (apart(b.extent[k].x, b.extent[k].y, hull, c, 1.0)) return true;
     }
   }
+  return false;
+}
+
+bool separatedAlongTheRoof(const Occluders& occluders, std::uint32_t index, const TileCone& c) {
   if (!c.roof) return false;
   double lo, hi;
   extentAlong(occluders, index, glm::dvec3(0.0), c.roofA, lo, hi);
@@ -524,8 +528,10 @@ void filterList(const Occluders& occluders, const TileCone& c,
     if (e.axisDistance > c.reach * (1.0f + LINEA_CONE_SLACK)) break;
     if (!withinCone(e, c)) continue;
     if (turnedAway(occluders, e.occluder, c, facing)) continue;
+    // The cheapest first (along a world axis a box's test reads the hull's box).
+    if (separatedAlongItsAxes(occluders, e.occluder, c)) continue;
     if (c.wedge && outsideWedge(occluders, e.occluder, c)) continue;
-    if (separatedFromHull(occluders, e.occluder, c)) continue;
+    if (separatedAlongTheRoof(occluders, e.occluder, c)) continue;
     if (pixels && belowTheTile(occluders, e.occluder, *pixels, c)) continue;
     list.push_back(e);
   }
