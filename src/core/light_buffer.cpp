@@ -417,53 +417,34 @@ void lightAxisFrame(const glm::vec3& a, const glm::vec3& b, glm::vec3& e1, glm::
   e2 = glm::normalize(glm::cross(u, e1));
 }
 
-namespace {
-// The occluder's centre c (p0) and its half extent around c per axis: every point of it lies
-// within c +- half.
-void occluderExtent(const GpuOccluder& o, dvec3& c, dvec3& half) {
+void occluderBounds(const GpuOccluder& o, glm::vec3& lo, glm::vec3& hi) {
+  using glm::vec3;
   const int kind = shared::occluderKind(o);
-  c = dvec3(glm::vec3(o.p0));
-  half = dvec3(0.0);
+  if (kind == shared::LINEA_OCCLUDER_BOX) {
+    const vec3 h = glm::abs(vec3(o.p1)) + glm::abs(vec3(o.p2)) + glm::abs(shared::boxThirdEdge(o));
+    lo = vec3(o.p0) - h;
+    hi = vec3(o.p0) + h;
+    return;
+  }
   if (kind == shared::LINEA_OCCLUDER_SPHERE) {
-    half = dvec3(std::abs(double(o.p1.x)));
-  } else if (kind == shared::LINEA_OCCLUDER_BOX) {
-    half = glm::abs(dvec3(glm::vec3(o.p1))) + glm::abs(dvec3(glm::vec3(o.p2))) +
-           glm::abs(dvec3(shared::boxThirdEdge(o)));
-  } else {
-    dvec3 corners[4];
-    const int n = polygonCorners(o, corners);
-    for (int k = 0; k < n; ++k) half = glm::max(half, glm::abs(corners[k] - c));
+    lo = vec3(o.p0) - vec3(o.p1.x);
+    hi = vec3(o.p0) + vec3(o.p1.x);
+    return;
   }
-}
-}  // namespace
-
-float occluderScale(const std::vector<GpuOccluder>& occluders) {
-  double scale = 0.0;
-  for (const GpuOccluder& o : occluders) {
-    dvec3 c, half;
-    occluderExtent(o, c, half);
-    const dvec3 far = glm::abs(c) + half;
-    const double m = std::max(far.x, std::max(far.y, far.z));
-    // A NaN corner makes the scale infinite (nothing passed by), never NaN.
-    scale = m >= scale ? m : (m == m ? scale : INFINITY);
+  lo = glm::min(glm::min(vec3(o.p0), vec3(o.p1)), vec3(o.p2));
+  hi = glm::max(glm::max(vec3(o.p0), vec3(o.p1)), vec3(o.p2));
+  if (kind == shared::LINEA_OCCLUDER_QUAD) {
+    const vec3 fourth = shared::quadFourthCorner(o, vec3(o.p0), vec3(o.p1), vec3(o.p2));
+    lo = glm::min(lo, fourth);
+    hi = glm::max(hi, fourth);
   }
-  return float(scale * (1.0 + 1e-6));
 }
 
 bool occluderBounds(const std::vector<GpuOccluder>& occluders, glm::vec3& lo, glm::vec3& hi) {
-  dvec3 l(INFINITY), h(-INFINITY);
+  glm::vec3 l(INFINITY), h(-INFINITY);
   for (const GpuOccluder& o : occluders) {
-    dvec3 c, half, corners[4];
-    occluderExtent(o, c, half);
-    dvec3 a = c - half, b = c + half;
-    // A polygon's own corners: its half extent is taken about its first.
-    if (const int n = polygonCorners(o, corners)) {
-      a = b = corners[0];
-      for (int k = 1; k < n; ++k) {
-        a = glm::min(a, corners[k]);
-        b = glm::max(b, corners[k]);
-      }
-    }
+    glm::vec3 a, b;
+    occluderBounds(o, a, b);
     if (!(std::isfinite(a.x) && std::isfinite(a.y) && std::isfinite(a.z) && std::isfinite(b.x) &&
           std::isfinite(b.y) && std::isfinite(b.z)))
       continue;
@@ -471,9 +452,23 @@ bool occluderBounds(const std::vector<GpuOccluder>& occluders, glm::vec3& lo, gl
     h = glm::max(h, b);
   }
   if (!(l.x <= h.x)) return false;
-  lo = glm::vec3(l);
-  hi = glm::vec3(h);
+  lo = l;
+  hi = h;
   return true;
+}
+
+float occluderScale(const std::vector<GpuOccluder>& occluders) {
+  double scale = 0.0;
+  for (const GpuOccluder& o : occluders) {
+    glm::vec3 lo, hi;
+    occluderBounds(o, lo, hi);
+    const glm::dvec3 far = glm::max(glm::abs(dvec3(lo)), glm::abs(dvec3(hi)));
+    const double m = std::max(far.x, std::max(far.y, far.z));
+    // A NaN corner makes the scale infinite (nothing passed by), never NaN.
+    scale = m >= scale ? m : (m == m ? scale : INFINITY);
+  }
+  // Widened for the float rounding of the bounds (a box's corners, a sphere's extent).
+  return float(scale * (1.0 + 1e-6));
 }
 
 float endSlabWidth(const glm::vec3& lo, const glm::vec3& hi, const glm::vec3& a,

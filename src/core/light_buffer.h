@@ -105,8 +105,11 @@ void lightAxisFrame(const glm::vec3& a, const glm::vec3& b, glm::vec3& e1, glm::
 // entries by for their sector arcs (sectorArcOf, light_buffer.glsl).
 float occluderScale(const std::vector<GpuOccluder>& occluders);
 
-// The box lo..hi around every point of the occluders (as occluderScale takes them; NaN
-// coordinates left out). False, and lo..hi untouched, where there is no such point.
+// The box lo..hi around every point of the occluder: a polygon's corners, a box's corners, a
+// sphere's extent.
+void occluderBounds(const GpuOccluder& o, glm::vec3& lo, glm::vec3& hi);
+// The same around every point of the occluders (occluders with NaN or infinite bounds left out).
+// False, and lo..hi untouched, where there is no such point.
 bool occluderBounds(const std::vector<GpuOccluder>& occluders, glm::vec3& lo, glm::vec3& hi);
 
 // The width in t of the slabs next to a light's ends (types.glsl: the end slabs' edges lie at w,

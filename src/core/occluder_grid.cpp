@@ -3,34 +3,14 @@
 #include <algorithm>
 #include <cmath>
 
+#include "core/light_buffer.h"
+
 namespace linea {
 
 using glm::vec3;
 using shared::GpuOccluder;
 
 namespace {
-
-void occluderBounds(const GpuOccluder& o, vec3& lo, vec3& hi) {
-  const int kind = shared::occluderKind(o);
-  if (kind == shared::LINEA_OCCLUDER_BOX) {
-    const vec3 h = glm::abs(vec3(o.p1)) + glm::abs(vec3(o.p2)) + glm::abs(shared::boxThirdEdge(o));
-    lo = vec3(o.p0) - h;
-    hi = vec3(o.p0) + h;
-    return;
-  }
-  if (kind == shared::LINEA_OCCLUDER_SPHERE) {
-    lo = vec3(o.p0) - vec3(o.p1.x);
-    hi = vec3(o.p0) + vec3(o.p1.x);
-    return;
-  }
-  lo = glm::min(glm::min(vec3(o.p0), vec3(o.p1)), vec3(o.p2));
-  hi = glm::max(glm::max(vec3(o.p0), vec3(o.p1)), vec3(o.p2));
-  if (kind == shared::LINEA_OCCLUDER_QUAD) {
-    const vec3 fourth = shared::quadFourthCorner(o, vec3(o.p0), vec3(o.p1), vec3(o.p2));
-    lo = glm::min(lo, fourth);
-    hi = glm::max(hi, fourth);
-  }
-}
 
 // The voxel index range [i0, i1] (per axis, clamped) that the box [lo, hi] overlaps.
 void voxelRange(const OccluderGrid& g, const vec3& lo, const vec3& hi, glm::ivec3& i0,

@@ -536,7 +536,7 @@ TEST(LightBuffer, EndSlabsFollowTheOccludersReach) {
   // A triangle is bounded by its corners (not by its extent about its first), a box by its
   // corners, a sphere by its radius; a NaN occluder is left out; no occluder, no bounds.
   vec3 lo(7.0f), hi(7.0f);
-  EXPECT_FALSE(occluderBounds({}, lo, hi));
+  EXPECT_FALSE(occluderBounds(std::vector<GpuOccluder>{}, lo, hi));
   EXPECT_EQ(lo, vec3(7.0f));
   const std::vector<GpuOccluder> occluders = {
       triangleOccluder(vec3(0, 0, 0), vec3(4, 0, 0), vec3(0, 3, 0)),
