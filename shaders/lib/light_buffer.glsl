@@ -225,6 +225,18 @@ float groupTriangleReach(float tOLo, float tOHi, float lo, float hi, float ta, f
   return 1.0f;
 }
 
+// lightTriangleFloor for such a group, whose light triangles lie within [0, 1] on the axis: a
+// bound from below of each one's weight at the near end of [ta, tb]. Past B (tOLo > 1) the
+// weight (ta - h) / (tO - h) of a triangle over [lo', h] is monotone in h (rising where ta > tO,
+// falling where ta < tO), so at least its value at h = 0 or h = 1, and each of those falls as tO
+// grows (ta > 1; else the weight is at most 0 at h = 1): the least of the two at tOHi. Before A
+// the same mirrored. Elsewhere 0 (some apex may lie within the light's span).
+float groupTriangleFloor(float tOLo, float tOHi, float ta, float tb) {
+  if (tOLo > 1.0f) return min(ta / tOHi, (ta - 1.0f) / (tOHi - 1.0f));
+  if (tOHi < 0.0f) return min(tb / tOLo, (1.0f - tb) / (1.0f - tOLo));
+  return 0.0f;
+}
+
 // Subtracts what the occluders listed in one cell hide, adds the occluders tested to tested and
 // takes the entries passed from budget (one counter of each for all of a fragment's cells, so
 // that no register holds a count per cell; the walk stops where the budget ends). The cell

@@ -31,6 +31,10 @@ struct Box {
 struct TileCone {
   float tOLo = 0.0f, tOHi = 0.0f;
   float reach = 0.0f;
+  // A bound from below of every apex's reach (its distance to the axis with margin, as the
+  // fragment makes it): of the box's distance to the axis, at least its centre's less its
+  // half-diagonal.
+  float reachLo = 0.0f;
   int firstSector = 0, sectors = 0;  // sectors firstSector.. (mod S)
   // The wedge of the angles the apexes span (narrower than whole sectors): inside where the
   // offset from A has dot >= 0 with both normals. Only when it spans less than pi.
@@ -113,6 +117,12 @@ TileCone tileCone(const GpuLinearLight& light, glm::vec3 lo, glm::vec3 hi, bool 
   c.tOLo = float(tLo);
   c.tOHi = float(tHi);
   c.reach = float(std::sqrt(reach2) * (1.0 + LINEA_REACH_MARGIN));
+  {
+    const double along = glm::dot(centre, ab) / ab2;
+    const double near = glm::length(centre - along * ab) - glm::length(0.5 * (c.hi - c.lo));
+    // Less a little for the rounding of the fragment's distance (float).
+    c.reachLo = float(std::max(0.0, near) * (1.0 - 1e-5) * (1.0 + LINEA_REACH_MARGIN));
+  }
   const int S = light.cells.y;
   c.sectors = S;
   if (everySector) return c;
@@ -243,11 +253,20 @@ struct Occluders {
 
 // The cone test of the tile's light triangles (groupTriangleReach) for an entry. Inlined: called
 // for every entry the lists visit, out of line it cost the library's lists 5%.
+// With the near side's (groupTriangleFloor), as outsideLightTriangle makes it for each
+// fragment: an occluder wholly past every apex, or nearer to the axis than every triangle's near
+// edge, is left out (where every apex lies beyond one end of the light, a third of the library's
+// entries that each pixel walked past).
 [[gnu::always_inline]] inline bool withinCone(const GpuCellEntry& e, const TileCone& c) {
   const glm::vec2 t = unpackAxialExtent(e.axialExtent);
-  return e.axisDistance <=
-         c.reach *
-             (shared::groupTriangleReach(c.tOLo, c.tOHi, 0.0f, 1.0f, t.x, t.y) + LINEA_CONE_SLACK);
+  if (!(e.axisDistance <=
+        c.reach *
+            (shared::groupTriangleReach(c.tOLo, c.tOHi, 0.0f, 1.0f, t.x, t.y) + LINEA_CONE_SLACK)))
+    return false;
+  const float floor = shared::groupTriangleFloor(c.tOLo, c.tOHi, t.x, t.y);
+  return !(floor > 1.0f + LINEA_CONE_SLACK ||
+           shared::entryAxisDistanceMax(e) * (1.0f + 2.0f * LINEA_REACH_MARGIN) <
+               c.reachLo * (floor - LINEA_CONE_SLACK));
 }
 
 bool outsideWedge(const Occluders& occluders, std::uint32_t i, const TileCone& c) {

@@ -306,6 +306,51 @@ TEST(TileLists, EmptyTilesListNothingAndTheGridCoversTheImage) {
   EXPECT_TRUE(buildTileLists(buffers, lights, 0, {nothing.data(), 10, 7}, 4).cells.empty());
 }
 
+// The tiles' cone tests bound each fragment's (outsideLightTriangle, light_buffer.glsl): for
+// every apex tO in [tOLo, tOHi] and every visible span [lo, hi] within [0, 1], the group's reach
+// is at least the fragment's (lightTriangleReach) and its near side's weight, where positive, at
+// most the fragment's (lightTriangleFloor), to float rounding, far below the slack the tests add.
+TEST(TileLists, TheGroupsConeBoundsEachFragmentsCone) {
+  std::mt19937 rng(12);
+  std::uniform_real_distribution<float> U(0.0f, 1.0f);
+  int floors = 0;
+  for (int trial = 0; trial < 200000; ++trial) {
+    // Apexes beyond either end, around it or within the light; extents anywhere near.
+    const float where = U(rng);
+    const float base = where < 0.4f   ? 1.0f + 4.0f * U(rng)
+                       : where < 0.8f ? -4.0f * U(rng)
+                                      : -0.5f + 2.0f * U(rng);
+    const float tOLo = base, tOHi = base + 0.3f * U(rng) * U(rng);
+    const float tO = tOLo + (tOHi - tOLo) * U(rng);
+    float lo = U(rng), hi = U(rng);
+    if (lo > hi) std::swap(lo, hi);
+    if (trial % 4 == 0) lo = 0.0f, hi = 1.0f;
+    float ta = -5.0f + 11.0f * U(rng), tb = ta + 2.0f * U(rng) * U(rng);
+    const shared::LightCone cone = shared::lightConeOf(tO, lo, hi);
+    const float reach = shared::lightTriangleReach(cone, ta, tb);
+    const float groupReach = shared::groupTriangleReach(tOLo, tOHi, 0.0f, 1.0f, ta, tb);
+    // (Where the apex lies within [0, 1] but beyond the span's end, the fragment's bound is 1
+    // past its apex, looser than its triangle, which the group's follows.)
+    if ((tO >= lo && tO <= hi) || tO > 1.0f || tO < 0.0f) {
+      ASSERT_GE(groupReach, reach - 1e-5f * (1.0f + reach))
+          << "tO " << tO << " in [" << tOLo << ", " << tOHi << "], span [" << lo << ", " << hi
+          << "], extent [" << ta << ", " << tb << "]";
+    }
+    const float floor = shared::lightTriangleFloor(cone, ta, tb);
+    const float groupFloor = shared::groupTriangleFloor(tOLo, tOHi, ta, tb);
+    // Where it is positive (a weight of 0 or less rules nothing out).
+    if (groupFloor > 0.0f) {
+      ASSERT_LE(groupFloor, floor + 1e-5f * (1.0f + std::abs(floor)))
+          << "tO " << tO << " in [" << tOLo << ", " << tOHi << "], span [" << lo << ", " << hi
+          << "], extent [" << ta << ", " << tb << "]";
+    }
+    floors += groupFloor > 0.0f;
+  }
+  // The near side's bound is not vacuous: it is positive wherever an extent lies between the
+  // light and every apex.
+  EXPECT_GT(floors, 20000);
+}
+
 TEST(TileLists, DefaultTileSizeFollowsTheSectorsAndTheRasteriser) {
   EXPECT_EQ(defaultTileSize(1, true), kDefaultTileSize);
   EXPECT_EQ(defaultTileSize(72, true), kDefaultTileSize);
