@@ -120,7 +120,10 @@ TileCone tileCone(const GpuLinearLight& light, glm::vec3 lo, glm::vec3 hi, bool 
   {
     const double along = glm::dot(centre, ab) / ab2;
     const double near = glm::length(centre - along * ab) - glm::length(0.5 * (c.hi - c.lo));
-    // Less a little for the rounding of the fragment's distance (float).
+    // The fragment's float distance errs by a few float steps of |O - A| (not of the distance):
+    // what covers that is the room the box was grown by beyond the apexes
+    // (growForShadowOrigins: the clearance's term, 1% of the bias's, 4e-6 of the extent), as for
+    // tOLo and tOHi; the factor below only rounds the float conversion down.
     c.reachLo = float(std::max(0.0, near) * (1.0 - 1e-5) * (1.0 + LINEA_REACH_MARGIN));
   }
   const int S = light.cells.y;

@@ -56,13 +56,102 @@ std::vector<vec4> randomPositions(std::mt19937& rng, const test::RandomScene& s,
   return image;
 }
 
+// What every fragment-light of the image needs of its tile's lists (buildTileLists over
+// `buffers`, whose cells hold `lights`): each occluder that hides part of its light (brute force,
+// hiddenByOccluder over all of them) is listed, and its shading from the tile's list is that of
+// its own cells, bit for bit (past the walks' bound aside). Normals point roughly at the segment
+// a-b.
+struct TileCounts {
+  long fragments = 0, hiding = 0, listed = 0, tested = 0, testedOwn = 0, overflowed = 0;
+};
+void printCounts(const TileCounts& n) {
+  std::printf(
+      "%ld fragment-lights, %ld shadowed, %ld overflowed; listed per tile %.1f; tested "
+      "%.1f (own cells %.1f)\n",
+      n.fragments, n.hiding, n.overflowed, double(n.listed) / double(n.fragments),
+      double(n.tested) / double(n.fragments), double(n.testedOwn) / double(n.fragments));
+}
+
+void checkTiles(const std::vector<GpuOccluder>& occluders, const LightBuffers& buffers,
+                const std::vector<GpuLinearLight>& lights,
+                const std::vector<std::pair<vec3, vec3>>& segments, const std::vector<vec4>& image,
+                int w, int h, int tileSize, vec3 sa, vec3 sb, std::mt19937& rng, TileCounts& n) {
+  std::uniform_real_distribution<float> U(0.0f, 1.0f);
+  const ChebFit fit = fitSpecularLobe(16.0f, {});
+  const TileLists tiles =
+      buildTileLists(buffers, lights, int(lights.size()), {image.data(), w, h}, tileSize);
+  ASSERT_EQ(tiles.tilesX, (w + tileSize - 1) / tileSize);
+  ASSERT_EQ(tiles.tilesY, (h + tileSize - 1) / tileSize);
+  ASSERT_EQ(tiles.cells.size(), std::size_t(tiles.tilesX * tiles.tilesY) * lights.size());
+  // The lighting pass's buffers: the light buffer's cells and entries, then the tiles'.
+  std::vector<GpuCell> cells = buffers.cells;
+  std::vector<GpuCellEntry> entries = buffers.entries;
+  for (GpuCell c : tiles.cells) {
+    ASSERT_LE(std::size_t(c.first) + c.count, tiles.entries.size());
+    c.first += unsigned(buffers.entries.size());
+    cells.push_back(c);
+  }
+  entries.insert(entries.end(), tiles.entries.begin(), tiles.entries.end());
+  const shared::ShadowBufferBinding bind(
+      {lights.data(), occluders.data(), cells.data(), entries.data()});
+  for (int y = 0; y < h; ++y) {
+    for (int x = 0; x < w; ++x) {
+      const vec4 px = image[std::size_t(y) * std::size_t(w) + std::size_t(x)];
+      if (px.w == 0.0f) continue;
+      const vec3 P(px);
+      const vec3 N =
+          glm::normalize(glm::normalize(glm::mix(sa, sb, U(rng)) - P) + 0.8f * randomUnit(rng));
+      const vec3 R = randomUnit(rng);
+      for (std::size_t k = 0; k < lights.size(); ++k) {
+        const auto& [a, b] = segments[k];
+        float t0, t1;
+        vec3 O;
+        shared::LightPlane lp;
+        if (!test::fragmentLightPlane(P, N, a, b, t0, t1, O, lp)) continue;
+        ++n.fragments;
+        std::set<unsigned> hides;
+        for (std::size_t i = 0; i < occluders.size(); ++i) {
+          const vec2 hidden = shared::hiddenByOccluder(lp, occluders[i]);
+          if (hidden.x < hidden.y && hidden.y > t0 && hidden.x < t1) hides.insert(unsigned(i));
+        }
+        n.hiding += !hides.empty();
+        const std::size_t cell = tiles.cellOf(x / tileSize, y / tileSize, int(k));
+        std::set<unsigned> inList;
+        const GpuCell c = tiles.cells[cell];
+        for (unsigned e = c.first; e < c.first + c.count; ++e) {
+          inList.insert(tiles.entries[e].occluder & shared::LINEA_ENTRY_INDEX);
+          if (e > c.first) {
+            ASSERT_LE(tiles.entries[e - 1].axisDistance, tiles.entries[e].axisDistance);
+          }
+        }
+        n.listed += c.count;
+        for (unsigned i : hides)
+          ASSERT_TRUE(inList.count(i))
+              << "occluder " << i << " missed for light " << k << " at pixel " << x << "," << y;
+        const vec4 own = shared::linearLightShadowed(P, N, R, lights[k], fit, true);
+        const vec4 got = shared::linearLightShadowedIn(P, N, R, lights[k], fit, true,
+                                                       int(buffers.cells.size() + cell), -1);
+        n.tested += long(got.z);
+        n.testedOwn += long(own.z);
+        // Past the walks' bound a set keeps what the order of its cuts leaves (types.glsl).
+        if (std::fmod(own.w, 2.0f) > 0.5f || std::fmod(got.w, 2.0f) > 0.5f) {
+          ++n.overflowed;
+          continue;
+        }
+        ASSERT_EQ(got.w, own.w) << "truncation differs at " << x << "," << y;
+        ASSERT_EQ(got.x, own.x) << "light " << k << " at " << x << "," << y;
+        ASSERT_EQ(got.y, own.y) << "light " << k << " at " << x << "," << y;
+      }
+    }
+  }
+}
+
 TEST(TileLists, ListEveryOccluderThatHidesAndShadeAsTheFragmentsOwnCells) {
   std::mt19937 rng(77);
   std::uniform_real_distribution<float> U(0.0f, 1.0f);
-  const ChebFit fit = fitSpecularLobe(16.0f, {});
   const int sectorCounts[] = {1, 8, 72};
   const int w = 37, h = 29;  // not a multiple of any tile size
-  long fragments = 0, hiding = 0, listed = 0, tested = 0, testedOwn = 0, overflowed = 0;
+  TileCounts counts;
   for (int scene = 0; scene < 6; ++scene) {
     test::RandomScene s = test::randomScene(rng);
     // Boxes whose edges are a little off orthogonal, as boxOf accepts them from a mesh: a
@@ -112,81 +201,62 @@ TEST(TileLists, ListEveryOccluderThatHidesAndShadeAsTheFragmentsOwnCells) {
     const std::vector<vec4> image = randomPositions(rng, s, w, h);
     // Groups of 4 x 4 tiles, of 2 x 2, and of one (16: the cells walked per tile).
     const int tileSize = scene % 3 == 0 ? 4 : (scene % 3 == 1 ? 8 : 16);
-    const TileLists tiles =
-        buildTileLists(buffers, lights, int(lights.size()), {image.data(), w, h}, tileSize);
-    ASSERT_EQ(tiles.tilesX, (w + tileSize - 1) / tileSize);
-    ASSERT_EQ(tiles.tilesY, (h + tileSize - 1) / tileSize);
-    ASSERT_EQ(tiles.cells.size(), std::size_t(tiles.tilesX * tiles.tilesY) * lights.size());
-    // The lighting pass's buffers: the light buffer's cells and entries, then the tiles'.
-    std::vector<GpuCell> cells = buffers.cells;
-    std::vector<GpuCellEntry> entries = buffers.entries;
-    for (GpuCell c : tiles.cells) {
-      ASSERT_LE(std::size_t(c.first) + c.count, tiles.entries.size());
-      c.first += unsigned(buffers.entries.size());
-      cells.push_back(c);
-    }
-    entries.insert(entries.end(), tiles.entries.begin(), tiles.entries.end());
-    const shared::ShadowBufferBinding bind(
-        {lights.data(), buffers.occluders.data(), cells.data(), entries.data()});
-
-    for (int y = 0; y < h; ++y) {
-      for (int x = 0; x < w; ++x) {
-        const vec4 px = image[std::size_t(y) * std::size_t(w) + std::size_t(x)];
-        if (px.w == 0.0f) continue;
-        const vec3 P(px);
-        const vec3 N =
-            glm::normalize(glm::normalize(glm::mix(s.a, s.b, U(rng)) - P) + 0.8f * randomUnit(rng));
-        const vec3 R = randomUnit(rng);
-        for (std::size_t k = 0; k < lights.size(); ++k) {
-          const auto& [a, b] = segments[k];
-          float t0, t1;
-          vec3 O;
-          shared::LightPlane lp;
-          if (!test::fragmentLightPlane(P, N, a, b, t0, t1, O, lp)) continue;
-          ++fragments;
-          std::set<unsigned> hides;
-          for (std::size_t i = 0; i < s.occluders.size(); ++i) {
-            const vec2 hidden = shared::hiddenByOccluder(lp, s.occluders[i]);
-            if (hidden.x < hidden.y && hidden.y > t0 && hidden.x < t1) hides.insert(unsigned(i));
-          }
-          hiding += !hides.empty();
-          const std::size_t cell = tiles.cellOf(x / tileSize, y / tileSize, int(k));
-          std::set<unsigned> inList;
-          const GpuCell c = tiles.cells[cell];
-          for (unsigned e = c.first; e < c.first + c.count; ++e) {
-            inList.insert(tiles.entries[e].occluder & shared::LINEA_ENTRY_INDEX);
-            if (e > c.first) {
-              ASSERT_LE(tiles.entries[e - 1].axisDistance, tiles.entries[e].axisDistance);
-            }
-          }
-          listed += c.count;
-          for (unsigned i : hides)
-            ASSERT_TRUE(inList.count(i))
-                << "occluder " << i << " missed for light " << k << " at pixel " << x << "," << y;
-          const vec4 own = shared::linearLightShadowed(P, N, R, lights[k], fit, true);
-          const vec4 got = shared::linearLightShadowedIn(P, N, R, lights[k], fit, true,
-                                                         int(buffers.cells.size() + cell), -1);
-          tested += long(got.z);
-          testedOwn += long(own.z);
-          // Past the walks' bound a set keeps what the order of its cuts leaves (types.glsl).
-          if (std::fmod(own.w, 2.0f) > 0.5f || std::fmod(got.w, 2.0f) > 0.5f) {
-            ++overflowed;
-            continue;
-          }
-          ASSERT_EQ(got.w, own.w) << "truncation differs at " << x << "," << y;
-          ASSERT_EQ(got.x, own.x) << "light " << k << " at " << x << "," << y;
-          ASSERT_EQ(got.y, own.y) << "light " << k << " at " << x << "," << y;
-        }
-      }
-    }
+    checkTiles(s.occluders, buffers, lights, segments, image, w, h, tileSize, s.a, s.b, rng,
+               counts);
   }
-  std::printf(
-      "%ld fragment-lights, %ld shadowed, %ld overflowed; listed per tile %.1f; tested "
-      "%.1f (own cells %.1f)\n",
-      fragments, hiding, overflowed, double(listed) / double(fragments),
-      double(tested) / double(fragments), double(testedOwn) / double(fragments));
-  EXPECT_GT(hiding, fragments / 4);
-  EXPECT_LT(overflowed, fragments / 100);
+  printCounts(counts);
+  EXPECT_GT(counts.hiding, counts.fragments / 4);
+  EXPECT_LT(counts.overflowed, counts.fragments / 100);
+}
+
+// Fragments beyond an end of the light (where the tiles' cone test has a near side:
+// groupTriangleFloor, TileCone::reachLo), with small spheres on the segments from the light's
+// nearer end to them, some of them almost at the fragment, and the scene moved far from the
+// origin: every sphere that hides anything is listed, and the shading is each pixel's own.
+TEST(TileLists, NearSidesBeyondTheLightsEndsKeepWhatHides) {
+  std::mt19937 rng(31);
+  std::uniform_real_distribution<float> U(0.0f, 1.0f);
+  const int w = 24, h = 16;
+  TileCounts counts;
+  for (int scene = 0; scene < 8; ++scene) {
+    const vec3 offset =
+        randomUnit(rng) * (scene % 4 == 0 ? 0.0f : std::pow(10.0f, float(scene % 4) + 1.0f));
+    const vec3 a = offset, b = offset + randomUnit(rng);
+    const vec3 axis = b - a;
+    // Each 4 x 4 block a small patch past B (or before A), from just past the end to five
+    // lengths beyond, up to three lengths from the axis.
+    std::vector<vec4> image(std::size_t(w) * std::size_t(h), vec4(0.0f));
+    for (int by = 0; by < h; by += 4)
+      for (int bx = 0; bx < w; bx += 4) {
+        const bool pastB = U(rng) < 0.5f;
+        const float t = pastB ? 1.05f + 5.0f * U(rng) : -0.05f - 5.0f * U(rng);
+        vec3 across = glm::normalize(glm::cross(axis, randomUnit(rng)));
+        const vec3 centre = a + t * axis + across * (0.1f + 3.0f * U(rng));
+        const vec3 du = randomUnit(rng) * 0.03f, dv = randomUnit(rng) * 0.03f;
+        for (int y = by; y < by + 4; ++y)
+          for (int x = bx; x < bx + 4; ++x)
+            image[std::size_t(y) * std::size_t(w) + std::size_t(x)] =
+                vec4(centre + float(x - bx) * du + float(y - by) * dv, 1.0f);
+      }
+    // Spheres on segments from points of the light near its nearer end to the pixels, from a
+    // tenth of the way to nearly all of it.
+    std::vector<GpuOccluder> occluders;
+    for (int i = 0; i < 120; ++i) {
+      const vec3 P(image[std::size_t(rng() % image.size())]);
+      const bool pastB = glm::dot(P - a, axis) > 0.0f;
+      const vec3 X = a + (pastB ? 1.0f - 0.3f * U(rng) : 0.3f * U(rng)) * axis;
+      const float f = i % 3 == 0 ? 0.9f + 0.099f * U(rng) : 0.1f + 0.8f * U(rng);
+      occluders.push_back(sphereOccluder(X + f * (P - X), 0.003f + 0.02f * U(rng)));
+    }
+    LightBuffers buffers;
+    buffers.occluders = occluders;
+    const std::vector<GpuLinearLight> lights = {
+        gpuLinearLight(a, b, vec3(1), appendLinearLightCells(buffers, a, b, 72), 72)};
+    checkTiles(occluders, buffers, lights, {{a, b}}, image, w, h, 4, a, b, rng, counts);
+  }
+  printCounts(counts);
+  EXPECT_GT(counts.hiding, counts.fragments / 4);
+  EXPECT_LT(counts.overflowed, counts.fragments / 100);
 }
 
 // With the G-buffer's normals, a tile whose pixels lie on a triangle's plane, facing the light
