@@ -134,11 +134,11 @@ bool tangentPlaneCut(vec3 P, vec3 N, vec3 A, vec3 B, OUT(float) t0, OUT(float) t
 // clearance lift. Computed once per light per fragment (linearLightFrameOf), not once per
 // visible piece.
 struct LinearLightFrame {
-  vec3 P, N, R;   // the shaded point (unlifted), its normal, the reflected view (unit)
-  vec3 A, ab;     // the segment's start and B - A
+  vec3 N, R;      // the shaded point's normal, the reflected view (unit)
+  vec3 toA;       // A from the lifted P: (A - P) - lift, A - P taken first (linearLightFrameOf)
+  vec3 ab;        // B - A
   float L;        // |B - A|
   vec3 u;         // (B - A) / L
-  vec3 lift;      // where the clearance lift moves P (0 outside the clearance)
   vec3 e2;        // unit, from the (lifted) P towards the line, in the light plane
   float d;        // the (lifted) P's distance from the line, at least 1e-30
   float n;        // Phong exponent
@@ -158,10 +158,8 @@ struct LinearLightFrame {
 LinearLightFrame linearLightFrameOf(vec3 P, vec3 N, vec3 R, LightAxis ax, int emission,
                                     ChebFit fit) {
   LinearLightFrame f;
-  f.P = P;
   f.N = N;
   f.R = R;
-  f.A = ax.A;
   f.ab = ax.ab;
   f.L = ax.L;
   f.u = ax.u;
@@ -177,13 +175,17 @@ LinearLightFrame linearLightFrameOf(vec3 P, vec3 N, vec3 R, LightAxis ax, int em
   float foot = -aFromFoot;
   float d = length(w);
   float clearance = ax.clearance;
-  f.lift = vec3(0.0f);
+  // Where the clearance lift moves P (0 outside the clearance).
+  vec3 lift = vec3(0.0f);
   if (d < clearance && foot >= 0.0f && foot <= f.L) {
     vec3 wLifted = d > 0.01f * clearance ? w * (clearance / d)
                                          : -clearance * liftDirection(N, f.u, -w, d, clearance);
-    f.lift = w - wLifted;
+    lift = w - wLifted;
     w = wLifted;
   }
+  // A - P first: exact where P lies near the tube (Sterbenz), so that the pieces' ends keep
+  // their offsets from P however far both lie from the origin (linearLightSegment).
+  f.toA = (ax.A - P) - lift;
   f.d = max(length(w), 1e-30f);
   f.e2 = w / f.d;
   f.nearLine = f.d < 0.99f * clearance;
@@ -237,7 +239,6 @@ vec2 linearLightSegment(LinearLightFrame f, float ta, float tb, bool horizonA, b
                         ChebFit fit) {
   float subLength = (tb - ta) * f.L;
   if (!(subLength > 0.0f)) return vec2(0.0f);
-  vec3 P = f.P;
   vec3 N = f.N;
   vec3 R = f.R;
   vec3 u = f.u;
@@ -245,8 +246,11 @@ vec2 linearLightSegment(LinearLightFrame f, float ta, float tb, bool horizonA, b
   float d = f.d;
   bool cylinder = f.emission == LINEA_EMISSION_CYLINDER;
 
-  vec3 l0 = f.A + ta * f.ab - P - f.lift;
-  vec3 l1 = f.A + tb * f.ab - P - f.lift;
+  // From the lifted P to the piece's ends, from toA. (A + t (B - A) rounded first, then less P,
+  // lost the ends' offsets far from the origin: at coordinates of 3e4 an end 0.5 mm from P came
+  // out at P itself, and the diffuse term 0 / 0.)
+  vec3 l0 = f.toA + ta * f.ab;
+  vec3 l1 = f.toA + tb * f.ab;
   float r0 = length(l0);
   float r1 = length(l1);
   // |l0 x l1| = d * subLength.

@@ -212,6 +212,30 @@ TEST_P(Traps, FarAwayAndExtremeLengths) {
   }
 }
 
+TEST_P(Traps, NearTheLineFarFromTheOrigin) {
+  // A point 0.5 mm from the tube's line at coordinates of 3e4, where a float's step is 2-4 mm
+  // (a review's case: the tangent plane's cut fell on the point itself, and the diffuse term
+  // came out 0 / 0), then the same tube and normal farther from the line: finite and not
+  // negative at every distance; within 1/256 from about 30 float steps of the coordinates on
+  // (nearer, the float pipeline's rounding of the frame reaches several percent: README,
+  // Conventions and limits).
+  const dvec3 P(-6159.99414, 5656.02393, 28809.6953), N(0.388370782, -0.87262094, 0.296143115);
+  const dvec3 A(-6159.99121, 5656.06055, 28809.6816), B(-6160.0791, 5654.87988, 28810.1074);
+  const dvec3 V = glm::normalize(dvec3(0.3, 0.2, 1.0));
+  const dvec3 u = glm::normalize(B - A);
+  const dvec3 w = glm::normalize((A + glm::dot(P - A, u) * u) - P);
+  for (double d : {0.0, 1e-3, 1e-2, 0.1, 0.3}) {
+    // Moved away from the line along the perpendicular (rounded to float, as a G-buffer holds P).
+    const Config c{dvec3(vec3(P - d * w)), N, V, A, B, 64.0};
+    const vec2 got =
+        eval(vec3(c.P), vec3(N), vec3(2.0 * glm::dot(N, V) * N - V), vec3(A), vec3(B), fit64);
+    EXPECT_TRUE(std::isfinite(got.x) && std::isfinite(got.y)) << d;
+    EXPECT_GE(got.x, 0.0f) << d;
+    EXPECT_GE(got.y, 0.0f) << d;
+    if (d >= 0.1) check(c, fit64, "near the line, far from the origin");
+  }
+}
+
 TEST_P(Traps, ShininessRange) {
   for (double n : {1.0, 2.0, 10.0, 100.0, 1000.0, 10000.0}) {
     const ChebFit fit = fitOf(n);
