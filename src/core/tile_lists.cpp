@@ -258,8 +258,8 @@ struct Occluders {
 // for every entry the lists visit, out of line it cost the library's lists 5%.
 // With the near side's (groupTriangleFloor), as outsideLightTriangle makes it for each
 // fragment: an occluder wholly past every apex, or nearer to the axis than every triangle's near
-// edge, is left out (where every apex lies beyond one end of the light, a third of the library's
-// entries that each pixel walked past).
+// edge, is left out. (Each of the library's pixels rules out a third of the entries it visits so;
+// at the tiles the hull's planes rule nearly all of those out too, later and at more cost.)
 [[gnu::always_inline]] inline bool withinCone(const GpuCellEntry& e, const TileCone& c) {
   const glm::vec2 t = unpackAxialExtent(e.axialExtent);
   if (!(e.axisDistance <=
