@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <atomic>
 #include <cmath>
+#include <cstring>
 #include <iterator>
 #include <limits>
 #include <thread>
@@ -26,15 +27,19 @@ struct Box {
   bool empty() const { return lo.x > hi.x; }
 };
 
-// What the tile's fragments share for one light: the apexes' axial range, their largest
-// distance to the axis (with margin) and the sectors they fall in.
-struct TileCone {
+// Bounds of a group of apexes O (a tile's, or one pixel's as rounding may move it) that the cone
+// test reads (withinCone): their axial range and their largest distance to the axis (with margin).
+struct ApexRange {
   float tOLo = 0.0f, tOHi = 0.0f;
   float reach = 0.0f;
   // A bound from below of every apex's reach (its distance to the axis with margin, as the
-  // fragment makes it): of the box's distance to the axis, at least its centre's less its
+  // fragment makes it): of a box's distance to the axis, at least its centre's less its
   // half-diagonal.
   float reachLo = 0.0f;
+};
+
+// What the tile's fragments share for one light: the apexes' bounds and the sectors they fall in.
+struct TileCone : ApexRange {
   int firstSector = 0, sectors = 0;  // sectors firstSector.. (mod S)
   // The wedge of the angles the apexes span (narrower than whole sectors): inside where the
   // offset from A has dot >= 0 with both normals. Only when it spans less than pi.
@@ -56,6 +61,13 @@ struct TileCone {
 };
 
 glm::dvec2 hullExtent(const TileCone& c, const glm::dvec3& n);
+
+// The slack of a test against a half-plane through the light's axis, in length: what the
+// fragment's float tests against its light plane can err by (A the light's end, ab2 its length
+// squared).
+double wedgeSlack(const glm::dvec3& A, double ab2) {
+  return 1e-4 * std::sqrt(ab2) + 1e-6 * glm::length(A);
+}
 
 // The cone of the tile whose points lie in lo..hi; with sectors, also the sectors to walk.
 TileCone tileCone(const GpuLinearLight& light, glm::vec3 lo, glm::vec3 hi, bool sectors) {
@@ -136,7 +148,7 @@ TileCone tileCone(const GpuLinearLight& light, glm::vec3 lo, glm::vec3 hi, bool 
   c.a = A;
   c.nLo = (-pLo.y * e1 + pLo.x * e2) / glm::length(pLo);
   c.nHi = (pHi.y * e1 - pHi.x * e2) / glm::length(pHi);
-  c.slack = 1e-4 * std::sqrt(ab2) + 1e-6 * glm::length(A);
+  c.slack = wedgeSlack(A, ab2);
   if (!sectors) return c;
   // Padded as the cells pad an occluder's angles (kSectorAnglePad).
   const double scale = double(S) / (2.0 * kPi);
@@ -219,7 +231,41 @@ struct Occluders {
       }
       boxes.push_back(b);
     }
+    supports.resize(occluders.size());
+    for (std::size_t i = 0; i < occluders.size(); ++i) {
+      const GpuOccluder& o = occluders[i];
+      const int kind = shared::occluderKind(o);
+      Support& u = supports[i];
+      double size = 0.0;
+      auto add = [&](int k, const glm::dvec3& p) {
+        u.v[k] = glm::vec3(p);
+        size += std::abs(p.x) + std::abs(p.y) + std::abs(p.z);
+      };
+      add(0, glm::dvec3(o.p0));
+      if (kind == shared::LINEA_OCCLUDER_BOX) {
+        u.box = true;
+        for (int k = 0; k < 3; ++k) add(k + 1, box(std::uint32_t(i)).edge[k]);
+      } else if (kind == shared::LINEA_OCCLUDER_SPHERE) {
+        u.radius = o.p1.x;
+      } else if (slot[i] >= 0) {
+        u.corners = 4;
+        add(1, glm::dvec3(o.p1));
+        add(2, glm::dvec3(o.p2));
+        add(3, plane(std::uint32_t(i)).fourth);
+      }
+      u.size = float(size);
+    }
   }
+  // Each occluder in float, as the per-pixel plane test reads it (keepWhatSomePixelNeeds): a
+  // box's centre and half-edges, a polygon's corners, a sphere's centre and radius; `size`, the
+  // sum of their coordinates' magnitudes, bounds what float dot products of them round by.
+  struct Support {
+    glm::vec3 v[4];
+    float radius = 0.0f, size = 0.0f;
+    int corners = 0;  // 4 for a polygon (a triangle's third repeated), else 0
+    bool box = false;
+  };
+  std::vector<Support> supports;
   const GpuOccluder& operator[](std::uint32_t i) const { return all[i]; }
   const Box& box(std::uint32_t i) const { return boxes[std::size_t(slot[i])]; }
   const Plane& plane(std::uint32_t i) const { return planes[std::size_t(slot[i])]; }
@@ -260,7 +306,7 @@ struct Occluders {
 // fragment: an occluder wholly past every apex, or nearer to the axis than every triangle's near
 // edge, is left out. (Each of the library's pixels rules out a third of the entries it visits so;
 // at the tiles the hull's planes rule nearly all of those out too, later and at more cost.)
-[[gnu::always_inline]] inline bool withinCone(const GpuCellEntry& e, const TileCone& c) {
+[[gnu::always_inline]] inline bool withinCone(const GpuCellEntry& e, const ApexRange& c) {
   const glm::vec2 t = unpackAxialExtent(e.axialExtent);
   if (!(e.axisDistance <=
         c.reach *
@@ -559,6 +605,176 @@ void filterList(const Occluders& occluders, const TileCone& c,
   }
 }
 
+// Eight floats, as one AVX register holds them (GCC's and Clang's vector extensions: two SSE2
+// registers on x86-64 without AVX, plain code elsewhere), and their lanes' comparisons (-1 true,
+// 0 false). Aligned as floats four at a time, as std::vector's memory is.
+typedef float Float8 __attribute__((vector_size(32), aligned(16)));
+typedef std::int32_t Mask8 __attribute__((vector_size(32), aligned(16)));
+
+// The shaded pixels' apexes of a tile for one light, as the per-pixel test of the tile's list
+// reads them (keepWhatSomePixelNeeds): for each, the cone test's bounds over the cube of what O
+// can be (P within the tile's pad, as for the tile's box) and the light plane through the axis
+// and P, with the most that O's plane can lie off it within the cone. A tile's box spans its
+// pixels' depths (a depth edge, a grazing floor), and its cone and wedge reach much farther than
+// any one pixel's. In lanes of eight (the last apex repeated to fill them: any lane that passes
+// is what counts).
+struct PixelApexes {
+  int count = 0;  // apexes, a multiple of 8
+  // groupTriangleReach and groupTriangleFloor (lo = 0, hi = 1) over [tOLo, tOHi], with their
+  // divisions made once: 1 / tOLo where tOLo > 0 (else 0), 1 / (1 - tOHi) where tOHi < 1; past
+  // B (pastB: -1) the floor is min(ta floor1, (ta - 1) floor2), before A min(tb floor1,
+  // (1 - tb) floor2) (floor1 = floor2 = 0 where some apex lies within the span: floor 0).
+  // The light plane: its unit normal n and the slack of its test (infinite: none, where P lies
+  // within 2 sqrt(3) pads of the axis).
+  struct Lanes {
+    Float8 tOLo, tOHi, reach, reachLo, perLo, perHi, floor1, floor2;
+    Mask8 pastB;
+    Float8 nx, ny, nz, slack;
+  };
+  std::vector<Lanes> lanes;
+  glm::vec3 a;         // the light's end A, from which the plane test measures
+  float aSize = 0.0f;  // the sum of A's coordinates' magnitudes
+};
+
+// The apexes of the tile's shaded pixels (tileAbovePlane's: drawn, finite, not a tube) into out.
+void pixelApexes(const TilePixels& px, const TileCone& c, PixelApexes& out) {
+  out.count = 0;
+  out.lanes.clear();
+  out.a = glm::vec3(c.lightA);
+  out.aSize = std::abs(out.a.x) + std::abs(out.a.y) + std::abs(out.a.z);
+  const glm::dvec3 ab = c.lightB - c.lightA;
+  const double ab2 = glm::dot(ab, ab);
+  if (!(ab2 > 0.0)) return;
+  // The cube of half-size pad around P: its axial range, and its corners within sqrt(3) pads.
+  const double corner = std::sqrt(3.0) * c.pad;
+  const double spread = c.pad * (std::abs(ab.x) + std::abs(ab.y) + std::abs(ab.z)) / ab2;
+  const double floatSlack = wedgeSlack(c.lightA, ab2), abLength = std::sqrt(ab2);
+  const PositionImage& im = *px.image;
+  PixelApexes::Lanes l{};
+  for (int y = px.y0; y < px.y1; ++y)
+    for (int x = px.x0; x < px.x1; ++x) {
+      const std::size_t i = std::size_t(y) * std::size_t(im.width) + std::size_t(x);
+      const glm::vec4& p = im.pixels[i];
+      if (p.w == 0.0f || !std::isfinite(p.x) || !std::isfinite(p.y) || !std::isfinite(p.z))
+        continue;
+      if (im.normals && im.normals[i].w < 0.0f) continue;
+      const glm::dvec3 d = glm::dvec3(p) - c.lightA;
+      const double along = glm::dot(d, ab) / ab2;
+      const glm::dvec3 perp = d - along * ab;
+      const double dist = glm::length(perp);
+      const float lo = float(along - spread), hi = float(along + spread);
+      const int k = out.count % 8;
+      l.tOLo[k] = lo;
+      l.tOHi[k] = hi;
+      // As tileCone's, from the cube's corners' bounds (the fragment's rounding is in the pad).
+      l.reach[k] = float((dist + corner) * (1.0 + LINEA_REACH_MARGIN));
+      l.reachLo[k] =
+          float(std::max(0.0, dist - corner) * (1.0 - 1e-5) * (1.0 + LINEA_REACH_MARGIN));
+      l.perLo[k] = lo > 0.0f ? 1.0f / lo : 0.0f;
+      l.perHi[k] = hi < 1.0f ? 1.0f / (1.0f - hi) : 0.0f;
+      l.pastB[k] = lo > 1.0f ? -1 : 0;
+      l.floor1[k] = lo > 1.0f ? 1.0f / hi : (hi < 0.0f ? 1.0f / lo : 0.0f);
+      l.floor2[k] = lo > 1.0f ? 1.0f / (hi - 1.0f) : (hi < 0.0f ? 1.0f / (1.0f - lo) : 0.0f);
+      // O's half-plane turns from P's by at most asin(corner / dist) about the axis: a point of
+      // its light triangle (within dist + corner of the axis) then lies within
+      // (dist + corner) corner / dist of P's plane; the wedge's slack covers the fragment's
+      // float tests, as the tile's wedge's.
+      // (ab x perp is ab's length times dist long: the two are orthogonal.)
+      const glm::dvec3 n = glm::cross(ab, perp) / (abLength * dist);
+      const bool plane = dist > 2.0 * corner;
+      l.nx[k] = float(n.x);
+      l.ny[k] = float(n.y);
+      l.nz[k] = float(n.z);
+      l.slack[k] = plane ? float((dist + corner) * corner / dist + floatSlack)
+                         : std::numeric_limits<float>::infinity();
+      if (++out.count % 8 == 0) out.lanes.push_back(l);
+    }
+  if (out.count % 8 == 0) return;
+  for (int k = out.count % 8, last = k - 1; k < 8; ++k, ++out.count) {
+    for (Float8* v : {&l.tOLo, &l.tOHi, &l.reach, &l.reachLo, &l.perLo, &l.perHi, &l.floor1,
+                      &l.floor2, &l.nx, &l.ny, &l.nz, &l.slack})
+      (*v)[k] = (*v)[last];
+    l.pastB[k] = l.pastB[last];
+  }
+  out.lanes.push_back(l);
+}
+
+// Leaves out of a tile's list what no pixel of it can need: entries that every pixel's cone test
+// rules out (withinCone's, with the pixel's light triangle at its widest, the whole tube) or that
+// lie wholly off every pixel's light plane (the light triangle lies in it: such an occluder hides
+// nothing). What each pixel would test of the list is kept, so its image is the same; in the
+// library a pixel-light then visits 4.9 entries of its tile's list instead of 12.2.
+// Whether some pixel of the tile may need entry e (somewhere in its cone and off no light plane
+// of it by more than the slack). Cloned for AVX2 where the machine has it (eight lanes at once).
+__attribute__((target_clones("avx2", "default"))) bool somePixelNeeds(const Occluders& occluders,
+                                                                      const PixelApexes& px,
+                                                                      const GpuCellEntry& e) {
+  const Float8 zero{}, one = zero + 1.0f;
+  const glm::vec2 t = unpackAxialExtent(e.axialExtent);
+  const Float8 ta = zero + t.x, tb = zero + t.y, axisDistance = zero + e.axisDistance;
+  const Float8 far = zero + shared::entryAxisDistanceMax(e) * (1.0f + 2.0f * LINEA_REACH_MARGIN);
+  // The occluder from A (Occluders::Support), with what float dot products of its vectors and of
+  // A's round by to spare.
+  const Occluders::Support& u = occluders.supports[e.occluder];
+  glm::vec3 v[4] = {u.v[0] - px.a, u.v[1], u.v[2], u.v[3]};
+  const int corners = u.corners;
+  for (int k = 1; k < corners; ++k) v[k] -= px.a;
+  const Float8 rounding = zero + (2e-6f * (u.size + 4.0f * px.aSize) + u.radius);
+  for (const PixelApexes::Lanes& l : px.lanes) {
+    // withinCone in eight lanes (the same bounds: NaN rules nothing out).
+    Float8 left = tb * l.perLo, right = (one - ta) * l.perHi;
+    left = l.tOLo > zero ? (left > zero ? left : zero) : one;
+    right = l.tOHi < one ? (right > zero ? right : zero) : one;
+    const Float8 w = tb < l.tOLo ? left : (ta > l.tOHi ? right : one);
+    const Float8 x = l.pastB ? ta : tb, y = l.pastB ? ta - one : one - tb;
+    const Float8 x1 = x * l.floor1, y2 = y * l.floor2;
+    const Float8 floor = y2 < x1 ? y2 : x1;
+    Mask8 out = (axisDistance > l.reach * (w + LINEA_CONE_SLACK)) |
+                (floor > one + LINEA_CONE_SLACK) | (far < l.reachLo * (floor - LINEA_CONE_SLACK));
+    // The occluder's extent along the light plane's normal, against the plane's slack.
+    Float8 lo, hi;
+    if (corners == 0) {
+      Float8 d[4];
+      for (int k = 0; k < 4; ++k) d[k] = v[k].x * l.nx + v[k].y * l.ny + v[k].z * l.nz;
+      const Float8 centre = d[0];
+      Float8 r = zero;
+      if (u.box)
+        for (int k = 1; k < 4; ++k) r += d[k] < 0.0f ? -d[k] : d[k];
+      lo = centre - r;
+      hi = centre + r;
+    } else {
+      lo = hi = v[0].x * l.nx + v[0].y * l.ny + v[0].z * l.nz;
+      for (int k = 1; k < corners; ++k) {
+        const Float8 d = v[k].x * l.nx + v[k].y * l.ny + v[k].z * l.nz;
+        lo = d < lo ? d : lo;
+        hi = d > hi ? d : hi;
+      }
+    }
+    const Float8 slack = l.slack + rounding;
+    out |= (lo > slack) | (hi < -slack);
+    // Every lane out: the lanes' bits all set (folded in 64-bit words, no lane extracted).
+    std::uint64_t q[4];
+    std::memcpy(q, &out, sizeof q);
+    if ((q[0] & q[1] & q[2] & q[3]) != ~std::uint64_t(0)) return true;
+  }
+  return false;
+}
+
+// Leaves out of a tile's list what no pixel of it can need (somePixelNeeds): entries that every
+// pixel's cone test rules out (withinCone's, with the pixel's light triangle at its widest, the
+// whole tube) or that lie wholly off every pixel's light plane (the light triangle lies in it:
+// such an occluder hides nothing). What each pixel would test of the list is kept, so its image
+// is the same; in the library a pixel-light then visits 4.9 entries of its tile's list instead
+// of 12.2.
+void keepWhatSomePixelNeeds(const Occluders& occluders, const PixelApexes& px,
+                            std::vector<GpuCellEntry>& list) {
+  if (px.count == 0) return;  // no pixel shaded: every light triangle is empty
+  std::size_t kept = 0;
+  for (const GpuCellEntry& e : list)
+    if (somePixelNeeds(occluders, px, e)) list[kept++] = e;
+  list.resize(kept);
+}
+
 // The order of a tile's list: by distance to the axis, then by occluder (the pieces' bits
 // aside).
 bool nearerToTheAxis(const GpuCellEntry& x, const GpuCellEntry& y) {
@@ -711,6 +927,7 @@ void buildTileLists(const LightBuffers& buffers, const std::vector<GpuLinearLigh
     std::vector<GpuCellEntry> groupLists[2], tileLists[2], list;
     std::vector<unsigned> ruledOut;
     std::vector<TileCone> cones;
+    PixelApexes apexes;
     for (int gy; (gy = next++) < groupsY;) {
       Rows& r = rows[std::size_t(gy)];
       for (int gx = 0; gx < groupsX; ++gx) {
@@ -750,6 +967,11 @@ void buildTileLists(const LightBuffers& buffers, const std::vector<GpuLinearLigh
               for (int kind = 0; kind < 2; ++kind)
                 filterList(occluders, *cone, groupLists[kind], tileLists[kind], facing,
                            image.normals ? &pixels : nullptr);
+              if (!tileLists[0].empty() || !tileLists[1].empty()) {
+                pixelApexes(pixels, *cone, apexes);
+                for (int kind = 0; kind < 2; ++kind)
+                  keepWhatSomePixelNeeds(occluders, apexes, tileLists[kind]);
+              }
               markPieces(occluders, *cone, tileLists[0]);
               // One list of both kinds, by distance to the axis: the fragment walks it in one
               // loop (on a SIMD rasteriser each loop's body runs at least once).

@@ -146,6 +146,33 @@ void checkTiles(const std::vector<GpuOccluder>& occluders, const LightBuffers& b
   }
 }
 
+// A unit light at the origin (scene % 4 == 0) or 10^2, 10^3, 10^4 from it, pointing anywhere.
+std::pair<vec3, vec3> unitLightFarOut(std::mt19937& rng, int scene) {
+  const vec3 offset =
+      randomUnit(rng) * (scene % 4 == 0 ? 0.0f : std::pow(10.0f, float(scene % 4) + 1.0f));
+  return {offset, offset + randomUnit(rng)};
+}
+
+// The 4 x 4 block of pixels from (bx, by) of a w-wide image: a patch spanned by du and dv from
+// `even` at pixels whose x + y is even, from `odd` at the others (two depths where they differ).
+void fillPatch(std::vector<vec4>& image, int w, int bx, int by, vec3 even, vec3 odd, vec3 du,
+               vec3 dv) {
+  for (int y = by; y < by + 4; ++y)
+    for (int x = bx; x < bx + 4; ++x)
+      image[std::size_t(y) * std::size_t(w) + std::size_t(x)] =
+          vec4(((x + y) % 2 ? odd : even) + float(x - bx) * du + float(y - by) * dv, 1.0f);
+}
+
+// checkTiles for the occluders lit by the one light a-b (72 sectors), in 4-pixel tiles.
+void checkOneLight(const std::vector<GpuOccluder>& occluders, const std::vector<vec4>& image, int w,
+                   int h, vec3 a, vec3 b, std::mt19937& rng, TileCounts& counts) {
+  LightBuffers buffers;
+  buffers.occluders = occluders;
+  const std::vector<GpuLinearLight> lights = {
+      gpuLinearLight(a, b, vec3(1), appendLinearLightCells(buffers, a, b, 72), 72)};
+  checkTiles(occluders, buffers, lights, {{a, b}}, image, w, h, 4, a, b, rng, counts);
+}
+
 TEST(TileLists, ListEveryOccluderThatHidesAndShadeAsTheFragmentsOwnCells) {
   std::mt19937 rng(77);
   std::uniform_real_distribution<float> U(0.0f, 1.0f);
@@ -219,9 +246,7 @@ TEST(TileLists, NearSidesBeyondTheLightsEndsKeepWhatHides) {
   const int w = 24, h = 16;
   TileCounts counts;
   for (int scene = 0; scene < 8; ++scene) {
-    const vec3 offset =
-        randomUnit(rng) * (scene % 4 == 0 ? 0.0f : std::pow(10.0f, float(scene % 4) + 1.0f));
-    const vec3 a = offset, b = offset + randomUnit(rng);
+    const auto [a, b] = unitLightFarOut(rng, scene);
     const vec3 axis = b - a;
     // Each 4 x 4 block a small patch past B (or before A), from just past the end to five
     // lengths beyond, up to three lengths from the axis.
@@ -233,10 +258,7 @@ TEST(TileLists, NearSidesBeyondTheLightsEndsKeepWhatHides) {
         vec3 across = glm::normalize(glm::cross(axis, randomUnit(rng)));
         const vec3 centre = a + t * axis + across * (0.1f + 3.0f * U(rng));
         const vec3 du = randomUnit(rng) * 0.03f, dv = randomUnit(rng) * 0.03f;
-        for (int y = by; y < by + 4; ++y)
-          for (int x = bx; x < bx + 4; ++x)
-            image[std::size_t(y) * std::size_t(w) + std::size_t(x)] =
-                vec4(centre + float(x - bx) * du + float(y - by) * dv, 1.0f);
+        fillPatch(image, w, bx, by, centre, centre, du, dv);
       }
     // Spheres on segments from points of the light near its nearer end to the pixels, from a
     // tenth of the way to nearly all of it.
@@ -248,15 +270,52 @@ TEST(TileLists, NearSidesBeyondTheLightsEndsKeepWhatHides) {
       const float f = i % 3 == 0 ? 0.9f + 0.099f * U(rng) : 0.1f + 0.8f * U(rng);
       occluders.push_back(sphereOccluder(X + f * (P - X), 0.003f + 0.02f * U(rng)));
     }
-    LightBuffers buffers;
-    buffers.occluders = occluders;
-    const std::vector<GpuLinearLight> lights = {
-        gpuLinearLight(a, b, vec3(1), appendLinearLightCells(buffers, a, b, 72), 72)};
-    checkTiles(occluders, buffers, lights, {{a, b}}, image, w, h, 4, a, b, rng, counts);
+    checkOneLight(occluders, image, w, h, a, b, rng, counts);
   }
   printCounts(counts);
   EXPECT_GT(counts.hiding, counts.fragments / 4);
   EXPECT_LT(counts.overflowed, counts.fragments / 100);
+}
+
+// Each pixel's own cone and light plane (the last of a tile's tests): spheres that graze the
+// light plane through the axis and a pixel's P, within a hair either side, at points of its light
+// triangle; the fragment's apex O lies off P (the lift and the shadow offset), so its plane turns
+// a little from P's and cuts some of them. Scenes up to 10^4 from the origin (the offset grows
+// with the coordinates), pixels in two depths per tile (a tile's wedge wider than a pixel's
+// plane): every sphere that hides anything is listed, and the shading is each pixel's own.
+TEST(TileLists, WhatGrazesAPixelsLightPlaneIsKept) {
+  std::mt19937 rng(57);
+  std::uniform_real_distribution<float> U(0.0f, 1.0f);
+  const int w = 16, h = 16;
+  TileCounts counts;
+  for (int scene = 0; scene < 8; ++scene) {
+    const auto [a, b] = unitLightFarOut(rng, scene);
+    const vec3 axis = b - a;
+    std::vector<vec4> image(std::size_t(w) * std::size_t(h), vec4(0.0f));
+    for (int by = 0; by < h; by += 4)
+      for (int bx = 0; bx < w; bx += 4) {
+        vec3 centre[2];
+        for (vec3& c : centre)
+          c = a + (-0.5f + 2.0f * U(rng)) * axis +
+              glm::normalize(glm::cross(axis, randomUnit(rng))) * (0.2f + 2.0f * U(rng));
+        const vec3 du = randomUnit(rng) * 0.02f, dv = randomUnit(rng) * 0.02f;
+        fillPatch(image, w, bx, by, centre[0], centre[1], du, dv);
+      }
+    std::vector<GpuOccluder> occluders;
+    for (int i = 0; i < 160; ++i) {
+      const vec3 P(image[std::size_t(rng() % image.size())]);
+      const vec3 X = a + U(rng) * axis;
+      const vec3 onTriangle = X + (0.1f + 0.8f * U(rng)) * (P - X);
+      const vec3 n = glm::normalize(glm::cross(axis, P - a));
+      const float r = 0.002f + 0.01f * U(rng);
+      const float scale = 1.0f + std::max({std::abs(P.x), std::abs(P.y), std::abs(P.z)});
+      const float hair = (-1.0f + 2.0f * U(rng)) * 2e-5f * scale;
+      occluders.push_back(sphereOccluder(onTriangle + (i % 2 ? n : -n) * (r + hair), r));
+    }
+    checkOneLight(occluders, image, w, h, a, b, rng, counts);
+  }
+  printCounts(counts);
+  EXPECT_GT(counts.hiding, counts.fragments / 4);
 }
 
 // With the G-buffer's normals, a tile whose pixels lie on a triangle's plane, facing the light
