@@ -21,6 +21,13 @@ constexpr double kPi = 3.14159265358979323846;
 // The width in pixels of the groups of tiles whose lists come from the cells (buildTileLists).
 constexpr int kGroupPixels = 16;
 
+// The least diagonal of a tile's box, in its reach, for its list to be tried against each pixel
+// (keepWhatSomePixelNeeds): a tile whose pixels lie closer together has their cones and planes
+// about its own. Measured (lists' build, steady state; entries): with every tile, the library
+// 71.2 ms (237,439), the desk 5.1 (40,363), the cafeteria 29.3 (69,067); at 0.1, 65.8 (259,867),
+// 4.4 (40,418), 27.4 (72,010); at 0.2, 64.2 (289,431), 4.3 (40,910), 26.5 (78,332).
+constexpr double kPixelTestSpread = 0.1;
+
 struct Box {
   glm::vec3 lo{std::numeric_limits<float>::max()};
   glm::vec3 hi{-std::numeric_limits<float>::max()};
@@ -590,7 +597,7 @@ bool turnedAway(const Occluders& occluders, std::uint32_t i, const TileCone& c,
 // the faces of solids that no apex of the tile faces (turnedAway).
 void filterList(const Occluders& occluders, const TileCone& c,
                 const std::vector<GpuCellEntry>& from, std::vector<GpuCellEntry>& list,
-                SolidFacing& facing, const TilePixels* pixels = nullptr) {
+                SolidFacing& facing, const TilePixels* pixels = nullptr, bool roof = true) {
   list.clear();
   for (const GpuCellEntry& e : from) {
     if (e.axisDistance > c.reach * (1.0f + LINEA_CONE_SLACK)) break;
@@ -599,7 +606,7 @@ void filterList(const Occluders& occluders, const TileCone& c,
     // The cheapest first (along a world axis a box's test reads the hull's box).
     if (separatedAlongItsAxes(occluders, e.occluder, c)) continue;
     if (c.wedge && outsideWedge(occluders, e.occluder, c)) continue;
-    if (separatedAlongTheRoof(occluders, e.occluder, c)) continue;
+    if (roof && separatedAlongTheRoof(occluders, e.occluder, c)) continue;
     if (pixels && belowTheTile(occluders, e.occluder, *pixels, c)) continue;
     list.push_back(e);
   }
@@ -964,10 +971,14 @@ void buildTileLists(const LightBuffers& buffers, const std::vector<GpuLinearLigh
                                       std::min(image.width, (tx + 1) * out.tileSize),
                                       std::min(image.height, (ty + 1) * out.tileSize)};
               facing.begin(l, light);
+              // The roof's planes are left to each pixel's cone, which bounds the same sides
+              // tighter (keepWhatSomePixelNeeds, below): testing them too made the library's
+              // lists 5 ms slower for 0.6% fewer entries.
               for (int kind = 0; kind < 2; ++kind)
                 filterList(occluders, *cone, groupLists[kind], tileLists[kind], facing,
-                           image.normals ? &pixels : nullptr);
-              if (!tileLists[0].empty() || !tileLists[1].empty()) {
+                           image.normals ? &pixels : nullptr, /*roof=*/false);
+              if ((!tileLists[0].empty() || !tileLists[1].empty()) &&
+                  glm::length(cone->hi - cone->lo) >= kPixelTestSpread * double(cone->reach)) {
                 pixelApexes(pixels, *cone, apexes);
                 for (int kind = 0; kind < 2; ++kind)
                   keepWhatSomePixelNeeds(occluders, apexes, tileLists[kind]);
