@@ -614,7 +614,7 @@ void filterList(const Occluders& occluders, const TileCone& c,
 
 // Eight floats, as one AVX register holds them (GCC's and Clang's vector extensions: two SSE2
 // registers on x86-64 without AVX, plain code elsewhere), and their lanes' comparisons (-1 true,
-// 0 false). Aligned as floats four at a time, as std::vector's memory is.
+// 0 false). Aligned to 16 bytes (as operator new's memory is), not 32: loads are unaligned.
 typedef float Float8 __attribute__((vector_size(32), aligned(16)));
 typedef std::int32_t Mask8 __attribute__((vector_size(32), aligned(16)));
 
@@ -632,7 +632,8 @@ struct PixelApexes {
   // B (pastB: -1) the floor is min(ta floor1, (ta - 1) floor2), before A min(tb floor1,
   // (1 - tb) floor2) (floor1 = floor2 = 0 where some apex lies within the span: floor 0).
   // The light plane: its unit normal n and the slack of its test (infinite: none, where P lies
-  // within 2 sqrt(3) pads of the axis).
+  // within 2 sqrt(3) pads of the axis, where the slack would rule out little and the normal is
+  // ill-conditioned; for speed, not for exactness).
   struct Lanes {
     Float8 tOLo, tOHi, reach, reachLo, perLo, perHi, floor1, floor2;
     Mask8 pastB;
@@ -706,11 +707,6 @@ void pixelApexes(const TilePixels& px, const TileCone& c, PixelApexes& out) {
   out.lanes.push_back(l);
 }
 
-// Leaves out of a tile's list what no pixel of it can need: entries that every pixel's cone test
-// rules out (withinCone's, with the pixel's light triangle at its widest, the whole tube) or that
-// lie wholly off every pixel's light plane (the light triangle lies in it: such an occluder hides
-// nothing). What each pixel would test of the list is kept, so its image is the same; in the
-// library a pixel-light then visits 4.9 entries of its tile's list instead of 12.2.
 // Whether some pixel of the tile may need entry e (somewhere in its cone and off no light plane
 // of it by more than the slack). Cloned for AVX2 where the machine has it (eight lanes at once).
 __attribute__((target_clones("avx2", "default"))) bool somePixelNeeds(const Occluders& occluders,
@@ -721,7 +717,8 @@ __attribute__((target_clones("avx2", "default"))) bool somePixelNeeds(const Occl
   const Float8 ta = zero + t.x, tb = zero + t.y, axisDistance = zero + e.axisDistance;
   const Float8 far = zero + shared::entryAxisDistanceMax(e) * (1.0f + 2.0f * LINEA_REACH_MARGIN);
   // The occluder from A (Occluders::Support), with what float dot products of its vectors and of
-  // A's round by to spare.
+  // A's round by to spare: a loose bound (the vectors' coordinates rather than their offsets
+  // from A), which far from the origin leaves the plane test little to rule out.
   const Occluders::Support& u = occluders.supports[e.occluder];
   glm::vec3 v[4] = {u.v[0] - px.a, u.v[1], u.v[2], u.v[3]};
   const int corners = u.corners;

@@ -277,40 +277,112 @@ TEST(TileLists, NearSidesBeyondTheLightsEndsKeepWhatHides) {
   EXPECT_LT(counts.overflowed, counts.fragments / 100);
 }
 
-// Each pixel's own cone and light plane (the last of a tile's tests): spheres that graze the
-// light plane through the axis and a pixel's P, within a hair either side, at points of its light
-// triangle; the fragment's apex O lies off P (the lift and the shadow offset), so its plane turns
-// a little from P's and cuts some of them. Scenes up to 10^4 from the origin (the offset grows
-// with the coordinates), pixels in two depths per tile (a tile's wedge wider than a pixel's
-// plane): every sphere that hides anything is listed, and the shading is each pixel's own.
+// Spheres that graze the light plane through the axis and a pixel's P, within a hair either side
+// (hair(P, f) at most, f the point's place between the light and P), at points of its light
+// triangle; the fragment's apex O lies off P (the lift and the shadow offset), so its plane
+// turns a little from P's and cuts some of them. Pixels in patches at two depths per tile (a
+// tile's wedge wider than a pixel's plane), from nearest to nearest + spread from the axis.
+template <class Hair>
+void checkGrazingSpheres(std::mt19937& rng, vec3 a, vec3 b, float nearest, float spread, Hair hair,
+                         TileCounts& counts) {
+  std::uniform_real_distribution<float> U(0.0f, 1.0f);
+  const int w = 16, h = 16;
+  const vec3 axis = b - a;
+  std::vector<vec4> image(std::size_t(w) * std::size_t(h), vec4(0.0f));
+  for (int by = 0; by < h; by += 4)
+    for (int bx = 0; bx < w; bx += 4) {
+      vec3 centre[2];
+      for (vec3& c : centre)
+        c = a + (-0.5f + 2.0f * U(rng)) * axis +
+            glm::normalize(glm::cross(axis, randomUnit(rng))) * (nearest + spread * U(rng));
+      const vec3 du = randomUnit(rng) * 0.02f, dv = randomUnit(rng) * 0.02f;
+      fillPatch(image, w, bx, by, centre[0], centre[1], du, dv);
+    }
+  std::vector<GpuOccluder> occluders;
+  for (int i = 0; i < 200; ++i) {
+    const vec3 P(image[std::size_t(rng() % image.size())]);
+    const vec3 X = a + U(rng) * axis;
+    const float f = 0.1f + 0.9f * U(rng);
+    const vec3 n = glm::normalize(glm::cross(axis, P - a));
+    const float r = 0.001f + 0.01f * U(rng);
+    const float off = (-1.0f + 2.0f * U(rng)) * hair(P, f);
+    occluders.push_back(sphereOccluder(X + f * (P - X) + (i % 2 ? n : -n) * (r + off), r));
+  }
+  checkOneLight(occluders, image, w, h, a, b, rng, counts);
+}
+
+// Each pixel's own cone and light plane (the last of a tile's tests) against spheres within
+// 2e-5 of the scene's scale of its plane, scenes up to 10^4 from the origin: every sphere that
+// hides anything is listed, and the shading is each pixel's own. Fails with the plane's slack 0.
 TEST(TileLists, WhatGrazesAPixelsLightPlaneIsKept) {
   std::mt19937 rng(57);
+  TileCounts counts;
+  for (int scene = 0; scene < 8; ++scene) {
+    const auto [a, b] = unitLightFarOut(rng, scene);
+    checkGrazingSpheres(
+        rng, a, b, 0.2f, 2.0f,
+        [](vec3 P, float) {
+          return 2e-5f * (1.0f + std::max({std::abs(P.x), std::abs(P.y), std::abs(P.z)}));
+        },
+        counts);
+  }
+  printCounts(counts);
+  EXPECT_GT(counts.hiding, counts.fragments / 4);
+}
+
+// The same for a short light seen from afar, where the shadow offset rather than the clearance
+// sets the pad: spheres within 1.2 times the offset's turn of each pixel's plane. Fails with the
+// plane's slack at the wedge's alone, a tenth of it, or the pixel's axial spread left out.
+TEST(TileLists, WhatGrazesAPixelsLightPlaneFarFromAShortLightIsKept) {
+  std::mt19937 rng(93);
+  TileCounts counts;
+  for (int scene = 0; scene < 16; ++scene) {
+    auto [a, b] = unitLightFarOut(rng, scene % 4 < 2 ? 0 : scene);
+    b = a + (b - a) * (scene % 2 ? 0.02f : 0.2f);
+    const vec3 mid = 0.5f * (a + b);
+    // The shadow offset's length (shadowOffset's scale times the bias), scaled by f.
+    checkGrazingSpheres(
+        rng, a, b, 0.05f, 3.0f,
+        [mid](vec3 P, float f) {
+          return 1.2f * f * 1e-5f *
+                 (std::max({std::abs(P.x), std::abs(P.y), std::abs(P.z)}) + glm::length(mid - P));
+        },
+        counts);
+  }
+  printCounts(counts);
+  EXPECT_GT(counts.hiding, counts.fragments / 8);
+}
+
+// Parallelograms whose first three corners lie well off each pixel's light plane and whose fourth
+// crosses it inside the pixel's light triangle (pixels on patches in planes through the axis):
+// the plane test reads a quad's fourth corner.
+TEST(TileLists, AQuadsFourthCornerAcrossAPixelsLightPlaneIsKept) {
+  std::mt19937 rng(91);
   std::uniform_real_distribution<float> U(0.0f, 1.0f);
   const int w = 16, h = 16;
   TileCounts counts;
   for (int scene = 0; scene < 8; ++scene) {
     const auto [a, b] = unitLightFarOut(rng, scene);
-    const vec3 axis = b - a;
+    const vec3 axis = b - a, u = glm::normalize(axis);
     std::vector<vec4> image(std::size_t(w) * std::size_t(h), vec4(0.0f));
     for (int by = 0; by < h; by += 4)
       for (int bx = 0; bx < w; bx += 4) {
-        vec3 centre[2];
-        for (vec3& c : centre)
-          c = a + (-0.5f + 2.0f * U(rng)) * axis +
-              glm::normalize(glm::cross(axis, randomUnit(rng))) * (0.2f + 2.0f * U(rng));
-        const vec3 du = randomUnit(rng) * 0.02f, dv = randomUnit(rng) * 0.02f;
-        fillPatch(image, w, bx, by, centre[0], centre[1], du, dv);
+        const vec3 radial = glm::normalize(glm::cross(axis, randomUnit(rng)));
+        const vec3 c = a + (-0.5f + 2.0f * U(rng)) * axis + radial * (0.3f + 2.0f * U(rng));
+        fillPatch(image, w, bx, by, c, c, u * 0.03f, radial * 0.03f);
       }
     std::vector<GpuOccluder> occluders;
-    for (int i = 0; i < 160; ++i) {
+    for (int i = 0; i < 100; ++i) {
       const vec3 P(image[std::size_t(rng() % image.size())]);
       const vec3 X = a + U(rng) * axis;
-      const vec3 onTriangle = X + (0.1f + 0.8f * U(rng)) * (P - X);
-      const vec3 n = glm::normalize(glm::cross(axis, P - a));
-      const float r = 0.002f + 0.01f * U(rng);
-      const float scale = 1.0f + std::max({std::abs(P.x), std::abs(P.y), std::abs(P.z)});
-      const float hair = (-1.0f + 2.0f * U(rng)) * 2e-5f * scale;
-      occluders.push_back(sphereOccluder(onTriangle + (i % 2 ? n : -n) * (r + hair), r));
+      const vec3 T = X + (0.2f + 0.6f * U(rng)) * (P - X);
+      const vec3 n = (i % 2 ? -1.0f : 1.0f) * glm::normalize(glm::cross(axis, P - a));
+      const vec3 radial = glm::normalize(P - X);
+      const float s = 0.02f + 0.05f * U(rng), lift = 0.005f + 0.01f * U(rng);
+      // v3 below the plane by lift, the others above it by as much: a parallelogram v0 v1 v2 v3.
+      const vec3 v3 = T - n * lift;
+      const vec3 p = u * s + n * (2.0f * lift), q = radial * s + n * (2.0f * lift);
+      occluders.push_back(quadOccluder(v3 + p, v3 + p + q, v3 + q, v3));
     }
     checkOneLight(occluders, image, w, h, a, b, rng, counts);
   }
