@@ -141,6 +141,12 @@ bool lightPlaneFromShadow(vec3 P, vec3 offset, LightAxis ax, float t0, float t1,
   vec3 ao = (ax.A - P) - offset;
   lp.s0 = dot(ao, lp.u);
   vec3 w = ao - lp.s0 * lp.u;
+  // ao - s0 u cancels where O lies near the line far from A (d << |A - O|: beyond an end, on
+  // the axis), leaving w's rounding (a few float steps of |A - O|) as a part along u: e2 would
+  // then tilt towards u by that over d, and a point at x along u would move by x times it across
+  // the plane (1.8e-4 for d = 4e-4 at 1.4 lengths from A: a sphere beyond the axis came out
+  // hiding the whole light). Taken off as perpendicularFromLine does.
+  w -= dot(w, lp.u) * lp.u;
   lp.d = length(w);
   lp.e2 = lp.d > 0.0f ? w / lp.d : anyPerpendicular(lp.u);
   lp.m = cross(lp.u, lp.e2);

@@ -353,6 +353,51 @@ TEST(TileLists, WhatGrazesAPixelsLightPlaneFarFromAShortLightIsKept) {
   EXPECT_GT(counts.hiding, counts.fragments / 8);
 }
 
+// Pixels near the light's axis beyond its ends (3e-4 to 3e-2 of its length from it, some lifted
+// off the line), small spheres between them and the light near its ends and middle: every
+// sphere that hides anything is listed, and the shading is each pixel's own. (A helper's probe:
+// it found the light plane's frame tilted there, lightPlaneFromShadow, which made spheres
+// beyond the axis hide the whole light from some pixels, and so the tiles' walk differ from
+// the pixel's own, which passed those spheres by.)
+TEST(TileLists, PixelsNearTheAxisBeyondAnEndShadeAsTheirOwnCells) {
+  std::mt19937 rng(92);
+  std::uniform_real_distribution<float> U(0.0f, 1.0f);
+  const int w = 16, h = 16;
+  TileCounts counts;
+  for (int scene = 0; scene < 16; ++scene) {
+    const auto [a, b] = unitLightFarOut(rng, scene % 8 < 4 ? 0 : scene);
+    const vec3 axis = b - a;
+    std::vector<vec4> image(std::size_t(w) * std::size_t(h), vec4(0.0f));
+    for (int by = 0; by < h; by += 4)
+      for (int bx = 0; bx < w; bx += 4) {
+        const float t = scene % 2 ? 1.02f + 2.0f * U(rng) : -0.03f - 2.0f * U(rng);
+        for (int y = by; y < by + 4; ++y)
+          for (int x = bx; x < bx + 4; ++x) {
+            const float d =
+                std::pow(10.0f, -3.5f + 2.0f * U(rng)) *
+                (1.0f + std::max({std::abs(a.x), std::abs(a.y), std::abs(a.z)}) * 1e-3f);
+            const vec3 radial = glm::normalize(glm::cross(axis, randomUnit(rng)));
+            image[std::size_t(y) * std::size_t(w) + std::size_t(x)] =
+                vec4(a + (t + 0.01f * U(rng)) * axis + radial * d, 1.0f);
+          }
+      }
+    std::vector<GpuOccluder> occluders;
+    for (int i = 0; i < 200; ++i) {
+      const vec3 P(image[std::size_t(rng() % image.size())]);
+      const float tx = i % 3 == 0 ? 0.0f : (i % 3 == 1 ? 1.0f : U(rng));
+      const vec3 X = a + tx * axis;
+      const float f = 0.5f + 0.5f * U(rng);
+      const vec3 C = X + f * (P - X);
+      const float dist = glm::length(glm::cross(P - a, glm::normalize(axis)));
+      occluders.push_back(sphereOccluder(C, std::max(1e-7f, dist * (0.01f + 0.2f * U(rng)))));
+    }
+    checkOneLight(occluders, image, w, h, a, b, rng, counts);
+  }
+  printCounts(counts);
+  EXPECT_GT(counts.hiding, counts.fragments / 8);
+  EXPECT_LT(counts.overflowed, counts.fragments / 100);
+}
+
 // Parallelograms whose first three corners lie well off each pixel's light plane and whose fourth
 // crosses it inside the pixel's light triangle (pixels on patches in planes through the axis):
 // the plane test reads a quad's fourth corner.

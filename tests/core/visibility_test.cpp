@@ -127,6 +127,12 @@ TEST(VisibleSet, WalkedInWindowsItIsTheUnboundedSubtraction) {
   EXPECT_GE(mostWalks, 4);
 }
 
+// The distance from P to the line through A and B.
+double distanceToLine(const dvec3& P, const dvec3& A, const dvec3& B) {
+  const dvec3 u = glm::normalize(B - A), d = P - A;
+  return glm::length(d - glm::dot(d, u) * u);
+}
+
 // A random configuration: a fragment O (its normal faces the light), a light A->B, and an
 // occluder placed near a random point of the light triangle, so that most of them cut it.
 struct Shadowing {
@@ -175,16 +181,28 @@ shared::GpuOccluder randomBox(std::mt19937& rng, dvec3 C, double size, const dve
   }
 }
 
-Shadowing randomShadowing(std::mt19937& rng, Kind kind) {
+// nearAxis: O within 1e-3 to 3e-2 of the light's length from its line (1e3 float steps of the
+// coordinates and more: nearer, the float inputs themselves leave the interval a few percent
+// uncertain, README "Conventions and limits"), 0.02 to 3 lengths
+// beyond an end (where the light plane's frame is made from nearly equal vectors), and the
+// occluder's size comparable to the light triangle's width where it lies.
+Shadowing randomShadowing(std::mt19937& rng, Kind kind, bool nearAxis = false) {
   std::uniform_real_distribution<double> U(0.0, 1.0);
   Shadowing s;
   for (;;) {
     s.O = dvec3(0.0);
-    const dvec3 mid = randomUnit(rng) * (0.5 + 3.0 * U(rng));
+    dvec3 mid = randomUnit(rng) * (0.5 + 3.0 * U(rng));
     const dvec3 u = randomUnit(rng);
     const double L = 0.2 + 4.0 * U(rng);
-    s.A = mid - 0.5 * L * u;
-    s.B = mid + 0.5 * L * u;
+    if (nearAxis) {
+      const dvec3 across = glm::normalize(glm::cross(u, randomUnit(rng)));
+      const double beyond = (0.02 + 3.0 * U(rng)) * L, off = std::pow(10.0, -3.0 + 1.5 * U(rng));
+      mid = across * (off * L) + (U(rng) < 0.5 ? 1.0 : -1.0) * (beyond + 0.5 * L) * u;
+    }
+    // As the shader receives them, in float (near the axis the rounding of A and B moves the
+    // line by a percent of O's distance from it).
+    s.A = dvec3(vec3(mid - 0.5 * L * u));
+    s.B = dvec3(vec3(mid + 0.5 * L * u));
     s.N = glm::normalize(glm::normalize(mid) + 0.9 * randomUnit(rng));
     float t0, t1;
     if (!shared::tangentPlaneCut(vec3(s.O), vec3(s.N), vec3(s.A), vec3(s.B), t0, t1)) continue;
@@ -195,8 +213,10 @@ Shadowing randomShadowing(std::mt19937& rng, Kind kind) {
   // A point inside the light triangle, and a size comparable to its distance from O.
   const double t = s.t0 + (s.t1 - s.t0) * U(rng);
   const dvec3 X = s.A + t * (s.B - s.A);
-  const dvec3 C = s.O + (0.15 + 0.8 * U(rng)) * (X - s.O);
-  const double size = glm::length(C - s.O) * (0.05 + 0.5 * U(rng));
+  const double f = 0.15 + 0.8 * U(rng);
+  const dvec3 C = s.O + f * (X - s.O);
+  const double size = nearAxis ? distanceToLine(s.O, s.A, s.B) * (1.0 - f) * (0.05 + U(rng))
+                               : glm::length(C - s.O) * (0.05 + 0.5 * U(rng));
   if (kind == Kind::box) {
     s.occluder = randomBox(rng, C + 0.5 * size * randomUnit(rng), size, s.O);
     addBoxTriangles(s.occluder, s.asReference);
@@ -215,13 +235,13 @@ Shadowing randomShadowing(std::mt19937& rng, Kind kind) {
 
 // 4096 shadow rays per configuration: every ray whose parameter is farther than a small band
 // from the analytic interval's ends agrees with it, and the hidden lengths agree.
-void checkHiddenIntervalsAgainstRays(Kind kind) {
-  std::mt19937 rng(kind == Kind::sphere ? 11 : kind == Kind::box ? 17 : 5);
+void checkHiddenIntervalsAgainstRays(Kind kind, bool nearAxis = false) {
+  std::mt19937 rng((kind == Kind::sphere ? 11 : kind == Kind::box ? 17 : 5) + (nearAxis ? 100 : 0));
   int cutting = 0, mismatches = 0;
   double worstLength = 0.0;
   const int configs = 1500, rays = 4096;
   for (int c = 0; c < configs; ++c) {
-    const Shadowing s = randomShadowing(rng, kind);
+    const Shadowing s = randomShadowing(rng, kind, nearAxis);
     shared::LightPlane lp;
     ASSERT_TRUE(
         shared::lightPlaneOf(vec3(s.O), vec3(s.A), vec3(s.B), float(s.t0), float(s.t1), lp));
@@ -229,29 +249,35 @@ void checkHiddenIntervalsAgainstRays(Kind kind) {
     const bool empty = !(h.x < h.y);
     if (!empty) ++cutting;
     int hiddenRays = 0;
-    const double band = 2e-4 * (s.t1 - s.t0) + 1e-5;
+    // Near the axis beyond an end a ray to t passes the occluder at a height y ~ d x / (s0 + t L)
+    // over a strip d thin: a float step of the coordinates (1e-3 of d at the nearest) moves the
+    // interval's ends by up to a percent of the window there.
+    const double band = (nearAxis ? 1e-2 : 2e-4) * (s.t1 - s.t0) + 1e-5;
     for (int k = 0; k < rays; ++k) {
       const double t = s.t0 + (s.t1 - s.t0) * (k + 0.5) / rays;
       const bool blocked = reference::segmentBlocked(s.O, s.A + t * (s.B - s.A), s.asReference);
       hiddenRays += blocked;
       const bool analytic = !empty && t > h.x && t < h.y;
       const bool nearEnd = !empty && (std::abs(t - h.x) < band || std::abs(t - h.y) < band);
-      if (blocked != analytic && !nearEnd) ++mismatches;
+      // (Near the axis an occluder within a float step of the light plane can hide a sliver
+      // the float test misses: up to a few tenths of a percent of the window there, which the
+      // hidden length's bound below covers.)
+      if (blocked != analytic && !nearEnd && !(nearAxis && empty)) ++mismatches;
     }
     const double analyticLength = empty ? 0.0 : double(h.y - h.x);
     const double sampledLength = (s.t1 - s.t0) * hiddenRays / rays;
     worstLength = std::max(worstLength, std::abs(analyticLength - sampledLength) / (s.t1 - s.t0));
   }
   EXPECT_EQ(mismatches, 0);
-  EXPECT_LT(worstLength, 3.0 / rays);
+  EXPECT_LT(worstLength, nearAxis ? 1e-2 : 3.0 / rays);
   EXPECT_GT(cutting, configs / 3) << "the configurations must exercise shadows";
   std::printf(
-      "%s: %d of %d configurations cut the light triangle; worst hidden-length "
+      "%s%s: %d of %d configurations cut the light triangle; worst hidden-length "
       "difference %.2e of the window\n",
       kind == Kind::sphere ? "spheres"
       : kind == Kind::box  ? "boxes"
                            : "triangles",
-      cutting, configs, worstLength);
+      nearAxis ? " near the axis beyond an end" : "", cutting, configs, worstLength);
 }
 
 TEST(HiddenInterval, TrianglesAgreeWithSampledRays) {
@@ -263,6 +289,18 @@ TEST(HiddenInterval, SpheresAgreeWithSampledRays) {
 // A box is one occluder (hiddenByBox); the reference samples rays against its 12 triangles.
 TEST(HiddenInterval, BoxesAgreeWithSampledRays) {
   checkHiddenIntervalsAgainstRays(Kind::box);
+}
+// O near the light's line beyond an end: the light plane's frame there is made from nearly equal
+// vectors (lightPlaneFromShadow), and a tilt of it moved a sphere beyond the axis into the
+// light triangle, hiding all of the light.
+TEST(HiddenInterval, NearTheAxisBeyondAnEndTrianglesAgreeWithSampledRays) {
+  checkHiddenIntervalsAgainstRays(Kind::triangle, true);
+}
+TEST(HiddenInterval, NearTheAxisBeyondAnEndSpheresAgreeWithSampledRays) {
+  checkHiddenIntervalsAgainstRays(Kind::sphere, true);
+}
+TEST(HiddenInterval, NearTheAxisBeyondAnEndBoxesAgreeWithSampledRays) {
+  checkHiddenIntervalsAgainstRays(Kind::box, true);
 }
 
 // The walk's cheap test (meetsLightPlane) passes every occluder that the exact test finds
