@@ -970,7 +970,7 @@ void buildTileLists(const LightBuffers& buffers, const std::vector<GpuLinearLigh
               facing.begin(l, light);
               // The roof's planes are left to each pixel's cone, which bounds the same sides
               // tighter (keepWhatSomePixelNeeds, below): testing them too made the library's
-              // lists 5 ms slower for 0.6% fewer entries.
+              // lists 2 ms slower (71.2 -> 73.4) for 0.5% fewer entries.
               for (int kind = 0; kind < 2; ++kind)
                 filterList(occluders, *cone, groupLists[kind], tileLists[kind], facing,
                            image.normals ? &pixels : nullptr, /*roof=*/false);
