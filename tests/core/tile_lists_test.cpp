@@ -7,6 +7,7 @@
 #include <limits>
 #include <random>
 #include <set>
+#include <tuple>
 
 #include <gtest/gtest.h>
 
@@ -236,21 +237,43 @@ TEST(TileLists, ListEveryOccluderThatHidesAndShadeAsTheFragmentsOwnCells) {
   EXPECT_LT(counts.overflowed, counts.fragments / 100);
 }
 
+// One light a-b and what it shadows: a position image (as checkTiles takes it) and occluders.
+struct LightScene {
+  vec3 a, b;
+  std::vector<vec4> image;
+  std::vector<GpuOccluder> occluders;
+};
+
+// `scenes` scenes of w x h pixels, each made by make(rng, scene, s) (its image cleared, its light
+// and occluders make's) and checked by checkOneLight; then at least 1 / hidingShare of the
+// fragment-lights shadowed and under 1% past the walks' bound.
+template <class Make>
+void checkLightScenes(std::uint32_t seed, int scenes, int w, int h, long hidingShare, Make make) {
+  std::mt19937 rng(seed);
+  TileCounts counts;
+  for (int scene = 0; scene < scenes; ++scene) {
+    LightScene s;
+    s.image.assign(std::size_t(w) * std::size_t(h), vec4(0.0f));
+    make(rng, scene, s);
+    checkOneLight(s.occluders, s.image, w, h, s.a, s.b, rng, counts);
+  }
+  printCounts(counts);
+  EXPECT_GT(counts.hiding, counts.fragments / hidingShare);
+  EXPECT_LT(counts.overflowed, counts.fragments / 100);
+}
+
 // Fragments beyond an end of the light (where the tiles' cone test has a near side:
 // groupTriangleFloor, TileCone::reachLo), with small spheres on the segments from the light's
 // nearer end to them, some of them almost at the fragment, and the scene moved far from the
 // origin: every sphere that hides anything is listed, and the shading is each pixel's own.
 TEST(TileLists, NearSidesBeyondTheLightsEndsKeepWhatHides) {
-  std::mt19937 rng(31);
-  std::uniform_real_distribution<float> U(0.0f, 1.0f);
   const int w = 24, h = 16;
-  TileCounts counts;
-  for (int scene = 0; scene < 8; ++scene) {
-    const auto [a, b] = unitLightFarOut(rng, scene);
-    const vec3 axis = b - a;
+  checkLightScenes(31, 8, w, h, 4, [&](std::mt19937& rng, int scene, LightScene& s) {
+    std::uniform_real_distribution<float> U(0.0f, 1.0f);
+    std::tie(s.a, s.b) = unitLightFarOut(rng, scene);
+    const vec3 a = s.a, axis = s.b - s.a;
     // Each 4 x 4 block a small patch past B (or before A), from just past the end to five
     // lengths beyond, up to three lengths from the axis.
-    std::vector<vec4> image(std::size_t(w) * std::size_t(h), vec4(0.0f));
     for (int by = 0; by < h; by += 4)
       for (int bx = 0; bx < w; bx += 4) {
         const bool pastB = U(rng) < 0.5f;
@@ -258,37 +281,31 @@ TEST(TileLists, NearSidesBeyondTheLightsEndsKeepWhatHides) {
         vec3 across = glm::normalize(glm::cross(axis, randomUnit(rng)));
         const vec3 centre = a + t * axis + across * (0.1f + 3.0f * U(rng));
         const vec3 du = randomUnit(rng) * 0.03f, dv = randomUnit(rng) * 0.03f;
-        fillPatch(image, w, bx, by, centre, centre, du, dv);
+        fillPatch(s.image, w, bx, by, centre, centre, du, dv);
       }
     // Spheres on segments from points of the light near its nearer end to the pixels, from a
     // tenth of the way to nearly all of it.
-    std::vector<GpuOccluder> occluders;
     for (int i = 0; i < 120; ++i) {
-      const vec3 P(image[std::size_t(rng() % image.size())]);
+      const vec3 P(s.image[std::size_t(rng() % s.image.size())]);
       const bool pastB = glm::dot(P - a, axis) > 0.0f;
       const vec3 X = a + (pastB ? 1.0f - 0.3f * U(rng) : 0.3f * U(rng)) * axis;
       const float f = i % 3 == 0 ? 0.9f + 0.099f * U(rng) : 0.1f + 0.8f * U(rng);
-      occluders.push_back(sphereOccluder(X + f * (P - X), 0.003f + 0.02f * U(rng)));
+      s.occluders.push_back(sphereOccluder(X + f * (P - X), 0.003f + 0.02f * U(rng)));
     }
-    checkOneLight(occluders, image, w, h, a, b, rng, counts);
-  }
-  printCounts(counts);
-  EXPECT_GT(counts.hiding, counts.fragments / 4);
-  EXPECT_LT(counts.overflowed, counts.fragments / 100);
+  });
 }
 
 // Spheres that graze the light plane through the axis and a pixel's P, within a hair either side
 // (hair(P, f) at most, f the point's place between the light and P), at points of its light
 // triangle; the fragment's apex O lies off P (the lift and the shadow offset), so its plane
 // turns a little from P's and cuts some of them. Pixels in patches at two depths per tile (a
-// tile's wedge wider than a pixel's plane), from nearest to nearest + spread from the axis.
+// tile's wedge wider than a pixel's plane), from nearest to nearest + spread from the axis, in a
+// 16 x 16 image.
 template <class Hair>
-void checkGrazingSpheres(std::mt19937& rng, vec3 a, vec3 b, float nearest, float spread, Hair hair,
-                         TileCounts& counts) {
+void grazingSpheres(std::mt19937& rng, LightScene& s, float nearest, float spread, Hair hair) {
   std::uniform_real_distribution<float> U(0.0f, 1.0f);
   const int w = 16, h = 16;
-  const vec3 axis = b - a;
-  std::vector<vec4> image(std::size_t(w) * std::size_t(h), vec4(0.0f));
+  const vec3 a = s.a, axis = s.b - s.a;
   for (int by = 0; by < h; by += 4)
     for (int bx = 0; bx < w; bx += 4) {
       vec3 centre[2];
@@ -296,61 +313,45 @@ void checkGrazingSpheres(std::mt19937& rng, vec3 a, vec3 b, float nearest, float
         c = a + (-0.5f + 2.0f * U(rng)) * axis +
             glm::normalize(glm::cross(axis, randomUnit(rng))) * (nearest + spread * U(rng));
       const vec3 du = randomUnit(rng) * 0.02f, dv = randomUnit(rng) * 0.02f;
-      fillPatch(image, w, bx, by, centre[0], centre[1], du, dv);
+      fillPatch(s.image, w, bx, by, centre[0], centre[1], du, dv);
     }
-  std::vector<GpuOccluder> occluders;
   for (int i = 0; i < 200; ++i) {
-    const vec3 P(image[std::size_t(rng() % image.size())]);
+    const vec3 P(s.image[std::size_t(rng() % s.image.size())]);
     const vec3 X = a + U(rng) * axis;
     const float f = 0.1f + 0.9f * U(rng);
     const vec3 n = glm::normalize(glm::cross(axis, P - a));
     const float r = 0.001f + 0.01f * U(rng);
     const float off = (-1.0f + 2.0f * U(rng)) * hair(P, f);
-    occluders.push_back(sphereOccluder(X + f * (P - X) + (i % 2 ? n : -n) * (r + off), r));
+    s.occluders.push_back(sphereOccluder(X + f * (P - X) + (i % 2 ? n : -n) * (r + off), r));
   }
-  checkOneLight(occluders, image, w, h, a, b, rng, counts);
 }
 
 // Each pixel's own cone and light plane (the last of a tile's tests) against spheres within
 // 2e-5 of the scene's scale of its plane, scenes up to 10^4 from the origin: every sphere that
 // hides anything is listed, and the shading is each pixel's own. Fails with the plane's slack 0.
 TEST(TileLists, WhatGrazesAPixelsLightPlaneIsKept) {
-  std::mt19937 rng(57);
-  TileCounts counts;
-  for (int scene = 0; scene < 8; ++scene) {
-    const auto [a, b] = unitLightFarOut(rng, scene);
-    checkGrazingSpheres(
-        rng, a, b, 0.2f, 2.0f,
-        [](vec3 P, float) {
-          return 2e-5f * (1.0f + std::max({std::abs(P.x), std::abs(P.y), std::abs(P.z)}));
-        },
-        counts);
-  }
-  printCounts(counts);
-  EXPECT_GT(counts.hiding, counts.fragments / 4);
+  checkLightScenes(57, 8, 16, 16, 4, [](std::mt19937& rng, int scene, LightScene& s) {
+    std::tie(s.a, s.b) = unitLightFarOut(rng, scene);
+    grazingSpheres(rng, s, 0.2f, 2.0f, [](vec3 P, float) {
+      return 2e-5f * (1.0f + std::max({std::abs(P.x), std::abs(P.y), std::abs(P.z)}));
+    });
+  });
 }
 
 // The same for a short light seen from afar, where the shadow offset rather than the clearance
 // sets the pad: spheres within 1.2 times the offset's turn of each pixel's plane. Fails with the
 // plane's slack at the wedge's alone, a tenth of it, or the pixel's axial spread left out.
 TEST(TileLists, WhatGrazesAPixelsLightPlaneFarFromAShortLightIsKept) {
-  std::mt19937 rng(93);
-  TileCounts counts;
-  for (int scene = 0; scene < 16; ++scene) {
-    auto [a, b] = unitLightFarOut(rng, scene % 4 < 2 ? 0 : scene);
-    b = a + (b - a) * (scene % 2 ? 0.02f : 0.2f);
-    const vec3 mid = 0.5f * (a + b);
+  checkLightScenes(93, 16, 16, 16, 8, [](std::mt19937& rng, int scene, LightScene& s) {
+    std::tie(s.a, s.b) = unitLightFarOut(rng, scene % 4 < 2 ? 0 : scene);
+    s.b = s.a + (s.b - s.a) * (scene % 2 ? 0.02f : 0.2f);
+    const vec3 mid = 0.5f * (s.a + s.b);
     // The shadow offset's length (shadowOffset's scale times the bias), scaled by f.
-    checkGrazingSpheres(
-        rng, a, b, 0.05f, 3.0f,
-        [mid](vec3 P, float f) {
-          return 1.2f * f * 1e-5f *
-                 (std::max({std::abs(P.x), std::abs(P.y), std::abs(P.z)}) + glm::length(mid - P));
-        },
-        counts);
-  }
-  printCounts(counts);
-  EXPECT_GT(counts.hiding, counts.fragments / 8);
+    grazingSpheres(rng, s, 0.05f, 3.0f, [mid](vec3 P, float f) {
+      return 1.2f * f * 1e-5f *
+             (std::max({std::abs(P.x), std::abs(P.y), std::abs(P.z)}) + glm::length(mid - P));
+    });
+  });
 }
 
 // Pixels near the light's axis beyond its ends (3e-4 to 3e-2 of its length from it, some lifted
@@ -360,14 +361,11 @@ TEST(TileLists, WhatGrazesAPixelsLightPlaneFarFromAShortLightIsKept) {
 // beyond the axis hide the whole light from some pixels, and so the tiles' walk differ from
 // the pixel's own, which passed those spheres by.)
 TEST(TileLists, PixelsNearTheAxisBeyondAnEndShadeAsTheirOwnCells) {
-  std::mt19937 rng(92);
-  std::uniform_real_distribution<float> U(0.0f, 1.0f);
   const int w = 16, h = 16;
-  TileCounts counts;
-  for (int scene = 0; scene < 16; ++scene) {
-    const auto [a, b] = unitLightFarOut(rng, scene % 8 < 4 ? 0 : scene);
-    const vec3 axis = b - a;
-    std::vector<vec4> image(std::size_t(w) * std::size_t(h), vec4(0.0f));
+  checkLightScenes(92, 16, w, h, 8, [&](std::mt19937& rng, int scene, LightScene& s) {
+    std::uniform_real_distribution<float> U(0.0f, 1.0f);
+    std::tie(s.a, s.b) = unitLightFarOut(rng, scene % 8 < 4 ? 0 : scene);
+    const vec3 a = s.a, axis = s.b - s.a;
     for (int by = 0; by < h; by += 4)
       for (int bx = 0; bx < w; bx += 4) {
         const float t = scene % 2 ? 1.02f + 2.0f * U(rng) : -0.03f - 2.0f * U(rng);
@@ -377,62 +375,50 @@ TEST(TileLists, PixelsNearTheAxisBeyondAnEndShadeAsTheirOwnCells) {
                 std::pow(10.0f, -3.5f + 2.0f * U(rng)) *
                 (1.0f + std::max({std::abs(a.x), std::abs(a.y), std::abs(a.z)}) * 1e-3f);
             const vec3 radial = glm::normalize(glm::cross(axis, randomUnit(rng)));
-            image[std::size_t(y) * std::size_t(w) + std::size_t(x)] =
+            s.image[std::size_t(y) * std::size_t(w) + std::size_t(x)] =
                 vec4(a + (t + 0.01f * U(rng)) * axis + radial * d, 1.0f);
           }
       }
-    std::vector<GpuOccluder> occluders;
     for (int i = 0; i < 200; ++i) {
-      const vec3 P(image[std::size_t(rng() % image.size())]);
+      const vec3 P(s.image[std::size_t(rng() % s.image.size())]);
       const float tx = i % 3 == 0 ? 0.0f : (i % 3 == 1 ? 1.0f : U(rng));
       const vec3 X = a + tx * axis;
       const float f = 0.5f + 0.5f * U(rng);
       const vec3 C = X + f * (P - X);
       const float dist = glm::length(glm::cross(P - a, glm::normalize(axis)));
-      occluders.push_back(sphereOccluder(C, std::max(1e-7f, dist * (0.01f + 0.2f * U(rng)))));
+      s.occluders.push_back(sphereOccluder(C, std::max(1e-7f, dist * (0.01f + 0.2f * U(rng)))));
     }
-    checkOneLight(occluders, image, w, h, a, b, rng, counts);
-  }
-  printCounts(counts);
-  EXPECT_GT(counts.hiding, counts.fragments / 8);
-  EXPECT_LT(counts.overflowed, counts.fragments / 100);
+  });
 }
 
 // Parallelograms whose first three corners lie well off each pixel's light plane and whose fourth
 // crosses it inside the pixel's light triangle (pixels on patches in planes through the axis):
 // the plane test reads a quad's fourth corner.
 TEST(TileLists, AQuadsFourthCornerAcrossAPixelsLightPlaneIsKept) {
-  std::mt19937 rng(91);
-  std::uniform_real_distribution<float> U(0.0f, 1.0f);
   const int w = 16, h = 16;
-  TileCounts counts;
-  for (int scene = 0; scene < 8; ++scene) {
-    const auto [a, b] = unitLightFarOut(rng, scene);
-    const vec3 axis = b - a, u = glm::normalize(axis);
-    std::vector<vec4> image(std::size_t(w) * std::size_t(h), vec4(0.0f));
+  checkLightScenes(91, 8, w, h, 4, [&](std::mt19937& rng, int scene, LightScene& s) {
+    std::uniform_real_distribution<float> U(0.0f, 1.0f);
+    std::tie(s.a, s.b) = unitLightFarOut(rng, scene);
+    const vec3 a = s.a, axis = s.b - s.a, u = glm::normalize(axis);
     for (int by = 0; by < h; by += 4)
       for (int bx = 0; bx < w; bx += 4) {
         const vec3 radial = glm::normalize(glm::cross(axis, randomUnit(rng)));
         const vec3 c = a + (-0.5f + 2.0f * U(rng)) * axis + radial * (0.3f + 2.0f * U(rng));
-        fillPatch(image, w, bx, by, c, c, u * 0.03f, radial * 0.03f);
+        fillPatch(s.image, w, bx, by, c, c, u * 0.03f, radial * 0.03f);
       }
-    std::vector<GpuOccluder> occluders;
     for (int i = 0; i < 100; ++i) {
-      const vec3 P(image[std::size_t(rng() % image.size())]);
+      const vec3 P(s.image[std::size_t(rng() % s.image.size())]);
       const vec3 X = a + U(rng) * axis;
       const vec3 T = X + (0.2f + 0.6f * U(rng)) * (P - X);
       const vec3 n = (i % 2 ? -1.0f : 1.0f) * glm::normalize(glm::cross(axis, P - a));
       const vec3 radial = glm::normalize(P - X);
-      const float s = 0.02f + 0.05f * U(rng), lift = 0.005f + 0.01f * U(rng);
+      const float side = 0.02f + 0.05f * U(rng), lift = 0.005f + 0.01f * U(rng);
       // v3 below the plane by lift, the others above it by as much: a parallelogram v0 v1 v2 v3.
       const vec3 v3 = T - n * lift;
-      const vec3 p = u * s + n * (2.0f * lift), q = radial * s + n * (2.0f * lift);
-      occluders.push_back(quadOccluder(v3 + p, v3 + p + q, v3 + q, v3));
+      const vec3 p = u * side + n * (2.0f * lift), q = radial * side + n * (2.0f * lift);
+      s.occluders.push_back(quadOccluder(v3 + p, v3 + p + q, v3 + q, v3));
     }
-    checkOneLight(occluders, image, w, h, a, b, rng, counts);
-  }
-  printCounts(counts);
-  EXPECT_GT(counts.hiding, counts.fragments / 4);
+  });
 }
 
 // With the G-buffer's normals, a tile whose pixels lie on a triangle's plane, facing the light
