@@ -113,6 +113,7 @@ add_library(linea_scene STATIC
   src/scene/nff_loader.cpp
   src/scene/occluders.cpp
   src/scene/plane_strips.cpp
+  src/scene/prisms.cpp
   src/scene/scene_defaults.cpp
   src/scene/scene_generators.cpp
   src/scene/shapes.cpp

@@ -33,7 +33,7 @@ linea_test(scene_tests
   SOURCES scene/gltf_loader_test.cpp scene/scene_defaults_test.cpp scene/nff_loader_test.cpp
            scene/shapes_test.cpp scene/scene_generators_test.cpp scene/occluders_test.cpp
            scene/fuzz_regressions_test.cpp scene/walkthrough_test.cpp scene/lamps_test.cpp
-           scene/plane_strips_test.cpp
+           scene/plane_strips_test.cpp scene/prisms_test.cpp
   LIBS linea_scene LABELS scene)
 
 linea_test(io_tests

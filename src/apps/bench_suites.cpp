@@ -808,6 +808,7 @@ void benchRooms(BenchRun& run) {
                    {"occluders", shadowed.lightBuffer.occluders},
                    {"occluder_boxes", shadowed.lightBuffer.boxes},
                    {"occluder_quads", shadowed.lightBuffer.quads},
+                   {"prism_chords", shadowed.lightBuffer.chords},
                    {"receiver_groups", shadowed.lightBuffer.receiverGroups},
                    {"sectors", rs.sectors},
                    {"lighting_ms", shadowed.lighting},  // the tile lists' CPU time included

@@ -81,6 +81,7 @@ nlohmann::json frameJson(const Scene& scene, const gpu::Frame& f, const RenderOp
                   {"occluder_spheres", lb.spheres},
                   {"occluder_boxes", lb.boxes},
                   {"occluder_quads", lb.quads},
+                  {"prism_chords", lb.chords},
                   {"receiver_groups", lb.receiverGroups},
                   {"cells", lb.cells},
                   {"cell_entries", lb.entries},

@@ -48,6 +48,15 @@ struct Frame {
   }
 };
 
+// The frame of the light a->b (lightAxisFrame).
+Frame frameOf(const glm::vec3& a, const glm::vec3& b) {
+  glm::vec3 e1, e2;
+  lightAxisFrame(a, b, e1, e2);
+  Frame f{dvec3(a), dvec3(b) - dvec3(a), dvec3(e1), dvec3(e2), 0.0};
+  f.length2 = glm::dot(f.ab, f.ab);
+  return f;
+}
+
 // A convex polygon of at most N corners (a quad clipped by two planes has at most 6).
 template <int N>
 struct PolygonOf {
@@ -80,6 +89,21 @@ Polygon clipToSlab(const Polygon& poly, double lo, double hi) {
   if (std::isfinite(lo)) out = clip(out, lo, 1.0);
   if (out.n > 0 && std::isfinite(hi)) out = clip(out, hi, -1.0);
   return out;
+}
+
+// A triangle's or quad's corners in the frame, and their least and largest t.
+Polygon polygonInFrame(const Frame& f, const GpuOccluder& o, double& tMin, double& tMax) {
+  dvec3 corners[4];
+  Polygon poly;
+  poly.n = polygonCorners(o, corners);
+  tMin = INFINITY;
+  tMax = -INFINITY;
+  for (int q = 0; q < poly.n; ++q) {
+    poly.v[q] = f.of(corners[q]);
+    tMin = std::min(tMin, poly.v[q].t);
+    tMax = std::max(tMax, poly.v[q].t);
+  }
+  return poly;
 }
 
 double pointSegmentDistance(const dvec2& a, const dvec2& b) {
@@ -606,10 +630,7 @@ void buildLightCells(const LightBuffers& buffers, const LightSegment& light, int
                      LightCells& out) {
   const glm::vec3 a = light.a, b = light.b;
   sectors = std::max(1, sectors);
-  glm::vec3 e1, e2;
-  lightAxisFrame(a, b, e1, e2);
-  Frame f{dvec3(a), dvec3(b) - dvec3(a), dvec3(e1), dvec3(e2), 0.0};
-  f.length2 = glm::dot(f.ab, f.ab);
+  const Frame f = frameOf(a, b);
   const double length = std::sqrt(f.length2);
   const SlabEdges slabs(usableEndSlab(light.endSlab));
   // Solids the light stays clear of (padded bounds): their faces that turn their back on the
@@ -623,7 +644,10 @@ void buildLightCells(const LightBuffers& buffers, const LightSegment& light, int
   std::vector<Listing>& listings = out.listings;
   listings.clear();
   const int slabCells = shared::LINEA_SLABS * sectors;  // then the cells walked first
-  for (std::size_t i = 0; i < buffers.occluders.size(); ++i) {
+  // Prisms' chords are for the tiles' lists alone (appendPrismChords).
+  const std::size_t listed =
+      buffers.occluders.size() - std::min(buffers.chords, buffers.occluders.size());
+  for (std::size_t i = 0; i < listed; ++i) {
     const GpuOccluder& o = buffers.occluders[i];
     const auto index = std::uint32_t(i);
     const int solid = occluderSolid(o);
@@ -663,15 +687,8 @@ void buildLightCells(const LightBuffers& buffers, const LightSegment& light, int
       continue;
     }
     // A triangle or a quad.
-    dvec3 corners[4];
-    Polygon tri;
-    tri.n = polygonCorners(o, corners);
-    double tMin = INFINITY, tMax = -INFINITY;
-    for (int q = 0; q < tri.n; ++q) {
-      tri.v[q] = f.of(corners[q]);
-      tMin = std::min(tMin, tri.v[q].t);
-      tMax = std::max(tMax, tri.v[q].t);
-    }
+    double tMin, tMax;
+    const Polygon tri = polygonInFrame(f, o, tMin, tMax);
     int k0, k1;
     slabs.range(tMin, tMax, k0, k1);
     const int cellBase = !light.point && tMax - tMin >= kLongAlongTheAxis ? slabCells : 0;
@@ -703,6 +720,38 @@ void buildLightCells(const LightBuffers& buffers, const LightSegment& light, int
 }
 
 }  // namespace
+
+void appendPrismChords(LightBuffers& buffers) {
+  for (SolidBounds& solid : buffers.solids) {
+    SolidPrism& p = solid.prism;
+    const int n = int(p.faces.size());
+    if (n < 4 || p.edges.size() != 2 * p.faces.size()) continue;
+    p.firstChord = std::uint32_t(buffers.occluders.size());
+    p.chordSteps = 0;
+    for (int step = 2; 2 * step <= n; step *= 2) {
+      ++p.chordSteps;
+      for (int k = 0; k < n; ++k) {
+        const int j = (k + step) % n;
+        // Up edge k, across end 1, down edge j: a parallelogram (its fourth corner fitted).
+        buffers.occluders.push_back(
+            quadOccluder(p.edges[std::size_t(2 * k)], p.edges[std::size_t(2 * k + 1)],
+                         p.edges[std::size_t(2 * j + 1)], p.edges[std::size_t(2 * j)], -1));
+        ++buffers.chords;
+      }
+    }
+  }
+}
+
+GpuCellEntry wholeAxisEntry(const GpuOccluder& polygon, std::uint32_t index,
+                            const GpuLinearLight& light) {
+  double tLo, tHi;
+  const AngularExtent e = extentOfPolygon(
+      polygonInFrame(frameOf(glm::vec3(light.a), glm::vec3(light.b)), polygon, tLo, tHi));
+  // As listInSectors stores them (and gatherKind joins them).
+  const float distance = e.all ? 0.0f : std::max(0.0f, float(e.distance * (1.0 - 1e-6)));
+  return {index, distance, packAxialExtent(tLo - padOf(tLo), tHi + padOf(tHi)),
+          packAxisDistanceMax(e.farthest * (1.0 + 1e-6)) | kWholeSectorArc};
+}
 
 int defaultSectors(std::size_t occluders) {
   const double steps = std::round(double(occluders) / 4096.0);

@@ -158,6 +158,25 @@ struct SolidCap {
   float radius = 0.0f, thickness = 0.0f;
 };
 
+// A solid that is a convex prism (prismOf, scene/prisms.h: a cylinder's tessellation, a bar, a
+// pen): n lateral faces, each one quad occluder, round a ring, every lateral edge parallel to
+// the others, and the rest of the solid (caps or openings) in its two end planes. A light plane
+// through a point outside it that misses both ends crosses every lateral edge, and the faces
+// facing the point cut it in a chain whose crossings project in order onto the light's line: a
+// quad between two lateral edges of that chain (a chord, inside the prism) hides what the chain's
+// faces between them hide, and nothing the prism does not. So a tile's list may stand a chord
+// for the faces every apex of the tile faces (tile_lists.cpp, PrismChords): one or two tests for
+// a dozen.
+struct SolidPrism {
+  std::vector<std::uint32_t> faces;  // face k (an occluder) joins lateral edges k and k + 1 mod n
+  std::vector<glm::vec3> edges;      // edge k from edges[2 k] (end 0) to edges[2 k + 1] (end 1)
+  SolidCap ends[2];                  // disks holding the end polygons (as SolidCap's openings)
+  // Set by appendPrismChords: chord (k, k + 2^p), p = 1..chordSteps (2^p <= n / 2), is the
+  // occluder at firstChord + n (p - 1) + k; chordSteps 0: none made.
+  std::uint32_t firstChord = 0;
+  int chordSteps = 0;
+};
+
 // The bounds of a solid: a closed, outward-wound mesh, or one that is closed but for openings
 // (`caps`), wound outwards with them. Its triangles and quads carry the solid's index in p0.w
 // (occluderSolid; types.glsl). A shadow ray from outside that crosses a closed surface enters it
@@ -170,6 +189,7 @@ struct SolidCap {
 struct SolidBounds {
   glm::vec3 lo, hi;
   std::vector<SolidCap> caps;  // none for a closed mesh
+  SolidPrism prism;            // no faces: not a prism
 };
 
 // Whether light a->b's cells keep only the solid's faces with some of the light in front of
@@ -180,6 +200,9 @@ bool cellsKeepOnlyLitFaces(const SolidBounds& solid, const glm::dvec3& a, const 
 struct LightBuffers {
   std::vector<GpuOccluder> occluders;
   std::vector<SolidBounds> solids;
+  // The last `chords` occluders are prisms' chords (appendPrismChords): listed in no light's
+  // cells, only in screen tiles' lists.
+  std::size_t chords = 0;
   std::vector<GpuCell> cells;
   std::vector<GpuCellEntry> entries;
 
@@ -188,6 +211,19 @@ struct LightBuffers {
            entries.size() * sizeof(GpuCellEntry);
   }
 };
+
+// Appends the chords of every prism among the solids (SolidPrism) to the occluders, as quads of
+// no solid, and counts them in `chords`: for a prism of n faces, n log2(n / 2) of them, each
+// between lateral edges k and k + 2^p (two of them, overlapping, span any run of up to n / 2
+// faces). Once; none where there are no prisms. No light's cells list them, whether built
+// before or after.
+void appendPrismChords(LightBuffers& buffers);
+
+// The entry of a triangle or quad over all of a light's axis, as a screen tile's list holds it
+// (no arc: kWholeSectorArc): its least and largest distance to the axis (rounded down and up)
+// and its padded axial extent, as the cells make them.
+GpuCellEntry wholeAxisEntry(const GpuOccluder& polygon, std::uint32_t index,
+                            const GpuLinearLight& light);
 
 // Appends the S x 20 cells (sectors x slabs, types.glsl) and the S mask cells of the linear light
 // a->b (frame from lightAxisFrame) and their entries, with end slabs `endSlab` wide; returns the

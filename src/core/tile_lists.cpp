@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <atomic>
+#include <bit>
 #include <cmath>
 #include <cstring>
 #include <iterator>
@@ -573,12 +574,16 @@ struct SolidFacing {
   }
 };
 
-// Whether every apex of the tile (its box) lies behind the plane of face t, beyond rounding.
-bool tileBehindFace(const Occluders::Plane& t, const TileCone& c) {
+// Which side of the plane of face t every apex of the tile (its box) lies on, beyond rounding:
+// -1 behind, 1 in front, 0 neither.
+int tileSideOfFace(const Occluders::Plane& t, const TileCone& c) {
   const double centre = glm::dot(0.5 * (c.lo + c.hi), t.n);
   const double half = glm::dot(0.5 * (c.hi - c.lo), glm::abs(t.n));
   const double margin = 1e-5 * (c.scale * t.length + std::abs(t.d));
-  return centre + half < t.d - margin;
+  return centre + half < t.d - margin ? -1 : (centre - half > t.d + margin ? 1 : 0);
+}
+bool tileBehindFace(const Occluders::Plane& t, const TileCone& c) {
+  return tileSideOfFace(t, c) < 0;
 }
 
 // Whether occluder i is a face of a solid that no apex of the tile faces, where that face can
@@ -844,6 +849,145 @@ void gatherKind(const LightBuffers& buffers, const Occluders& occluders,
   std::sort(list.begin(), list.end(), nearerToTheAxis);
 }
 
+// Where a tile's list stands chords for a prism's faces (SolidPrism). Where every apex's
+// half-plane from the axis (the tile's wedge) misses both of a prism's ends and the light's line
+// misses the prism, each apex's light plane cuts the prism in a convex polygon whose corners are
+// its crossings of the lateral edges; with every point of the prism nearer to the axis than
+// every apex too, the polygon lies within the strip between the apex and the line, where a
+// segment hides what lies between its ends' projections. The faces every apex faces (F, a run of
+// the ring, tileSideOfFace) lie on each apex's chain of faces facing it, whose crossings project
+// in order along the line: the chord between F's first and last edges (or two chords that
+// overlap) hides all that F's faces hide, from every apex of the tile, and nothing the prism
+// does not (it lies inside). Standing for F's faces it changes no hidden interval, at one or two
+// tests for several. (Whichever of the prism's faces the list holds: the light's cells' choice,
+// the tile's facing tests.)
+struct PrismChords {
+  const LightBuffers& buffers;
+  const std::vector<std::int8_t>& faceOf;  // per occluder: its face number in its prism, or -1
+  std::size_t firstChord;                  // the occluders' first chord
+  int lights;
+  // Per light and solid, made where a tile first needs it: whether the light's line misses the
+  // prism, and the prism's largest distance to the axis.
+  struct Reach {
+    bool known = false, clear = false;
+    double far = 0.0;
+  };
+  std::vector<Reach> reach;
+  std::vector<GpuCellEntry> entries;  // per light and chord (wholeAxisEntry), where made
+  std::vector<char> made;
+  std::vector<std::pair<int, std::uint64_t>> found;  // the tile's prisms and their faces listed
+
+  PrismChords(const LightBuffers& b, const std::vector<std::int8_t>& f, int l)
+      : buffers(b),
+        faceOf(f),
+        firstChord(b.occluders.size() - b.chords),
+        lights(l),
+        reach(std::size_t(l) * b.solids.size()),
+        entries(std::size_t(l) * b.chords),
+        made(std::size_t(l) * b.chords, 0) {}
+
+  const Reach& reachOf(int l, const GpuLinearLight& light, int solid) {
+    Reach& r = reach[std::size_t(l) * buffers.solids.size() + std::size_t(solid)];
+    if (r.known) return r;
+    r.known = true;
+    const SolidPrism& p = buffers.solids[std::size_t(solid)].prism;
+    const glm::dvec3 A(glm::vec3(light.a)), u = glm::normalize(glm::dvec3(glm::vec3(light.b)) - A);
+    auto across = [&](const glm::dvec3& x) { return (x - A) - glm::dot(x - A, u) * u; };
+    double far = 0.0, scale = glm::length(A);
+    for (const glm::vec3& v : p.edges) {
+      far = std::max(far, glm::length(across(glm::dvec3(v))));
+      scale = std::max(scale, glm::length(glm::dvec3(v)));
+    }
+    r.far = far * (1.0 + 1e-6);
+    // The prism lies within the hull of its ends' disks, within the larger radius of the
+    // segment between their centres.
+    const glm::dvec3 p0 = across(glm::dvec3(p.ends[0].centre)),
+                     dp = across(glm::dvec3(p.ends[1].centre)) - p0;
+    const double dd = glm::dot(dp, dp);
+    const double s = dd > 0.0 ? std::clamp(-glm::dot(p0, dp) / dd, 0.0, 1.0) : 0.0;
+    double radius = 0.0;
+    for (const SolidCap& end : p.ends)
+      radius = std::max(radius, double(end.radius) + double(end.thickness));
+    r.clear = glm::length(p0 + s * dp) > radius * (1.0 + 1e-3) + 1e-5 * scale;
+    return r;
+  }
+
+  const GpuCellEntry& chordEntry(int l, const GpuLinearLight& light, std::uint32_t chord) {
+    const std::size_t k = std::size_t(l) * buffers.chords + (chord - firstChord);
+    if (!made[k]) {
+      entries[k] = wholeAxisEntry(buffers.occluders[chord], chord, light);
+      made[k] = 1;
+    }
+    return entries[k];
+  }
+
+  // Stands chords for the faces of each prism in the tile's lists (both kinds) where that holds.
+  void stand(const Occluders& occluders, const TileCone& c, int l, const GpuLinearLight& light,
+             std::vector<GpuCellEntry> lists[2]) {
+    if (!c.wedge) return;
+    found.clear();
+    for (int kind = 0; kind < 2; ++kind)
+      for (const GpuCellEntry& e : lists[kind]) {
+        const std::uint32_t i = e.occluder & shared::LINEA_ENTRY_INDEX;
+        if (faceOf[i] < 0) continue;
+        const int solid = occluders.plane(i).solid;
+        auto it =
+            std::find_if(found.begin(), found.end(),
+                         [&](const std::pair<int, std::uint64_t>& f) { return f.first == solid; });
+        if (it == found.end()) it = found.insert(found.end(), {solid, 0u});
+        it->second |= std::uint64_t(1) << faceOf[i];
+      }
+    for (const auto& [solid, listed] : found) {
+      if (std::popcount(listed) < 2) continue;
+      const SolidPrism& p = buffers.solids[std::size_t(solid)].prism;
+      const int n = int(p.faces.size());
+      if (p.chordSteps == 0) continue;
+      bool ends = true;
+      for (const SolidCap& end : p.ends) {
+        bool outside = false;
+        for (const glm::dvec3& m : {c.nLo, c.nHi})
+          outside = outside || capExtent(end, m).y - glm::dot(c.a, m) < -c.slack;
+        ends = ends && outside;
+      }
+      if (!ends) continue;
+      const Reach& r = reachOf(l, light, solid);
+      if (!r.clear || !(r.far < 0.999 * double(c.reachLo) / (1.0 + LINEA_REACH_MARGIN))) continue;
+      std::uint64_t front = 0;
+      for (int k = 0; k < n; ++k)
+        if (tileSideOfFace(occluders.plane(p.faces[std::size_t(k)]), c) > 0)
+          front |= std::uint64_t(1) << k;
+      auto isFront = [&](int k) { return (front >> (((k % n) + n) % n) & 1u) != 0; };
+      int start = -1, runs = 0;
+      for (int k = 0; k < n; ++k)
+        if (isFront(k) && !isFront(k - 1)) start = k, ++runs;
+      if (runs != 1) continue;
+      int run = 0;
+      while (run < n && isFront(start + run)) ++run;
+      if (2 * run > n) continue;  // a convex prism's faces facing a point outside are fewer
+      int step = 1;
+      while (2 * step <= run) step *= 2;
+      if (step < 2) continue;
+      const int chords = run == step ? 1 : 2;
+      const std::uint64_t replaced = listed & front;
+      if (std::popcount(replaced) <= chords) continue;
+      for (int kind = 0; kind < 2; ++kind)
+        std::erase_if(lists[kind], [&](const GpuCellEntry& e) {
+          const std::uint32_t i = e.occluder & shared::LINEA_ENTRY_INDEX;
+          return faceOf[i] >= 0 && p.faces[std::size_t(faceOf[i])] == i &&
+                 (replaced >> faceOf[i] & 1u) != 0;
+        });
+      const std::uint32_t row =
+          p.firstChord + std::uint32_t(n * (std::countr_zero(unsigned(step)) - 1));
+      const int from[2] = {start, start + run - step};
+      for (int k = 0; k < chords; ++k) {
+        const GpuCellEntry& e = chordEntry(l, light, row + std::uint32_t(from[k] % n));
+        if (!withinCone(e, c)) continue;
+        lists[1].insert(std::upper_bound(lists[1].begin(), lists[1].end(), e, nearerToTheAxis), e);
+      }
+    }
+  }
+};
+
 }  // namespace
 
 int defaultTileSize(int sectors, bool softwareRasteriser) {
@@ -925,8 +1069,18 @@ void buildTileLists(const LightBuffers& buffers, const std::vector<GpuLinearLigh
   for (Rows& r : rows) r.entries.clear();
   std::atomic<int> next{0};
   const Occluders occluders(buffers.occluders);
+  // Each occluder's face number in its prism (PrismChords), where the prisms have chords.
+  std::vector<std::int8_t> faceOf;
+  if (buffers.chords > 0 && buffers.chords <= buffers.occluders.size()) {
+    faceOf.assign(buffers.occluders.size(), -1);
+    for (const SolidBounds& b : buffers.solids)
+      if (b.prism.chordSteps > 0)
+        for (std::size_t k = 0; k < b.prism.faces.size(); ++k)
+          faceOf[b.prism.faces[k]] = std::int8_t(k);
+  }
   auto work = [&] {
     SolidFacing facing(buffers.solids, out.lights);
+    PrismChords prisms(buffers, faceOf, faceOf.empty() ? 0 : out.lights);
     std::vector<int> slotOf(buffers.occluders.size(), -1);
     std::vector<GpuCellEntry> groupLists[2], tileLists[2], list;
     std::vector<unsigned> ruledOut;
@@ -974,6 +1128,7 @@ void buildTileLists(const LightBuffers& buffers, const std::vector<GpuLinearLigh
               for (int kind = 0; kind < 2; ++kind)
                 filterList(occluders, *cone, groupLists[kind], tileLists[kind], facing,
                            image.normals ? &pixels : nullptr, /*roof=*/false);
+              if (!faceOf.empty()) prisms.stand(occluders, *cone, l, light, tileLists);
               if ((!tileLists[0].empty() || !tileLists[1].empty()) &&
                   glm::length(cone->hi - cone->lo) >= kPixelTestSpread * double(cone->reach)) {
                 pixelApexes(pixels, *cone, apexes);

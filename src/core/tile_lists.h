@@ -3,7 +3,9 @@
 // once from the light's cells with bounds that hold for every fragment of the tile. The
 // lighting pass then walks the tile's short list (boxes, triangles and spheres, sorted by
 // distance to the axis) instead of its own sector's cells: the same per-fragment tests
-// on a superset of what its own walk would test, so the same image (but past the bound on a
+// on a superset of what its own walk would test, so the same image (but where a convex prism's
+// faces that every fragment of the tile faces are stood for by a chord inside it, which hides
+// what they do, up to float rounding of their crossings: SolidPrism; and past the bound on a
 // fragment's walks, LINEA_MAX_SHADOW_WALKS, where what is kept depends on the order of the cuts;
 // and the walk's bound, LINEA_MAX_LIGHT_ENTRIES, counts a tile's list as a fragment's cells);
 // every fragment of a tile walks the same list (what a SIMD rasteriser and a GPU's waves want),

@@ -198,6 +198,7 @@ struct Renderer::Impl {
   LightSet lights;
   std::optional<Camera> cameraOverride;  // setCamera
   LightBuffers shadowData;               // occluders (static) and every light's cells (rebuilt)
+  bool chordsMade = false;               // shadowData's prisms' chords (makeChordsIfTiled)
   float shadowScale = 0.0f;              // occluderScale of shadowData's occluders (static)
   bool shadowBounded = false;            // occluderBounds of them, where they have any
   glm::vec3 shadowLo{0.0f}, shadowHi{0.0f};
@@ -292,6 +293,8 @@ struct Renderer::Impl {
     if (settings.sectors == 0)
       settings.sectors =
           defaultSectors(settings.shadows ? shadowData.occluders.size() : occluderCount(scene));
+    makeChordsIfTiled();
+    uploadOccluders();
     buildChebTable();
     uploadGeometry();
     uploadLamps();
@@ -439,8 +442,19 @@ struct Renderer::Impl {
     return msSince(t0);
   }
 
+  // The prisms' chords, for the tiles' lists alone (appendPrismChords, tile_lists.cpp): made
+  // once the lists are in use. True when made now (the occluders are then to be uploaded).
+  bool makeChordsIfTiled() {
+    if (!tilesActive() || chordsMade) return false;
+    appendPrismChords(shadowData);
+    chordsMade = true;
+    return true;
+  }
+
+  // The scene's occluders (not uploaded: uploadOccluders).
   void gatherShadowOccluders() {
     shadowData = LightBuffers{};
+    chordsMade = false;
     ReceiverGroups receivers;
     if (settings.shadows)
       shadowData.occluders = gatherOccluders(scene, &shadowData.solids, /*boxes=*/true,
@@ -454,7 +468,6 @@ struct Renderer::Impl {
     // Once: a light's move does not change them.
     shadowScale = occluderScale(shadowData.occluders);
     shadowBounded = occluderBounds(shadowData.occluders, shadowLo, shadowHi);
-    uploadOccluders();
     uploadReceiverGroups(receivers);
   }
 
@@ -503,6 +516,7 @@ struct Renderer::Impl {
       buildChebTable();
     const bool shadowsChanged = next.shadows != prev.shadows;
     if (shadowsChanged) gatherShadowOccluders();
+    if (makeChordsIfTiled() || shadowsChanged) uploadOccluders();
     if (shadowsChanged || emissionChanged || next.pointsPerLight != prev.pointsPerLight ||
         next.sectors != prev.sectors) {
       lights = lightsForMethod(sceneLinear, scene.pointLights, settings.pointsPerLight);
@@ -748,15 +762,18 @@ struct Renderer::Impl {
   }
 
   void uploadOccluders() {
-    bufferInfo = LightBufferInfo{};
-    for (const GpuOccluder& o : shadowData.occluders) {
-      const int kind = shared::occluderKind(o);
+    // The occluders' counts alone (the cells' are uploadLights'): the chords may come later.
+    bufferInfo.spheres = bufferInfo.boxes = bufferInfo.quads = bufferInfo.triangles = 0;
+    const std::size_t listed = shadowData.occluders.size() - shadowData.chords;
+    for (std::size_t i = 0; i < listed; ++i) {
+      const int kind = shared::occluderKind(shadowData.occluders[i]);
       ++(kind == shared::LINEA_OCCLUDER_SPHERE ? bufferInfo.spheres
          : kind == shared::LINEA_OCCLUDER_BOX  ? bufferInfo.boxes
          : kind == shared::LINEA_OCCLUDER_QUAD ? bufferInfo.quads
                                                : bufferInfo.triangles);
     }
-    bufferInfo.occluders = shadowData.occluders.size();
+    bufferInfo.occluders = listed;
+    bufferInfo.chords = shadowData.chords;
     fillStorage(occluderBuffer, shadowData.occluders);
   }
 

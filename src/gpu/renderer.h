@@ -68,8 +68,9 @@ struct LightBufferInfo {
   std::size_t occluders = 0;
   std::size_t triangles = 0;
   std::size_t spheres = 0;
-  std::size_t boxes = 0;  // box meshes, each one occluder (scene/occluders.h, boxOf)
-  std::size_t quads = 0;  // pairs of a mesh's triangles, each one occluder (gatherOccluders)
+  std::size_t boxes = 0;   // box meshes, each one occluder (scene/occluders.h, boxOf)
+  std::size_t quads = 0;   // pairs of a mesh's triangles, each one occluder (gatherOccluders)
+  std::size_t chords = 0;  // prisms' chords, for the tiles' lists (appendPrismChords), apart
   std::size_t receiverGroups = 0;  // planes of the meshes' faces (scene/occluders.h), 0: unused
   std::size_t cells = 0;
   std::size_t entries = 0;

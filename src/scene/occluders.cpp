@@ -9,6 +9,7 @@
 #include <glm/gtx/component_wise.hpp>
 
 #include "scene/plane_strips.h"
+#include "scene/prisms.h"
 
 namespace linea {
 
@@ -608,6 +609,11 @@ std::vector<GpuOccluder> gatherOccluders(const Scene& scene, std::vector<SolidBo
       // A solid's faces stay as they are: which of them a light's cells keep depends on them.
       if (solid < 0) cutGroupsIntoStrips(out, begin, receivers->groups, firstGroup, axes);
     }
+    // A solid that is a convex prism (its faces where groupByPlane put them): the tiles' lists
+    // may stand chords for its faces.
+    if (solids && solid >= 0 && quads)
+      if (std::optional<SolidPrism> p = prismOf(mesh, occluderOf, out, begin))
+        (*solids)[std::size_t(solid)].prism = std::move(*p);
     mesh.clear();
     meshTriangle.clear();
   };

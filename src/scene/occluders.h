@@ -19,7 +19,8 @@ namespace linea {
 // `solids` is given, the other meshes that are solids (solidOf: closed and wound outwards, or so
 // but for planar openings) are recorded there and their triangles and quads marked with the
 // solid's index (light_buffer.h, SolidBounds), so that each light's cells and each screen tile's
-// list can leave out the faces that turn their back on it.
+// list can leave out the faces that turn their back on it; a solid that is a convex prism has its
+// ring of faces recorded too (SolidBounds::prism, prismOf), for the tiles' chords.
 // With `receivers`, the receiver groups (GpuReceiverGroup, types.glsl) are made too: each mesh's
 // triangles and quads ordered by plane, each plane's run of two or more one group; see
 // ReceiverGroups.

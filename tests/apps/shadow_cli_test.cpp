@@ -7,7 +7,10 @@
 #include <cmath>
 #include <cstdio>
 #include <string>
+#include <tuple>
 #include <vector>
+
+#include <nlohmann/json.hpp>
 
 #include "apps/cli_support.h"
 
@@ -220,6 +223,34 @@ TEST(Shadows, TileSizeDoesNotChangeTheImage) {
     std::size_t d = 0, sp = 0;
     EXPECT_TRUE(sameBits(own->diffuse, other->diffuse, &d)) << "tile size " << T << ": " << d;
     EXPECT_TRUE(sameBits(own->specular, other->specular, &sp)) << "tile size " << T << ": " << sp;
+  }
+  if (HasFailure()) dir.keep();
+}
+
+// Where a tile's list stands a prism's chords for its faces (the desk lamp's arm, two open
+// cylinders beside the tube: core/tile_lists.cpp, PrismChords), the image is the one each
+// pixel's own cells give (every face tested), up to float rounding of the faces' crossings.
+TEST(Shadows, PrismChordsKeepTheDesksImage) {
+  TempDir dir;
+  const std::string desk = std::string(LINEA_SOURCE_DIR) + "/models/desk.gltf";
+  const RunResult r =
+      runLinea({"render", desk, "-o", (dir / "json.png").string(), "--size", "160x120", "--json"},
+               dir.path());
+  ASSERT_EQ(r.status, 0) << describe(r);
+  const nlohmann::json j = nlohmann::json::parse(r.out);
+  EXPECT_GT(j["shadows"]["prism_chords"].get<long>(), 0) << r.out;
+  const auto tiled = renderAovs(dir.path(), desk, "t4", 160, 120, {"--tile-size", "4"});
+  const auto own = renderAovs(dir.path(), desk, "t0", 160, 120, {"--tile-size", "0"});
+  ASSERT_TRUE(tiled && own);
+  for (const auto& [got, want, what] : {std::tuple{&tiled->diffuse, &own->diffuse, "diffuse"},
+                                        std::tuple{&tiled->specular, &own->specular, "specular"}}) {
+    ASSERT_EQ(got->pixels.size(), want->pixels.size());
+    const double peak = peakOf(*want);
+    double worst = 0.0;
+    for (std::size_t i = 0; i < got->pixels.size(); ++i)
+      worst = std::max(worst, double(std::abs(got->pixels[i] - want->pixels[i])));
+    std::printf("[ chords   ] %s: largest difference %.2g of a peak of %.3g\n", what, worst, peak);
+    EXPECT_LE(worst, 1e-5 * peak) << what;
   }
   if (HasFailure()) dir.keep();
 }
