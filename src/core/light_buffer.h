@@ -160,13 +160,13 @@ struct SolidCap {
 
 // A solid that is a convex prism (prismOf, scene/prisms.h: a cylinder's tessellation, a bar, a
 // pen): n lateral faces, each one quad occluder, round a ring, every lateral edge parallel to
-// the others, and the rest of the solid (caps or openings) in its two end planes. A light plane
-// through a point outside it that misses both ends crosses every lateral edge, and the faces
-// facing the point cut it in a chain whose crossings project in order onto the light's line: a
-// quad between two lateral edges of that chain (a chord, inside the prism) hides what the chain's
-// faces between them hide, and nothing the prism does not. So a tile's list may stand a chord
-// for the faces every apex of the tile faces (tile_lists.cpp, PrismChords): one or two tests for
-// a dozen.
+// the others, and the rest of the solid (caps or openings) in its two end planes. A quad between
+// two lateral edges (a chord) lies inside it and cuts it in two: a ray from a point outside that
+// crosses a face on one side facing the point enters the prism there and leaves that side
+// through the chord, unless through an end or at a light inside it. So where no ray to the light
+// reaches an end, a chord hides what the faces facing every such point between its edges hide,
+// and a tile's list may stand it for them (tile_lists.cpp, PrismChords): one or two tests for a
+// dozen.
 struct SolidPrism {
   std::vector<std::uint32_t> faces;  // face k (an occluder) joins lateral edges k and k + 1 mod n
   std::vector<glm::vec3> edges;      // edge k from edges[2 k] (end 0) to edges[2 k + 1] (end 1)

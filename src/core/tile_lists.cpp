@@ -849,30 +849,24 @@ void gatherKind(const LightBuffers& buffers, const Occluders& occluders,
   std::sort(list.begin(), list.end(), nearerToTheAxis);
 }
 
-// Where a tile's list stands chords for a prism's faces (SolidPrism). Where every apex's
-// half-plane from the axis (the tile's wedge) misses both of a prism's ends and the light's line
-// misses the prism, each apex's light plane cuts the prism in a convex polygon whose corners are
-// its crossings of the lateral edges; with every point of the prism nearer to the axis than
-// every apex too, the polygon lies within the strip between the apex and the line, where a
-// segment hides what lies between its ends' projections. The faces every apex faces (F, a run of
-// the ring, tileSideOfFace) lie on each apex's chain of faces facing it, whose crossings project
-// in order along the line: the chord between F's first and last edges (or two chords that
-// overlap) hides all that F's faces hide, from every apex of the tile, and nothing the prism
-// does not (it lies inside). Standing for F's faces it changes no hidden interval, at one or two
-// tests for several. (Whichever of the prism's faces the list holds: the light's cells' choice,
-// the tile's facing tests.)
+// Where a tile's list stands chords for a prism's faces (SolidPrism). The faces every apex of
+// the tile faces (F, tileSideOfFace) make a run of the ring; a chord between lateral edges i and
+// j of the ring (a quad inside the prism) cuts it in two, the run i..j - 1 on one side. A ray
+// from an apex that crosses a face of the run enters the prism there (the apex faces it) and
+// leaves that side through the chord, through an end, or not at all (the light inside it): where
+// no light triangle of the tile reaches either end (capApart) and the light's line misses the
+// prism, it crosses the chord. And a ray that meets the chord enters the prism through a face,
+// not an end. So the chord over F's edges (or two that overlap) hides all that F's faces hide
+// and nothing the prism's faces do not: standing for F's faces it changes no hidden interval, at
+// one or two tests for several (whichever of the prism's faces the list holds beside them).
 struct PrismChords {
   const LightBuffers& buffers;
   const std::vector<std::int8_t>& faceOf;  // per occluder: its face number in its prism, or -1
   std::size_t firstChord;                  // the occluders' first chord
   int lights;
   // Per light and solid, made where a tile first needs it: whether the light's line misses the
-  // prism, and the prism's largest distance to the axis.
-  struct Reach {
-    bool known = false, clear = false;
-    double far = 0.0;
-  };
-  std::vector<Reach> reach;
+  // prism (1, 0; -1 not yet known).
+  std::vector<signed char> misses;
   std::vector<GpuCellEntry> entries;  // per light and chord (wholeAxisEntry), where made
   std::vector<char> made;
   std::vector<std::pair<int, std::uint64_t>> found;  // the tile's prisms and their faces listed
@@ -882,34 +876,29 @@ struct PrismChords {
         faceOf(f),
         firstChord(b.occluders.size() - b.chords),
         lights(l),
-        reach(std::size_t(l) * b.solids.size()),
+        misses(std::size_t(l) * b.solids.size(), -1),
         entries(std::size_t(l) * b.chords),
         made(std::size_t(l) * b.chords, 0) {}
 
-  const Reach& reachOf(int l, const GpuLinearLight& light, int solid) {
-    Reach& r = reach[std::size_t(l) * buffers.solids.size() + std::size_t(solid)];
-    if (r.known) return r;
-    r.known = true;
+  bool lineMisses(int l, const GpuLinearLight& light, int solid) {
+    signed char& m = misses[std::size_t(l) * buffers.solids.size() + std::size_t(solid)];
+    if (m >= 0) return m != 0;
     const SolidPrism& p = buffers.solids[std::size_t(solid)].prism;
     const glm::dvec3 A(glm::vec3(light.a)), u = glm::normalize(glm::dvec3(glm::vec3(light.b)) - A);
     auto across = [&](const glm::dvec3& x) { return (x - A) - glm::dot(x - A, u) * u; };
-    double far = 0.0, scale = glm::length(A);
-    for (const glm::vec3& v : p.edges) {
-      far = std::max(far, glm::length(across(glm::dvec3(v))));
-      scale = std::max(scale, glm::length(glm::dvec3(v)));
-    }
-    r.far = far * (1.0 + 1e-6);
-    // The prism lies within the hull of its ends' disks, within the larger radius of the
+    // The prism lies within the hull of its ends' disks, so within the larger radius of the
     // segment between their centres.
     const glm::dvec3 p0 = across(glm::dvec3(p.ends[0].centre)),
                      dp = across(glm::dvec3(p.ends[1].centre)) - p0;
     const double dd = glm::dot(dp, dp);
     const double s = dd > 0.0 ? std::clamp(-glm::dot(p0, dp) / dd, 0.0, 1.0) : 0.0;
-    double radius = 0.0;
-    for (const SolidCap& end : p.ends)
+    double radius = 0.0, scale = glm::length(A);
+    for (const SolidCap& end : p.ends) {
       radius = std::max(radius, double(end.radius) + double(end.thickness));
-    r.clear = glm::length(p0 + s * dp) > radius * (1.0 + 1e-3) + 1e-5 * scale;
-    return r;
+      scale = std::max(scale, glm::length(glm::dvec3(end.centre)));
+    }
+    m = glm::length(p0 + s * dp) > radius * (1.0 + 1e-3) + 1e-5 * scale ? 1 : 0;
+    return m != 0;
   }
 
   const GpuCellEntry& chordEntry(int l, const GpuLinearLight& light, std::uint32_t chord) {
@@ -942,16 +931,7 @@ struct PrismChords {
       const SolidPrism& p = buffers.solids[std::size_t(solid)].prism;
       const int n = int(p.faces.size());
       if (p.chordSteps == 0) continue;
-      bool ends = true;
-      for (const SolidCap& end : p.ends) {
-        bool outside = false;
-        for (const glm::dvec3& m : {c.nLo, c.nHi})
-          outside = outside || capExtent(end, m).y - glm::dot(c.a, m) < -c.slack;
-        ends = ends && outside;
-      }
-      if (!ends) continue;
-      const Reach& r = reachOf(l, light, solid);
-      if (!r.clear || !(r.far < 0.999 * double(c.reachLo) / (1.0 + LINEA_REACH_MARGIN))) continue;
+      if (!lineMisses(l, light, solid)) continue;
       std::uint64_t front = 0;
       for (int k = 0; k < n; ++k)
         if (tileSideOfFace(occluders.plane(p.faces[std::size_t(k)]), c) > 0)
@@ -970,6 +950,7 @@ struct PrismChords {
       const int chords = run == step ? 1 : 2;
       const std::uint64_t replaced = listed & front;
       if (std::popcount(replaced) <= chords) continue;
+      if (!capApart(p.ends[0], c) || !capApart(p.ends[1], c)) continue;
       for (int kind = 0; kind < 2; ++kind)
         std::erase_if(lists[kind], [&](const GpuCellEntry& e) {
           const std::uint32_t i = e.occluder & shared::LINEA_ENTRY_INDEX;
