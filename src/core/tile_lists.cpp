@@ -58,7 +58,9 @@ struct TileCone : ApexRange {
   double pad = 0.0;    // how far that grew the box of the tile's points: |O - P| at most
   // Every light triangle of the tile lies in the hull of the box lo..hi and the light's ends.
   glm::dvec3 lightA, lightB;
-  double scale = 0.0;  // of the hull's coordinates, for the margin of the plane tests
+  double lightLength = 0.0;
+  glm::dvec3 lightMid;  // (lightA + lightB) / 2
+  double scale = 0.0;   // of the hull's coordinates, for the margin of the plane tests
   // Unit normals of the light triangle's two sloping sides at the box's centre (in its light
   // plane, across A -> centre and centre -> B); none where the centre is on the axis.
   bool roof = false;
@@ -91,6 +93,8 @@ TileCone tileCone(const GpuLinearLight& light, glm::vec3 lo, glm::vec3 hi, bool 
   c.pad = double(pad);
   c.lightA = glm::dvec3(a);
   c.lightB = glm::dvec3(b);
+  c.lightLength = glm::length(c.lightB - c.lightA);
+  c.lightMid = 0.5 * (c.lightA + c.lightB);
   for (const glm::dvec3& p : {c.lo, c.hi, c.lightA, c.lightB})
     c.scale = std::max(c.scale, std::max(std::abs(p.x), std::max(std::abs(p.y), std::abs(p.z))));
   c.hullLo = glm::min(c.lo, glm::min(c.lightA, c.lightB));
@@ -195,6 +199,8 @@ struct Occluders {
     double d = 0.0, length = 0.0;  // n . p0, |n|
     glm::dvec3 fourth;             // a quad's fourth corner (polygonCorners), a triangle's p2
     int solid = -1;                // occluderSolid
+    glm::dvec3 unit{0.0};          // n / |n| and d / |n|, where |n| > 0
+    double unitD = 0.0;
   };
   const std::vector<GpuOccluder>& all;
   std::vector<std::int32_t> slot;  // per occluder: its index in boxes or planes, -1 for spheres
@@ -213,6 +219,10 @@ struct Occluders {
         t.n = glm::cross(corners[1] - corners[0], corners[2] - corners[0]);
         t.d = glm::dot(p0, t.n);
         t.length = glm::length(t.n);
+        if (t.length > 0.0) {
+          t.unit = t.n / t.length;
+          t.unitD = t.d / t.length;
+        }
         t.fourth = corners[n - 1];
         t.solid = occluderSolid(o);
         planes.push_back(t);
@@ -427,20 +437,19 @@ struct TilePixels {
 // nothing more. With the light's ends beyond the plane by more than the pad and the clearance,
 // a lifted pixel is one of the latter. The plane's own surface then hides nothing from the
 // tile's pixels (which lie on it), as the fragment's exact test finds too, at a test per pixel.
-bool tileAbovePlane(const TilePixels& px, const TileCone& c, glm::dvec3 n, double d,
-                    double extent) {
-  const double nl = glm::length(n);
-  if (!(nl > 0.0)) return false;
-  n /= nl;
-  d /= nl;
-  const double L = glm::length(c.lightB - c.lightA);
+// The plane is n.x = d with n unit; extent() gives the distance from the tile to the surface's
+// far corners, made only where the light's ends pass (most calls end there).
+template <class Extent>
+bool tileAbovePlane(const TilePixels& px, const TileCone& c, const glm::dvec3& n, double d,
+                    const Extent& extent) {
+  const double L = c.lightLength;
   const double lightMargin = c.pad + double(LINEA_LINE_CLEARANCE) * L + 1e-3 * L;
   if (!(glm::dot(n, c.lightA) - d > lightMargin && glm::dot(n, c.lightB) - d > lightMargin))
     return false;
   // The fragment's rounding: a few float steps of the coordinates' scale, and of the distances
   // from the tile to the surface's far corners (`extent`: a floor's two triangles span the room).
-  const double rounding = 2e-7 * std::max(c.scale, extent);
-  const glm::dvec3 mid = 0.5 * (c.lightA + c.lightB);
+  const double rounding = 2e-7 * std::max(c.scale, extent());
+  const glm::dvec3& mid = c.lightMid;
   const PositionImage& im = *px.image;
   for (int y = px.y0; y < px.y1; ++y)
     for (int x = px.x0; x < px.x1; ++x) {
@@ -472,15 +481,17 @@ bool belowTheTile(const Occluders& occluders, std::uint32_t index, const TilePix
   const GpuOccluder& o = occluders[index];
   const int kind = shared::occluderKind(o);
   if (kind == shared::LINEA_OCCLUDER_TRIANGLE || kind == shared::LINEA_OCCLUDER_QUAD) {
-    const glm::dvec3 p0(o.p0), p1(o.p1), p2(o.p2);
     const Occluders::Plane& t = occluders.plane(index);  // made once per build
-    const glm::dvec3& n = t.n;
-    const double d = t.d;
-    const glm::dvec3 mid = 0.5 * (c.lo + c.hi);
-    const double extent = glm::length(0.5 * (c.hi - c.lo)) +
-                          std::max({glm::length(p0 - mid), glm::length(p1 - mid),
-                                    glm::length(p2 - mid), glm::length(t.fourth - mid)});
-    return tileAbovePlane(px, c, n, d, extent) || tileAbovePlane(px, c, -n, -d, extent);
+    if (!(t.length > 0.0)) return false;
+    auto extent = [&] {
+      const glm::dvec3 p0(o.p0), p1(o.p1), p2(o.p2);
+      const glm::dvec3 mid = 0.5 * (c.lo + c.hi);
+      return glm::length(0.5 * (c.hi - c.lo)) +
+             std::max({glm::length(p0 - mid), glm::length(p1 - mid), glm::length(p2 - mid),
+                       glm::length(t.fourth - mid)});
+    };
+    return tileAbovePlane(px, c, t.unit, t.unitD, extent) ||
+           tileAbovePlane(px, c, -t.unit, -t.unitD, extent);
   }
   return false;
 }
@@ -859,6 +870,14 @@ void gatherKind(const LightBuffers& buffers, const Occluders& occluders,
 // not an end. So the chord over F's edges (or two that overlap) hides all that F's faces hide
 // and nothing the prism's faces do not: standing for F's faces it changes no hidden interval, at
 // one or two tests for several (whichever of the prism's faces the list holds beside them).
+// Face k of a prism's ring (k taken mod n), and k's place in it.
+int ringIndex(int k, int n) {
+  return ((k % n) + n) % n;
+}
+std::uint32_t faceAt(const SolidPrism& p, int k) {
+  return p.faces[std::size_t(ringIndex(k, int(p.faces.size())))];
+}
+
 struct PrismChords {
   const LightBuffers& buffers;
   const std::vector<std::int8_t>& faceOf;  // per occluder: its face number in its prism, or -1
@@ -932,18 +951,20 @@ struct PrismChords {
       const int n = int(p.faces.size());
       if (p.chordSteps == 0) continue;
       if (!lineMisses(l, light, solid)) continue;
-      std::uint64_t front = 0;
-      for (int k = 0; k < n; ++k)
-        if (tileSideOfFace(occluders.plane(p.faces[std::size_t(k)]), c) > 0)
-          front |= std::uint64_t(1) << k;
-      auto isFront = [&](int k) { return (front >> (((k % n) + n) % n) & 1u) != 0; };
-      int start = -1, runs = 0;
-      for (int k = 0; k < n; ++k)
-        if (isFront(k) && !isFront(k - 1)) start = k, ++runs;
-      if (runs != 1) continue;
-      int run = 0;
-      while (run < n && isFront(start + run)) ++run;
+      // The run of faces every apex faces, from a listed one outwards: its faces alone are
+      // tested (a convex ring's faces facing a box make one run).
+      auto faces = [&](int k) { return tileSideOfFace(occluders.plane(faceAt(p, k)), c) > 0; };
+      int seed = -1;
+      for (std::uint64_t rest = listed; rest != 0 && seed < 0; rest &= rest - 1)
+        if (faces(std::countr_zero(rest))) seed = std::countr_zero(rest);
+      if (seed < 0) continue;
+      int start = seed, end = seed + 1;  // the run start..end - 1, mod n
+      while (end - start < n && faces(end)) ++end;
+      while (end - start < n && faces(start - 1)) --start;
+      const int run = end - start;
       if (2 * run > n) continue;  // a convex prism's faces facing a point outside are fewer
+      std::uint64_t front = 0;
+      for (int k = start; k < end; ++k) front |= std::uint64_t(1) << ringIndex(k, n);
       int step = 1;
       while (2 * step <= run) step *= 2;
       if (step < 2) continue;
@@ -961,7 +982,7 @@ struct PrismChords {
           p.firstChord + std::uint32_t(n * (std::countr_zero(unsigned(step)) - 1));
       const int from[2] = {start, start + run - step};
       for (int k = 0; k < chords; ++k) {
-        const GpuCellEntry& e = chordEntry(l, light, row + std::uint32_t(from[k] % n));
+        const GpuCellEntry& e = chordEntry(l, light, row + std::uint32_t(ringIndex(from[k], n)));
         if (!withinCone(e, c)) continue;
         lists[1].insert(std::upper_bound(lists[1].begin(), lists[1].end(), e, nearerToTheAxis), e);
       }
