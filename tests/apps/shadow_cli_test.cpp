@@ -210,7 +210,8 @@ TEST(Shadows, SectorCountDoesNotChangeTheImage) {
 
 // Screen tiles' occluder lists (core/tile_lists.h) only leave out occluders that cannot hide
 // anything from any pixel of the tile: every tile size gives the very same image as none (each
-// pixel walking its own cells), tiles cut by the image's edge included.
+// pixel walking its own cells), tiles cut by the image's edge included. (Its prism has three
+// sides: no chords, which agree to float rounding only: PrismChordsKeepTheDesksImage.)
 TEST(Shadows, TileSizeDoesNotChangeTheImage) {
   TempDir dir;
   const Written s = shadowScene(dir);
