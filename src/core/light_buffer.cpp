@@ -725,9 +725,14 @@ void appendPrismChords(LightBuffers& buffers) {
   for (SolidBounds& solid : buffers.solids) {
     SolidPrism& p = solid.prism;
     const int n = int(p.faces.size());
-    if (n < 4 || p.edges.size() != 2 * p.faces.size()) continue;
-    p.firstChord = std::uint32_t(buffers.occluders.size());
     p.chordSteps = 0;
+    if (n < 4 || p.edges.size() != 2 * p.faces.size()) continue;
+    // An entry names its occluder in LINEA_ENTRY_INDEX's bits: past them, no more chords.
+    std::size_t steps = 0;
+    for (int step = 2; 2 * step <= n; step *= 2) ++steps;
+    if (buffers.occluders.size() + steps * std::size_t(n) > std::size_t(shared::LINEA_ENTRY_INDEX))
+      continue;
+    p.firstChord = std::uint32_t(buffers.occluders.size());
     for (int step = 2; 2 * step <= n; step *= 2) {
       ++p.chordSteps;
       for (int k = 0; k < n; ++k) {

@@ -881,23 +881,21 @@ std::uint32_t faceAt(const SolidPrism& p, int k) {
 struct PrismChords {
   const LightBuffers& buffers;
   const std::vector<std::int8_t>& faceOf;  // per occluder: its face number in its prism, or -1
-  std::size_t firstChord;                  // the occluders' first chord
-  int lights;
   // Per light and solid, made where a tile first needs it: whether the light's line misses the
   // prism (1, 0; -1 not yet known).
   std::vector<signed char> misses;
-  std::vector<GpuCellEntry> entries;  // per light and chord (wholeAxisEntry), where made
-  std::vector<char> made;
+  // Per light and solid, where a tile first needs one: the offset in `entries` of its chords'
+  // entries (wholeAxisEntry), in the prism's order (-1: not yet made). Only the prisms the
+  // worker's tiles use get them.
+  std::vector<std::int32_t> chordsAt;
+  std::vector<GpuCellEntry> entries;
   std::vector<std::pair<int, std::uint64_t>> found;  // the tile's prisms and their faces listed
 
   PrismChords(const LightBuffers& b, const std::vector<std::int8_t>& f, int l)
       : buffers(b),
         faceOf(f),
-        firstChord(b.occluders.size() - b.chords),
-        lights(l),
         misses(std::size_t(l) * b.solids.size(), -1),
-        entries(std::size_t(l) * b.chords),
-        made(std::size_t(l) * b.chords, 0) {}
+        chordsAt(std::size_t(l) * b.solids.size(), -1) {}
 
   bool lineMisses(int l, const GpuLinearLight& light, int solid) {
     signed char& m = misses[std::size_t(l) * buffers.solids.size() + std::size_t(solid)];
@@ -920,13 +918,18 @@ struct PrismChords {
     return m != 0;
   }
 
-  const GpuCellEntry& chordEntry(int l, const GpuLinearLight& light, std::uint32_t chord) {
-    const std::size_t k = std::size_t(l) * buffers.chords + (chord - firstChord);
-    if (!made[k]) {
-      entries[k] = wholeAxisEntry(buffers.occluders[chord], chord, light);
-      made[k] = 1;
+  // The entry of the prism's chord `chord` (an occluder's index) for light l.
+  GpuCellEntry chordEntry(int l, const GpuLinearLight& light, int solid, std::uint32_t chord) {
+    const SolidPrism& p = buffers.solids[std::size_t(solid)].prism;
+    std::int32_t& at = chordsAt[std::size_t(l) * buffers.solids.size() + std::size_t(solid)];
+    if (at < 0) {
+      at = std::int32_t(entries.size());
+      const std::uint32_t count = std::uint32_t(p.faces.size()) * std::uint32_t(p.chordSteps);
+      for (std::uint32_t k = 0; k < count; ++k)
+        entries.push_back(
+            wholeAxisEntry(buffers.occluders[p.firstChord + k], p.firstChord + k, light));
     }
-    return entries[k];
+    return entries[std::size_t(at) + (chord - p.firstChord)];
   }
 
   // Stands chords for the faces of each prism in the tile's lists (both kinds) where that holds.
@@ -982,7 +985,8 @@ struct PrismChords {
           p.firstChord + std::uint32_t(n * (std::countr_zero(unsigned(step)) - 1));
       const int from[2] = {start, start + run - step};
       for (int k = 0; k < chords; ++k) {
-        const GpuCellEntry& e = chordEntry(l, light, row + std::uint32_t(ringIndex(from[k], n)));
+        const GpuCellEntry e =
+            chordEntry(l, light, solid, row + std::uint32_t(ringIndex(from[k], n)));
         if (!withinCone(e, c)) continue;
         lists[1].insert(std::upper_bound(lists[1].begin(), lists[1].end(), e, nearerToTheAxis), e);
       }

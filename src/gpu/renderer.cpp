@@ -516,12 +516,14 @@ struct Renderer::Impl {
       buildChebTable();
     const bool shadowsChanged = next.shadows != prev.shadows;
     if (shadowsChanged) gatherShadowOccluders();
-    if (makeChordsIfTiled() || shadowsChanged) uploadOccluders();
     if (shadowsChanged || emissionChanged || next.pointsPerLight != prev.pointsPerLight ||
         next.sectors != prev.sectors) {
       lights = lightsForMethod(sceneLinear, scene.pointLights, settings.pointsPerLight);
       uploadLights();
     }
+    // With the lights as they now are (tilesActive asks for linear ones); the cells never list
+    // the chords, so they may come after them.
+    if (makeChordsIfTiled() || shadowsChanged) uploadOccluders();
     checkGlError("changing the settings");
   }
 

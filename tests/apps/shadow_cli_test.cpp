@@ -234,12 +234,20 @@ TEST(Shadows, TileSizeDoesNotChangeTheImage) {
 TEST(Shadows, PrismChordsKeepTheDesksImage) {
   TempDir dir;
   const std::string desk = std::string(LINEA_SOURCE_DIR) + "/models/desk.gltf";
-  const RunResult r =
-      runLinea({"render", desk, "-o", (dir / "json.png").string(), "--size", "160x120", "--json"},
-               dir.path());
-  ASSERT_EQ(r.status, 0) << describe(r);
-  const nlohmann::json j = nlohmann::json::parse(r.out);
-  EXPECT_GT(j["shadows"]["prism_chords"].get<long>(), 0) << r.out;
+  auto report = [&](const char* tileSize) {
+    const RunResult r = runLinea({"render", desk, "-o", (dir / "json.png").string(), "--size",
+                                  "160x120", "--json", "--tile-size", tileSize},
+                                 dir.path());
+    EXPECT_EQ(r.status, 0) << describe(r);
+    return r.status == 0 ? nlohmann::json::parse(r.out) : nlohmann::json();
+  };
+  const nlohmann::json tiles = report("4"), cells = report("0");
+  ASSERT_TRUE(tiles.is_object() && cells.is_object());
+  EXPECT_GT(tiles["shadows"]["prism_chords"].get<long>(), 0);
+  // The tiles' lists stand chords for the arms' faces: without them a pixel-light tests 8.7
+  // occluders where its own cells test 13.9; with them 5.1.
+  EXPECT_LT(tiles["shadows"]["mean_occluders_tested"].get<double>(),
+            0.45 * cells["shadows"]["mean_occluders_tested"].get<double>());
   const auto tiled = renderAovs(dir.path(), desk, "t4", 160, 120, {"--tile-size", "4"});
   const auto own = renderAovs(dir.path(), desk, "t0", 160, 120, {"--tile-size", "0"});
   ASSERT_TRUE(tiled && own);

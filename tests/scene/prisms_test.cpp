@@ -39,10 +39,17 @@ vec3 randomUnit(std::mt19937& rng) {
 
 // A cylinder of n sides along +Y (radius r, height h) with its caps, or open, turned by q and
 // moved to `at`; with `star`, every other ring corner pulled in (not convex); with `apex`, the
-// top cap a fan from a centre raised above its plane by that much.
+// top cap a fan from a centre raised above its plane by that much; r1, the top's radius (a
+// frustum); `cut` tilts the bottom end (y += cut x: trapezoid faces) and `shear` the axis
+// (x += shear y: an oblique prism), each still a prism.
 Mesh cylinderMesh(int n, float r, float h, bool closed, const glm::quat& q, const vec3& at,
-                  bool star = false, float apex = 0.0f, float r1 = -1.0f) {
+                  bool star = false, float apex = 0.0f, float r1 = -1.0f, float cut = 0.0f,
+                  float shear = 0.0f) {
   shapes::MeshData d = shapes::cone(r, r1 < 0.0f ? r : r1, h, n);
+  for (vec3& p : d.positions) {
+    if (p.y < 0.5f * h) p.y += cut * p.x;
+    p.x += shear * p.y;
+  }
   if (star)
     for (std::size_t i = 0; i < d.positions.size(); ++i)
       if (i % (std::size_t(n) + 1) % 2 == 1) d.positions[i] *= vec3(0.6f, 1.0f, 0.6f);
@@ -150,15 +157,18 @@ TEST(Prisms, OtherSolidsAreNot) {
   EXPECT_EQ(solidsOf({cylinderMesh(32, 1.0f, 2.0f, true, q, at)})[0].prism.faces.size(), 32u);
 }
 
-// Random scenes: a light, thin cylinders (open and closed, 8 to 48 sides) beside it, some nearly
-// along its axis (as a desk lamp's arm is), and 4 x 4 patches of receivers farther out, some
-// nearer than the bars. Shading from the tiles' lists with chords (appendPrismChords) against
-// the same lists without them, and against each pixel's own cells (every face of the bars):
-// the same light up to float rounding, which near a bar's silhouette, where a lateral edge runs
-// nearly in the light plane, makes the faces' own crossings of that edge differ by up to 1e-5 of
-// the light (a quad's fitted corner). And the visible length against shadow rays in double
-// precision (reference::sampledVisibleIntervals over the bars' triangles) at a pixel of each
-// tile whose list holds a chord.
+// Random scenes: a light, thin cylinders (open and closed, 8 to 48 sides, in a third of the
+// scenes oblique with a tilted end) beside it, some nearly along its axis (as a desk lamp's arm
+// is), and 4 x 4 patches of receivers farther out, some nearer than the bars. Shading from the
+// tiles' lists with chords (appendPrismChords) against the same lists without them, and against
+// each pixel's own cells (every face of the bars): the same light up to float rounding, which
+// near a bar's silhouette, where a lateral edge runs nearly in the light plane, makes the faces'
+// own crossings of that edge differ by up to a few 1e-5 of the light (a quad's fitted corner;
+// 2.2e-5 in a review's sheared and cut prisms): both bounded by 1e-4 (a face wrongly stood for,
+// or a chord wrongly taken, is off by 0.1 or more). And the visible length against shadow rays
+// in double precision (reference::sampledVisibleIntervals over the bars' triangles, 8192 a
+// fragment: at 2048 the sampling missed a visible gap 2e-4 wide that both walks find) at a pixel
+// of each tile whose list holds a chord.
 TEST(PrismChords, TileListsShadeAsTheFacesThemselves) {
   std::mt19937 rng(2027);
   std::uniform_real_distribution<float> U(0.0f, 1.0f);
@@ -181,8 +191,12 @@ TEST(PrismChords, TileListsShadeAsTheFacesThemselves) {
           i % 2 == 0 ? glm::normalize(u + (0.6f * U(rng)) * randomUnit(rng)) : randomUnit(rng);
       const glm::quat q(vec3(0, 1, 0), dir);  // +Y onto dir
       const int sides = 8 + int(40.0f * U(rng));
+      // Every third scene's bars oblique, with a tilted end.
+      const float cut = scene % 3 == 2 ? U(rng) - 0.5f : 0.0f;
+      const float shear = scene % 3 == 2 ? 0.8f * (U(rng) - 0.5f) : 0.0f;
       sc.meshes.push_back(cylinderMesh(sides, 0.01f + 0.03f * U(rng), 0.1f + 0.5f * U(rng),
-                                       i % 3 == 0, q, at - dir * (0.2f * U(rng))));
+                                       i % 3 == 0, q, at - dir * (0.2f * U(rng)), false, 0.0f,
+                                       -1.0f, cut, shear));
     }
     // The lists without chords, and with them (as the renderer makes them: the chords after
     // every occluder the cells list, before the cells are built).
@@ -295,7 +309,7 @@ TEST(PrismChords, TileListsShadeAsTheFacesThemselves) {
             worstPlain = std::max(worstPlain, off(got, alone));
             worstOwn = std::max(worstOwn, off(got, own));
             worstPlainOwn = std::max(worstPlainOwn, off(alone, own));
-            ASSERT_LE(off(got, alone), 1e-5)
+            ASSERT_LE(off(got, alone), 1e-4)
                 << "scene " << scene << " pixel " << x << "," << y << ": " << got.x << ", " << got.y
                 << " with chords, " << alone.x << ", " << alone.y << " without";
             ASSERT_LE(off(got, own), 1e-4)
@@ -312,7 +326,7 @@ TEST(PrismChords, TileListsShadeAsTheFacesThemselves) {
                 shared::shadowOffset(shared::liftOffLightLine(P, N, ax), N, ax.A, ax.B));
             double reference = 0.0;
             for (const reference::Interval& i : reference::sampledVisibleIntervals(
-                     O, glm::dvec3(a), glm::dvec3(b), t0, t1, rays, 2048, 40))
+                     O, glm::dvec3(a), glm::dvec3(b), t0, t1, rays, 8192, 40))
               reference += i.second - i.first;
             const double length = double(shared::visibleLength(vs));
             worstRays = std::max(worstRays, std::abs(length - reference));
