@@ -978,8 +978,9 @@ struct PrismChords {
       for (int kind = 0; kind < 2; ++kind)
         std::erase_if(lists[kind], [&](const GpuCellEntry& e) {
           const std::uint32_t i = e.occluder & shared::LINEA_ENTRY_INDEX;
-          return faceOf[i] >= 0 && p.faces[std::size_t(faceOf[i])] == i &&
-                 (replaced >> faceOf[i] & 1u) != 0;
+          // Face faceOf[i] of its own prism: this one's where it holds i there.
+          const int k = faceOf[i];
+          return k >= 0 && k < n && p.faces[std::size_t(k)] == i && (replaced >> k & 1u) != 0;
         });
       const std::uint32_t row =
           p.firstChord + std::uint32_t(n * (std::countr_zero(unsigned(step)) - 1));
