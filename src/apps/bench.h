@@ -81,10 +81,15 @@ double medianFrameRatio(const Measured& a, const Measured& b);
 Measured measureFrames(const Scene& scene, const gpu::RenderSettings& settings, int frames);
 // The same for several settings of one scene, their frames in turn (one of each, then the next
 // of each), so that what else the machine does at the time falls on all of them alike: the
-// ratios between them are then measured under the same conditions.
+// ratios between them are then measured under the same conditions. At least `frames` rounds,
+// and more until the rounds have taken minSeconds (at most kMaxRounds): a scene whose frames
+// are short is then measured over as long a stretch of the machine as one whose frames are
+// long, so that a slow stretch of a few hundred milliseconds falls on a few of its rounds, not
+// on most of them.
+inline constexpr int kMaxRounds = 200;
 std::vector<Measured> measureFramesInterleaved(const Scene& scene,
                                                const std::vector<gpu::RenderSettings>& settings,
-                                               int frames);
+                                               int frames, double minSeconds = 0.0);
 
 // Error of `frame` against `reference` (diffuse + specular), over covered pixels, in 1/256 of
 // the reference's peak.

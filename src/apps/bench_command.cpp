@@ -33,7 +33,7 @@ double median(std::vector<double> v) {
 
 std::vector<Measured> measureFramesInterleaved(const Scene& scene,
                                                const std::vector<gpu::RenderSettings>& settings,
-                                               int frames) {
+                                               int frames, double minSeconds) {
   std::vector<std::unique_ptr<gpu::Renderer>> renderers;
   for (const gpu::RenderSettings& s : settings) {
     renderers.push_back(std::make_unique<gpu::Renderer>(scene, s));
@@ -44,7 +44,9 @@ std::vector<Measured> measureFramesInterleaved(const Scene& scene,
   };
   std::vector<Samples> samples(settings.size());
   std::vector<Measured> out(settings.size());
-  for (int i = 0; i < std::max(frames, 1); ++i) {
+  const auto start = Clock::now();
+  auto seconds = [&] { return std::chrono::duration<double>(Clock::now() - start).count(); };
+  for (int i = 0; i < kMaxRounds && (i < std::max(frames, 1) || seconds() < minSeconds); ++i) {
     for (std::size_t k = 0; k < renderers.size(); ++k) {
       Samples& s = samples[k];
       Measured& m = out[k];
@@ -157,7 +159,8 @@ options:
   -o, --output DIR     where the results go (default bench-results)
   --size WxH           image size (default 320x240)
   --frames N           measured frames per configuration after one warm-up (default 5, >= 5
-                       recommended; the median is reported)
+                       recommended; the median is reported); the rooms suite measures
+                       more rounds, until each room's have taken 3 s (8 s with --full)
   --backend B          osmesa (default; $LINEA_BACKEND where set, egl without OSMesa) or egl
                        (headless EGL: the GPU where there is one)
   --device N           EGL device N (implies --backend egl; linea render --list-devices)

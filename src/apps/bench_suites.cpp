@@ -732,13 +732,21 @@ void benchRooms(BenchRun& run) {
     double ratioGoal, testedGoal;  // the goals of issue 12; testedGoal 0: none set
   };
   std::vector<Room> rooms;
+  // Each room's rounds fill this long at least, whatever its frames' length (measureFrames-
+  // Interleaved): the desk's five rounds took 0.4 s, so that one slow stretch of a shared
+  // machine carried its median.
+  const double roomSeconds = run.options.full ? 8.0 : 3.0;
   std::ostringstream md;
   md << "## Rooms: the cost of exact shadows\n\n"
      << "Each room with shadows and without (`--no-shadows`), in the same run, "
-     << run.options.width << "x" << run.options.height << ", median of " << run.options.frames
-     << " frames (the three settings' frames in turn, so that the machine's other load falls on "
-        "all alike): the lighting pass's time with shadows over its time without (the median of "
-        "each round's ratio of its two frames), the occluders "
+     << run.options.width << "x" << run.options.height << ", in rounds of one frame of each of "
+     << "the three settings (so that the machine's other load falls on all alike): at least "
+     << run.options.frames << " rounds, and more until the room's rounds have taken "
+     << fixed(roomSeconds, 0)
+     << " s (the rounds column), so that a room of short frames is measured over as long a "
+        "stretch of the machine as one of long frames. Medians over the rounds: the lighting "
+        "pass's time with shadows over its time without (the median of each round's ratio of its "
+        "two frames), the occluders "
      << "tested per covered pixel and linear light, the pixels that needed more walks of their "
      << "cells than the bound (32 per light) or whose walk of a cell was cut at its bound, and the "
         "CPU rebuild of every light buffer with the "
@@ -766,9 +774,9 @@ void benchRooms(BenchRun& run) {
   // tubes under the ceiling): at most 3 as the cafeteria.
   rooms.push_back({"library", run.generated("library"), 3.0, 0.0});
   md << "| room | lights | occluders | lighting ms, shadows, own cells | shadows, tile lists "
-        "(+ CPU) | no shadows | shadows / no shadows | occluders tested per pixel and light | "
-        "overflowed pixels | truncated pixels | rebuild ms (CPU) |\n"
-        "|---|---|---|---|---|---|---|---|---|---|---|\n";
+        "(+ CPU) | no shadows | shadows / no shadows | rounds | occluders tested per pixel and "
+        "light | overflowed pixels | truncated pixels | rebuild ms (CPU) |\n"
+        "|---|---|---|---|---|---|---|---|---|---|---|---|\n";
   nlohmann::json out = nlohmann::json::array();
   for (const Room& room : rooms) {
     run.progress("rooms: " + room.name);
@@ -781,11 +789,12 @@ void benchRooms(BenchRun& run) {
     ownCells.tileSize = 0;
     // In turn, frame by frame: the ratio's two sides under the same load.
     const std::vector<Measured> m =
-        measureFramesInterleaved(room.scene, {rs, ownCells, none}, run.options.frames);
+        measureFramesInterleaved(room.scene, {rs, ownCells, none}, run.options.frames, roomSeconds);
     const Measured& shadowed = m[0];
     const Measured& walked = m[1];
     const Measured& open = m[2];
     const double ratio = medianFrameRatio(shadowed, open);  // with the lists
+    const std::size_t rounds = shadowed.lightingFrames.size();
     const std::size_t lights = std::max<std::size_t>(1, room.scene.linearLights.size());
     const double tested = shadowed.occludersTested / double(lights);
     std::vector<double> rebuild;
@@ -817,6 +826,7 @@ void benchRooms(BenchRun& run) {
                    {"lighting_own_cells_ms", walked.lighting},
                    {"lighting_no_shadows_ms", open.lighting},
                    {"shadows_over_no_shadows", ratio},
+                   {"rounds", rounds},
                    {"occluders_tested_per_pixel_and_light", tested},
                    {"overflowed_pixels", shadowed.overflowedPixels},
                    {"truncated_pixels", shadowed.truncatedPixels},
@@ -836,9 +846,9 @@ void benchRooms(BenchRun& run) {
        << (shadowed.lightBuffer.tileSize > 0
                ? std::to_string(shadowed.lightBuffer.tileSize) + " px tiles"
                : "none")
-       << ") | " << fixed(open.lighting) << " | " << fixed(ratio) << " | " << fixed(tested) << " | "
-       << shadowed.overflowedPixels << " | " << shadowed.truncatedPixels << " | "
-       << fixed(rebuildMs, 3) << " |\n";
+       << ") | " << fixed(open.lighting) << " | " << fixed(ratio) << " | " << rounds << " | "
+       << fixed(tested) << " | " << shadowed.overflowedPixels << " | " << shadowed.truncatedPixels
+       << " | " << fixed(rebuildMs, 3) << " |\n";
     const std::string limit =
         "the walk of the light buffer's cells and the tests of what it lists, per pixel and "
         "light, against one closed-form shading";
