@@ -79,8 +79,11 @@ double wedgeSlack(const glm::dvec3& A, double ab2) {
   return 1e-4 * std::sqrt(ab2) + 1e-6 * glm::length(A);
 }
 
-// The cone of the tile whose points lie in lo..hi; with sectors, also the sectors to walk.
-TileCone tileCone(const GpuLinearLight& light, glm::vec3 lo, glm::vec3 hi, bool sectors) {
+// The cone of the tile whose points lie in lo..hi; with sectors, also the sectors to walk; with
+// roof, the roof's planes (separatedAlongTheRoof, capApart: a tile's filter tests them only for
+// prisms' ends, and making them cost the library's lists 1 ms in 58).
+TileCone tileCone(const GpuLinearLight& light, glm::vec3 lo, glm::vec3 hi, bool sectors,
+                  bool roof = true) {
   const glm::vec3 a(light.a), b(light.b);
   const float pad = growForShadowOrigins(lo, hi, a, b);
   const glm::dvec3 A(a), ab(glm::dvec3(b) - A), e1(light.e1), e2(light.e2);
@@ -99,7 +102,7 @@ TileCone tileCone(const GpuLinearLight& light, glm::vec3 lo, glm::vec3 hi, bool 
     c.scale = std::max(c.scale, std::max(std::abs(p.x), std::max(std::abs(p.y), std::abs(p.z))));
   c.hullLo = glm::min(c.lo, glm::min(c.lightA, c.lightB));
   c.hullHi = glm::max(c.hi, glm::max(c.lightA, c.lightB));
-  {
+  if (roof) {
     const glm::dvec3 B(b), M = 0.5 * (c.lo + c.hi);
     const glm::dvec3 n = glm::cross(B - A, M - A);
     if (glm::dot(n, n) > 0.0) {
@@ -608,16 +611,85 @@ bool turnedAway(const Occluders& occluders, std::uint32_t i, const TileCone& c,
   return tileBehindFace(t, c) && facing.frontFacesOnly(t.solid, c);
 }
 
+// Eight floats, as one AVX register holds them (GCC's and Clang's vector extensions: two SSE2
+// registers on x86-64 without AVX, plain code elsewhere), and their lanes' comparisons (-1 true,
+// 0 false). Aligned to 16 bytes (as operator new's memory is), not 32: loads are unaligned.
+typedef float Float8 __attribute__((vector_size(32), aligned(16)));
+typedef std::int32_t Mask8 __attribute__((vector_size(32), aligned(16)));
+
+// The apex ranges (ApexRange) of up to kConeLaneTiles tiles of a group, eight to a lane, for
+// the cone test of an entry against all of them at once (tilesWithinCone). A lane past the
+// tiles has reach -1, which no entry is within.
+constexpr int kConeLaneTiles = 32;
+struct TileConeLanes {
+  struct Lanes {
+    Float8 tOLo, tOHi, reach, reachLo;
+  };
+  std::vector<Lanes> lanes;
+
+  void assign(const std::vector<TileCone>& cones) {
+    lanes.assign((cones.size() + 7) / 8, Lanes{});
+    for (Lanes& l : lanes)
+      for (int k = 0; k < 8; ++k) l.reach[k] = -1.0f;
+    for (std::size_t i = 0; i < cones.size(); ++i) {
+      Lanes& l = lanes[i / 8];
+      const int k = int(i % 8);
+      l.tOLo[k] = cones[i].tOLo;
+      l.tOHi[k] = cones[i].tOHi;
+      l.reach[k] = cones[i].reach;
+      l.reachLo[k] = cones[i].reachLo;
+    }
+  }
+};
+
+// withinCone of entry e for each tile of `t`, as bits (tile i: bit i): the same float operations
+// in the same order, lane by lane (no fused multiply-add: the build contracts none), so the
+// same answers; for a group's list its tiles' cone tests cost one pass, and each tile then
+// visits only what passes its own (in the library 1.8 of its 3.8 million visits a frame were
+// entries the cone test ruled out). Cloned for AVX2 where the machine has it.
+__attribute__((target_clones("avx2", "default"))) std::uint32_t tilesWithinCone(
+    const TileConeLanes& t, const GpuCellEntry& e) {
+  const Float8 zero{}, one = zero + 1.0f;
+  const glm::vec2 ext = unpackAxialExtent(e.axialExtent);
+  const Float8 ta = zero + ext.x, tb = zero + ext.y, axisDistance = zero + e.axisDistance;
+  const Float8 far = zero + shared::entryAxisDistanceMax(e) * (1.0f + 2.0f * LINEA_REACH_MARGIN);
+  std::uint32_t bits = 0;
+  for (std::size_t n = 0; n < t.lanes.size(); ++n) {
+    const TileConeLanes::Lanes& l = t.lanes[n];
+    // groupTriangleReach(tOLo, tOHi, 0, 1, ta, tb), max and min as GLM's (a select).
+    Float8 left = tb / l.tOLo, right = (one - ta) / (one - l.tOHi);
+    left = l.tOLo > zero ? (left < zero ? zero : left) : one;
+    right = one > l.tOHi ? (right < zero ? zero : right) : one;
+    const Float8 w = tb < l.tOLo ? left : (ta > l.tOHi ? right : one);
+    // groupTriangleFloor(tOLo, tOHi, ta, tb).
+    const Float8 pastX = ta / l.tOHi, pastY = (ta - one) / (l.tOHi - one);
+    const Float8 beforeX = tb / l.tOLo, beforeY = (one - tb) / (one - l.tOLo);
+    const Float8 past = pastY < pastX ? pastY : pastX;
+    const Float8 before = beforeY < beforeX ? beforeY : beforeX;
+    const Float8 floor = l.tOLo > one ? past : (l.tOHi < zero ? before : zero);
+    const Mask8 in =
+        (axisDistance <= l.reach * (w + LINEA_CONE_SLACK)) &
+        ~((floor > one + LINEA_CONE_SLACK) | (far < l.reachLo * (floor - LINEA_CONE_SLACK)));
+    for (int k = 0; k < 8; ++k)
+      if (in[k]) bits |= 1u << unsigned(8 * n + std::size_t(k));
+  }
+  return bits;
+}
+
 // The entries of a larger tile's list (sorted, each occluder once) that the tile can reach;
 // with the tile's pixels (and their normals), less those its pixels lie on (belowTheTile); less
-// the faces of solids that no apex of the tile faces (turnedAway).
+// the faces of solids that no apex of the tile faces (turnedAway). With `within`, entry j's cone
+// test is its bit `tile` (tilesWithinCone), else withinCone's. (Visiting only the entries whose
+// bit is set, from each tile's bits of the list, took the library's lists 1.5 ms longer.)
 void filterList(const Occluders& occluders, const TileCone& c,
                 const std::vector<GpuCellEntry>& from, std::vector<GpuCellEntry>& list,
-                SolidFacing& facing, const TilePixels* pixels = nullptr, bool roof = true) {
+                SolidFacing& facing, const TilePixels* pixels = nullptr, bool roof = true,
+                const std::uint32_t* within = nullptr, int tile = 0) {
   list.clear();
-  for (const GpuCellEntry& e : from) {
+  for (std::size_t j = 0; j < from.size(); ++j) {
+    const GpuCellEntry& e = from[j];
     if (e.axisDistance > c.reach * (1.0f + LINEA_CONE_SLACK)) break;
-    if (!withinCone(e, c)) continue;
+    if (within ? !(within[j] >> unsigned(tile) & 1u) : !withinCone(e, c)) continue;
     if (turnedAway(occluders, e.occluder, c, facing)) continue;
     // The cheapest first (along a world axis a box's test reads the hull's box).
     if (separatedAlongItsAxes(occluders, e.occluder, c)) continue;
@@ -627,12 +699,6 @@ void filterList(const Occluders& occluders, const TileCone& c,
     list.push_back(e);
   }
 }
-
-// Eight floats, as one AVX register holds them (GCC's and Clang's vector extensions: two SSE2
-// registers on x86-64 without AVX, plain code elsewhere), and their lanes' comparisons (-1 true,
-// 0 false). Aligned to 16 bytes (as operator new's memory is), not 32: loads are unaligned.
-typedef float Float8 __attribute__((vector_size(32), aligned(16)));
-typedef std::int32_t Mask8 __attribute__((vector_size(32), aligned(16)));
 
 // The shaded pixels' apexes of a tile for one light, as the per-pixel test of the tile's list
 // reads them (keepWhatSomePixelNeeds): for each, the cone test's bounds over the cube of what O
@@ -805,7 +871,8 @@ bool nearerToTheAxis(const GpuCellEntry& x, const GpuCellEntry& y) {
 
 // Gathers one kind's entries (kind 0: the cells walked first, boxes and long polygons; 1: the
 // others) of the cells the tile's light triangles can reach into `list`, each occluder once (the
-// least distance and the widest extent of its entries), sorted by distance to the axis.
+// least distance and the widest extent of its entries), unsorted (each within the cone, so
+// within its reach: filterList needs no order for them).
 void gatherKind(const LightBuffers& buffers, const Occluders& occluders,
                 const GpuLinearLight& light, const TileCone& c, int kind, std::vector<int>& slotOf,
                 std::vector<GpuCellEntry>& list, std::vector<unsigned>& ruledOut) {
@@ -857,7 +924,6 @@ void gatherKind(const LightBuffers& buffers, const Occluders& occluders,
   }
   for (const GpuCellEntry& e : list) slotOf[e.occluder] = -1;
   for (unsigned o : ruledOut) slotOf[o] = -1;
-  std::sort(list.begin(), list.end(), nearerToTheAxis);
 }
 
 // Where a tile's list stands chords for a prism's faces (SolidPrism). The faces every apex of
@@ -1092,6 +1158,8 @@ void buildTileLists(const LightBuffers& buffers, const std::vector<GpuLinearLigh
     std::vector<GpuCellEntry> groupLists[2], tileLists[2], list;
     std::vector<unsigned> ruledOut;
     std::vector<TileCone> cones;
+    TileConeLanes coneLanes;
+    std::vector<std::uint32_t> within[2];  // each group list entry's tiles within its cone
     PixelApexes apexes;
     for (int gy; (gy = next++) < groupsY;) {
       Rows& r = rows[std::size_t(gy)];
@@ -1113,13 +1181,23 @@ void buildTileLists(const LightBuffers& buffers, const std::vector<GpuLinearLigh
           for (int ty = ty0; ty < ty1; ++ty)
             for (int tx = tx0; tx < tx1; ++tx) {
               const Box& b = boundsOf(tx, ty);
-              cones.push_back(G > 1 && !b.empty() ? tileCone(light, b.lo, b.hi, false) : gc);
+              cones.push_back(
+                  G > 1 && !b.empty() ? tileCone(light, b.lo, b.hi, false, !faceOf.empty()) : gc);
             }
           facing.begin(l, light);
+          const bool lanes = cones.size() <= std::size_t(kConeLaneTiles);
+          if (lanes) coneLanes.assign(cones);
           for (int kind = 0; kind < 2; ++kind) {
             gatherKind(buffers, occluders, light, gc, kind, slotOf, list, ruledOut);
-            // The group's separating planes first: each of its tiles then filters less.
+            // The group's separating planes first: each of its tiles then filters less. Sorted
+            // by distance to the axis after (a third fewer to sort: the library's lists 1 ms
+            // faster).
             filterList(occluders, gc, list, groupLists[kind], facing);
+            std::sort(groupLists[kind].begin(), groupLists[kind].end(), nearerToTheAxis);
+            within[kind].clear();
+            if (lanes)
+              for (const GpuCellEntry& e : groupLists[kind])
+                within[kind].push_back(tilesWithinCone(coneLanes, e));
           }
           const TileCone* cone = cones.data();
           for (int ty = ty0; ty < ty1; ++ty)
@@ -1134,7 +1212,8 @@ void buildTileLists(const LightBuffers& buffers, const std::vector<GpuLinearLigh
               // lists 2 ms slower (71.2 -> 73.4) for 0.5% fewer entries.
               for (int kind = 0; kind < 2; ++kind)
                 filterList(occluders, *cone, groupLists[kind], tileLists[kind], facing,
-                           image.normals ? &pixels : nullptr, /*roof=*/false);
+                           image.normals ? &pixels : nullptr, /*roof=*/false,
+                           lanes ? within[kind].data() : nullptr, int(cone - cones.data()));
               if (!faceOf.empty()) prisms.stand(occluders, *cone, l, light, tileLists);
               if ((!tileLists[0].empty() || !tileLists[1].empty()) &&
                   glm::length(cone->hi - cone->lo) >= kPixelTestSpread * double(cone->reach)) {
