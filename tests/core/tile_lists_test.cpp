@@ -180,7 +180,7 @@ TEST(TileLists, ListEveryOccluderThatHidesAndShadeAsTheFragmentsOwnCells) {
   const int sectorCounts[] = {1, 8, 72};
   const int w = 37, h = 29;  // not a multiple of any tile size
   TileCounts counts;
-  for (int scene = 0; scene < 6; ++scene) {
+  for (int scene = 0; scene < 8; ++scene) {
     test::RandomScene s = test::randomScene(rng);
     // Boxes whose edges are a little off orthogonal, as boxOf accepts them from a mesh: a
     // parallelepiped, wider along an edge than that edge alone.
@@ -227,8 +227,11 @@ TEST(TileLists, ListEveryOccluderThatHidesAndShadeAsTheFragmentsOwnCells) {
                                     72));
     segments.emplace_back(mid - across, mid + across);
     const std::vector<vec4> image = randomPositions(rng, s, w, h);
-    // Groups of 4 x 4 tiles, of 2 x 2, and of one (16: the cells walked per tile).
-    const int tileSize = scene % 3 == 0 ? 4 : (scene % 3 == 1 ? 8 : 16);
+    // Groups of 4 x 4 tiles, of 2 x 2, and of one (16: the cells walked per tile), their cone
+    // tests made for the group's tiles at once (tilesWithinCone); and of 8 x 8 (2), each tile's
+    // made apart.
+    const int tileSizes[] = {4, 8, 16, 2};
+    const int tileSize = tileSizes[scene % 4];
     checkTiles(s.occluders, buffers, lights, segments, image, w, h, tileSize, s.a, s.b, rng,
                counts);
   }
