@@ -1001,7 +1001,6 @@ struct PrismChords {
   // Stands chords for the faces of each prism in the tile's lists (both kinds) where that holds.
   void stand(const Occluders& occluders, const TileCone& c, int l, const GpuLinearLight& light,
              std::vector<GpuCellEntry> lists[2]) {
-    if (!c.wedge) return;
     found.clear();
     for (int kind = 0; kind < 2; ++kind)
       for (const GpuCellEntry& e : lists[kind]) {
