@@ -82,8 +82,8 @@ Measured measureFrames(const Scene& scene, const gpu::RenderSettings& settings, 
 // The same for several settings of one scene, their frames in turn (one of each, then the next
 // of each), so that what else the machine does at the time falls on all of them alike: the
 // ratios between them are then measured under the same conditions. At least `frames` rounds,
-// and more until the rounds have taken minSeconds (at most kMaxRounds): a scene whose frames
-// are short is then measured over as long a stretch of the machine as one whose frames are
+// and more until the rounds have taken minSeconds (those more stop at kMaxRounds): a scene whose
+// frames are short is then measured over as long a stretch of the machine as one whose frames are
 // long, so that a slow stretch of a few hundred milliseconds falls on a few of its rounds, not
 // on most of them.
 inline constexpr int kMaxRounds = 200;

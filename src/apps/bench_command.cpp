@@ -46,7 +46,7 @@ std::vector<Measured> measureFramesInterleaved(const Scene& scene,
   std::vector<Measured> out(settings.size());
   const auto start = Clock::now();
   auto seconds = [&] { return std::chrono::duration<double>(Clock::now() - start).count(); };
-  for (int i = 0; i < kMaxRounds && (i < std::max(frames, 1) || seconds() < minSeconds); ++i) {
+  for (int i = 0; i < std::max(frames, 1) || (i < kMaxRounds && seconds() < minSeconds); ++i) {
     for (std::size_t k = 0; k < renderers.size(); ++k) {
       Samples& s = samples[k];
       Measured& m = out[k];

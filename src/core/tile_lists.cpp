@@ -80,8 +80,9 @@ double wedgeSlack(const glm::dvec3& A, double ab2) {
 }
 
 // The cone of the tile whose points lie in lo..hi; with sectors, also the sectors to walk; with
-// roof, the roof's planes (separatedAlongTheRoof, capApart: a tile's filter tests them only for
-// prisms' ends, and making them cost the library's lists 1 ms in 58).
+// roof, the roof's planes (separatedAlongTheRoof, capApart): a tile's filter tests them only
+// against solids' openings and prisms' ends, and making them where a scene has neither cost the
+// library's lists 1 ms in 58.
 TileCone tileCone(const GpuLinearLight& light, glm::vec3 lo, glm::vec3 hi, bool sectors,
                   bool roof = true) {
   const glm::vec3 a(light.a), b(light.b);
@@ -617,10 +618,10 @@ bool turnedAway(const Occluders& occluders, std::uint32_t i, const TileCone& c,
 typedef float Float8 __attribute__((vector_size(32), aligned(16)));
 typedef std::int32_t Mask8 __attribute__((vector_size(32), aligned(16)));
 
-// The apex ranges (ApexRange) of up to kConeLaneTiles tiles of a group, eight to a lane, for
-// the cone test of an entry against all of them at once (tilesWithinCone). A lane past the
-// tiles has reach -1, which no entry is within.
-constexpr int kConeLaneTiles = 32;
+// The apex ranges (ApexRange) of up to kConeLaneTiles tiles of a group (tile_lists.h), eight to
+// a lane, for the cone test of an entry against all of them at once (tilesWithinCone). A lane
+// past the tiles has reach -1, which no entry is within.
+static_assert(kConeLaneTiles <= 32, "tilesWithinCone's bits are a 32-bit word");
 struct TileConeLanes {
   struct Lanes {
     Float8 tOLo, tOHi, reach, reachLo;
@@ -1097,7 +1098,9 @@ TileLists buildTileLists(const LightBuffers& buffers, const std::vector<GpuLinea
 }
 
 void buildTileLists(const LightBuffers& buffers, const std::vector<GpuLinearLight>& lights,
-                    int linearLights, const PositionImage& image, int tileSize, TileLists& out) {
+                    int linearLights, const PositionImage& image, int tileSize, TileLists& out,
+                    int laneTiles) {
+  laneTiles = std::clamp(laneTiles, 0, kConeLaneTiles);
   out.entries.clear();
   out.tileSize = std::max(1, tileSize);
   out.tilesX = (image.width + out.tileSize - 1) / out.tileSize;
@@ -1150,6 +1153,11 @@ void buildTileLists(const LightBuffers& buffers, const std::vector<GpuLinearLigh
         for (std::size_t k = 0; k < b.prism.faces.size(); ++k)
           faceOf[b.prism.faces[k]] = std::int8_t(k);
   }
+  // Whether a tile's cone needs the roof's planes (tileCone): for openings (SolidFacing's
+  // capApart) and prisms' ends (PrismChords).
+  const bool capsOrEnds =
+      !faceOf.empty() || std::any_of(buffers.solids.begin(), buffers.solids.end(),
+                                     [](const SolidBounds& b) { return !b.caps.empty(); });
   auto work = [&] {
     SolidFacing facing(buffers.solids, out.lights);
     PrismChords prisms(buffers, faceOf, faceOf.empty() ? 0 : out.lights);
@@ -1180,11 +1188,11 @@ void buildTileLists(const LightBuffers& buffers, const std::vector<GpuLinearLigh
           for (int ty = ty0; ty < ty1; ++ty)
             for (int tx = tx0; tx < tx1; ++tx) {
               const Box& b = boundsOf(tx, ty);
-              cones.push_back(
-                  G > 1 && !b.empty() ? tileCone(light, b.lo, b.hi, false, !faceOf.empty()) : gc);
+              cones.push_back(G > 1 && !b.empty() ? tileCone(light, b.lo, b.hi, false, capsOrEnds)
+                                                  : gc);
             }
           facing.begin(l, light);
-          const bool lanes = cones.size() <= std::size_t(kConeLaneTiles);
+          const bool lanes = cones.size() <= std::size_t(laneTiles);
           if (lanes) coneLanes.assign(cones);
           for (int kind = 0; kind < 2; ++kind) {
             gatherKind(buffers, occluders, light, gc, kind, slotOf, list, ruledOut);

@@ -66,9 +66,14 @@ inline constexpr int kDefaultTileSize = 4;
 // for the image's tiles. tileSize >= 1.
 TileLists buildTileLists(const LightBuffers& buffers, const std::vector<GpuLinearLight>& lights,
                          int linearLights, const PositionImage& image, int tileSize);
-// The same into `out`, whose memory is reused (a walkthrough builds them every frame).
+// The same into `out`, whose memory is reused (a walkthrough builds them every frame). A group
+// of tiles of at most laneTiles tiles has their cone tests made at once, eight to a lane (the
+// same answers as each tile's own: laneTiles is a parameter so that a test can build the lists
+// both ways; at most kConeLaneTiles).
+inline constexpr int kConeLaneTiles = 32;
 void buildTileLists(const LightBuffers& buffers, const std::vector<GpuLinearLight>& lights,
-                    int linearLights, const PositionImage& image, int tileSize, TileLists& out);
+                    int linearLights, const PositionImage& image, int tileSize, TileLists& out,
+                    int laneTiles = kConeLaneTiles);
 
 // The box around what a tile's shadow origins O can be for the light a->b: the tile's points
 // lo..hi grown by the most that the lift off the light's line and the shadow offset move one

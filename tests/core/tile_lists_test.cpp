@@ -3,6 +3,7 @@
 // lists, and shading from the tile's lists is identical to shading from the fragment's own cells.
 #include <algorithm>
 #include <cmath>
+#include <cstring>
 #include <iterator>
 #include <limits>
 #include <random>
@@ -228,8 +229,8 @@ TEST(TileLists, ListEveryOccluderThatHidesAndShadeAsTheFragmentsOwnCells) {
     segments.emplace_back(mid - across, mid + across);
     const std::vector<vec4> image = randomPositions(rng, s, w, h);
     // Groups of 4 x 4 tiles, of 2 x 2, and of one (16: the cells walked per tile), their cone
-    // tests made for the group's tiles at once (tilesWithinCone); and of 8 x 8 (2), each tile's
-    // made apart.
+    // tests made for the group's tiles at once (tilesWithinCone); and of up to 8 x 8 (2): the
+    // cone tests of a group of more than 32 tiles are made tile by tile (withinCone).
     const int tileSizes[] = {4, 8, 16, 2};
     const int tileSize = tileSizes[scene % 4];
     checkTiles(s.occluders, buffers, lights, segments, image, w, h, tileSize, s.a, s.b, rng,
@@ -521,6 +522,41 @@ TEST(TileLists, TheSurfaceATilesPixelsLieOnIsLeftOut) {
   // (a review found own-cell walks shadowed by such a floor, through rounding, where the tile
   // had left it out): kept, and the shading exact.
   checkSurfaceLeftOut(1000.0f, false);
+}
+
+// The cone tests of a group's tiles made at once (tilesWithinCone, eight tiles to a lane) give
+// the lists that each tile's own cone test (withinCone) gives, bit for bit: the same float
+// operations in the same order. (The test above would pass a lane test looser than the tile's
+// own; this one fails it.)
+TEST(TileLists, TheGroupsLanesListWhatEachTilesOwnConeTestLists) {
+  std::mt19937 rng(31);
+  const int w = 37, h = 29;
+  std::size_t entries = 0;
+  for (int scene = 0; scene < 6; ++scene) {
+    const test::RandomScene s = test::randomScene(rng);
+    LightBuffers buffers;
+    buffers.occluders = s.occluders;
+    const int S = scene % 2 ? 72 : 8;
+    const std::vector<GpuLinearLight> lights = {
+        gpuLinearLight(s.a, s.b, vec3(1), appendLinearLightCells(buffers, s.a, s.b, S), S)};
+    const std::vector<vec4> image = randomPositions(rng, s, w, h);
+    for (const int tileSize : {4, 8, 16}) {
+      TileLists lanes, own;
+      buildTileLists(buffers, lights, 1, {image.data(), w, h}, tileSize, lanes);
+      buildTileLists(buffers, lights, 1, {image.data(), w, h}, tileSize, own, /*laneTiles=*/0);
+      ASSERT_EQ(lanes.cells.size(), own.cells.size());
+      for (std::size_t i = 0; i < own.cells.size(); ++i) {
+        EXPECT_EQ(lanes.cells[i].first, own.cells[i].first) << "cell " << i;
+        EXPECT_EQ(lanes.cells[i].count, own.cells[i].count) << "cell " << i;
+      }
+      ASSERT_EQ(lanes.entries.size(), own.entries.size());
+      EXPECT_EQ(std::memcmp(lanes.entries.data(), own.entries.data(),
+                            own.entries.size() * sizeof(GpuCellEntry)),
+                0);
+      entries += own.entries.size();
+    }
+  }
+  EXPECT_GT(entries, 1000u);  // the lists hold something to compare
 }
 
 TEST(TileLists, EmptyTilesListNothingAndTheGridCoversTheImage) {
