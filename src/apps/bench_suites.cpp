@@ -742,8 +742,8 @@ void benchRooms(BenchRun& run) {
      << run.options.width << "x" << run.options.height << ", in rounds of one frame of each of "
      << "the three settings (so that the machine's other load falls on all alike): at least "
      << run.options.frames << " rounds, and more until the room's rounds have taken "
-     << fixed(roomSeconds, 0) << " s or number " << kMaxRounds
-     << " (the rounds column), so that a room of short frames is measured over as long a "
+     << fixed(roomSeconds, 0) << " s (at most " << kMaxRounds
+     << " rounds; the rounds column), so that a room of short frames is measured over as long a "
         "stretch of the machine as one of long frames. Medians over the rounds: the lighting "
         "pass's time with shadows over its time without (the median of each round's ratio of its "
         "two frames), the occluders "

@@ -645,9 +645,11 @@ struct TileConeLanes {
 
 // withinCone of entry e for each tile of `t`, as bits (tile i: bit i): the same float operations
 // in the same order, lane by lane (no fused multiply-add: the build contracts none), so the
-// same answers; for a group's list its tiles' cone tests cost one pass, and each tile then
-// visits only what passes its own (in the library 1.8 of its 3.8 million visits a frame were
-// entries the cone test ruled out). Cloned for AVX2 where the machine has it.
+// same answers (a second form of groupTriangleReach and groupTriangleFloor, light_buffer.glsl:
+// TileLists.TheGroupsLanesListWhatEachTilesOwnConeTestLists fails where the two part); for a
+// group's list its tiles' cone tests cost one pass, and each tile then visits only what passes its
+// own (in the library 1.8 of its 3.8 million visits a frame were entries the cone test ruled out).
+// Cloned for AVX2 where the machine has it.
 __attribute__((target_clones("avx2", "default"))) std::uint32_t tilesWithinCone(
     const TileConeLanes& t, const GpuCellEntry& e) {
   const Float8 zero{}, one = zero + 1.0f;
